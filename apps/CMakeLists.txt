@@ -1,0 +1,1 @@
+# The softsand command line program.

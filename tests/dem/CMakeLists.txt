@@ -1,0 +1,1 @@
+# Tests of dem/ (added with the module).

@@ -1,0 +1,1 @@
+# Tests of lbm/ (added with the module).
