@@ -1,0 +1,24 @@
+#pragma once
+// Safe file writing: every output is written to a temporary name in the same folder and
+// renamed over the final name, so an interrupted run never leaves a half-written file under
+// a final name. A run folder is never silently reused.
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace softsand {
+
+// Writes `content` to `path` atomically (temporary file + rename). Throws IoError.
+void write_file_atomic(const std::filesystem::path& path, std::string_view content);
+
+// Temporary name used while `path` is being written (same folder, so rename is atomic).
+std::filesystem::path temporary_name(const std::filesystem::path& path);
+
+// Renames a finished temporary file onto its final name. Throws IoError.
+void commit_file(const std::filesystem::path& temporary, const std::filesystem::path& final_path);
+
+// Creates the output folder of a run. An existing non-empty folder is refused (InputError
+// naming it) unless `overwrite` is set, in which case its old contents are removed.
+void prepare_run_directory(const std::filesystem::path& dir, bool overwrite);
+
+}  // namespace softsand

@@ -1,0 +1,17 @@
+#include "core/signals.hpp"
+
+#include <atomic>
+#include <csignal>
+
+namespace softsand {
+namespace {
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_signal(int) { g_interrupted.store(true); }
+}  // namespace
+
+void install_interrupt_handlers() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+bool interrupt_requested() { return g_interrupted.load(std::memory_order_relaxed); }
+}  // namespace softsand
