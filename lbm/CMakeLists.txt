@@ -1,3 +1,10 @@
 # The D3Q19 lattice-Boltzmann fluid solver.
-add_library(softsand_lbm INTERFACE)
-target_link_libraries(softsand_lbm INTERFACE softsand_core)
+add_library(softsand_lbm STATIC
+  lattice.cpp
+  solver.cpp
+  units.cpp
+  stability.cpp
+  fields.cpp
+  bench_lbm.cpp
+)
+target_link_libraries(softsand_lbm PUBLIC softsand_core PRIVATE softsand_flags)

@@ -1,1 +1,6 @@
-# Tests of lbm/ (added with the module).
+# Tests of lbm/: unit tests, equivalence, physics validation at fast resolutions.
+softsand_add_test_exe(test_lbm
+  test_d3q19.cpp
+  test_lattice.cpp
+)
+target_link_libraries(test_lbm PRIVATE softsand_lbm)

@@ -1,0 +1,113 @@
+#include "lbm/bench_lbm.hpp"
+
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "core/parallel.hpp"
+#include "lbm/collision.hpp"
+#include "lbm/stream_collide.hpp"
+
+namespace softsand::lbm {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// a = b + s c over 2^24 doubles per array (3 x 128 MiB, far beyond the caches), in
+// chunks of 64 Ki elements through the core parallel wrapper. Returns STREAM GB/s.
+double triad_gbs(int repeats) {
+  const std::size_t n = std::size_t(1) << 24, chunk = std::size_t(1) << 16;
+  std::unique_ptr<double[]> a(new double[n]), b(new double[n]), c(new double[n]);
+  parallel_for_chunks(n, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i) {
+      a[i] = 0.0;
+      b[i] = 1.0;
+      c[i] = 2.0;
+    }
+  }, chunk);
+  double best = 1e300;
+  const double s = 3.0;
+  for (int r = 0; r < repeats + 1; ++r) {
+    const auto t0 = Clock::now();
+    double* pa = a.get();
+    const double* pb = b.get();
+    const double* pc = c.get();
+    parallel_for_chunks(n, [&](std::size_t lo, std::size_t hi) {
+      for (std::size_t i = lo; i < hi; ++i) pa[i] = pb[i] + s * pc[i];
+    }, chunk);
+    const double t = seconds_since(t0);
+    if (r > 0) best = std::min(best, t);  // the first pass is a warm-up
+  }
+  return 24.0 * double(n) / best * 1e-9;
+}
+
+template <class Op>
+double time_operator(Lattice& lat, const Op& op, int steps, int repeats) {
+  step(lat, op, NoForce{});  // warm-up (also finalizes)
+  double best = 1e300;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = Clock::now();
+    for (int s = 0; s < steps; ++s) step(lat, op, NoForce{});
+    best = std::min(best, seconds_since(t0));
+  }
+  return double(lat.size().cells()) * steps / best * 1e-6;
+}
+
+}  // namespace
+
+LbmBenchResult bench_lbm(int threads, int n, int steps, int repeats) {
+  std::unique_ptr<tbb::global_control> limit;
+  if (threads > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                  std::size_t(threads));
+  LbmBenchResult r;
+  r.threads = threads > 0 ? threads
+                          : int(tbb::global_control::active_value(
+                                tbb::global_control::max_allowed_parallelism));
+  r.n = n;
+  r.steps = steps;
+  r.triad_gbs_stream = triad_gbs(repeats + 2);
+  r.triad_gbs_actual = r.triad_gbs_stream * 32.0 / 24.0;
+  r.roofline_mlups = r.triad_gbs_actual * 1e9 / r.bytes_per_cell * 1e-6;
+
+  Lattice lat({n, n, n});
+  const double k = 2.0 * M_PI / n, u0 = 0.02;
+  lat.set_equilibrium([](int, int, int) { return 1.0; },
+                      [&](int i, int j, int) {
+                        return std::array<double, 3>{u0 * std::sin(k * i) * std::cos(k * j),
+                                                     -u0 * std::cos(k * i) * std::sin(k * j), 0.0};
+                      });
+  const double tau = 0.6;
+  r.mlups_bgk = time_operator(lat, Bgk(tau), steps, repeats);
+  r.mlups_trt = time_operator(lat, Trt(tau, 3.0 / 16.0), steps, repeats);
+  r.mlups_regularized = time_operator(lat, Regularized(tau), steps, repeats);
+  r.fraction_bgk = r.mlups_bgk / r.roofline_mlups;
+  r.fraction_trt = r.mlups_trt / r.roofline_mlups;
+  return r;
+}
+
+std::string LbmBenchResult::text() const {
+  std::ostringstream s;
+  s.precision(4);
+  s << "LBM benchmark, " << n << "^3 periodic box, " << threads << " thread(s), D3Q19 double,"
+    << " two-lattice pull, fused stream-collide\n"
+    << "  triad: " << triad_gbs_stream << " GB/s (STREAM count), " << triad_gbs_actual
+    << " GB/s with write-allocate\n"
+    << "  roofline: " << roofline_mlups << " MLUPS at " << bytes_per_cell << " B per cell update\n"
+    << "  BGK " << mlups_bgk << " MLUPS (" << 100 * fraction_bgk << "% of roofline), TRT "
+    << mlups_trt << " MLUPS (" << 100 * fraction_trt << "%), regularized " << mlups_regularized
+    << " MLUPS\n"
+    << "  (shared machine: timings are noisy; best of repeats)\n";
+  return s.str();
+}
+
+}  // namespace softsand::lbm

@@ -1,0 +1,34 @@
+#pragma once
+// Benchmark of the LBM kernel (wired by apps/ as `softsand bench lbm`): MLUPS on an n^3
+// periodic box for each operator, a STREAM-triad-like bandwidth at the same thread count,
+// and the roofline of the scheme.
+//
+// Bytes per cell update of the two-lattice pull scheme: 19 doubles read from src, 19
+// written to dst, and 19 read by write-allocate (the dst lines are fetched before they
+// are overwritten: ordinary stores), 3 * 19 * 8 = 456 B. The triad a[i] = b[i] + s c[i]
+// moves 32 B per element with write-allocate (STREAM counts 24). The roofline is
+//   roofline_mlups = (triad_bytes_per_s with write-allocate) / 456 B.
+// Without write-allocate (non-temporal stores) the scheme would need 304 B per update.
+#include <string>
+
+namespace softsand::lbm {
+
+struct LbmBenchResult {
+  int threads = 1;
+  int n = 128;
+  int steps = 0;
+  double mlups_bgk = 0, mlups_trt = 0, mlups_regularized = 0;
+  double triad_gbs_stream = 0;  // STREAM convention: 24 B per element
+  double triad_gbs_actual = 0;  // with the write-allocate: 32 B per element
+  double bytes_per_cell = 456;
+  double roofline_mlups = 0;    // triad_gbs_actual / bytes_per_cell
+  double fraction_bgk = 0, fraction_trt = 0;  // mlups / roofline_mlups
+  std::string text() const;
+};
+
+// Runs at `threads` threads (0: the default). n = 128 is the reference box; `steps` timed
+// steps per operator after a warm-up (best of `repeats`). Takes about
+// 3 * repeats * steps * n^3 / (mlups * 1e6) s plus the triad (~1 s).
+LbmBenchResult bench_lbm(int threads, int n = 128, int steps = 10, int repeats = 3);
+
+}  // namespace softsand::lbm

@@ -1,0 +1,312 @@
+#include "lbm/lattice.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <new>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "lbm/cell.hpp"
+
+namespace softsand::lbm {
+
+namespace {
+
+constexpr Index kAlign = 8;  // doubles per 64-byte line
+
+Index round_up(Index v, Index m) { return (v + m - 1) / m * m; }
+
+std::string format_bytes(std::size_t b) {
+  std::ostringstream s;
+  s.precision(3);
+  if (b >= (std::size_t(1) << 30)) s << double(b) / double(1ull << 30) << " GiB";
+  else s << double(b) / double(1ull << 20) << " MiB";
+  s << " (" << b << " bytes)";
+  return s.str();
+}
+
+}  // namespace
+
+std::size_t memory_estimate(LatticeSize size) {
+  const double px = size.nx + 2.0, py = size.ny + 2.0, pz = size.nz + 2.0;
+  const double padded = px * py * pz;
+  const double stride = std::ceil(padded / kAlign) * kAlign;
+  const double populations = 2.0 * Q * stride * sizeof(double);
+  const double flags = padded * sizeof(Flag);
+  const double runs = double(size.ny) * size.nz * sizeof(Run);
+  // Boundary links: up to 5 per face cell on the box faces (interior solids add more;
+  // they are counted when built, this is the allowance for the outer walls).
+  const double faces = 2.0 * (px * py + py * pz + px * pz);
+  const double links = 5.0 * faces * (sizeof(Index) + 2);
+  const double total = populations + flags + runs + links + 64.0 * sizeof(double);
+  if (total > 1.8e19) return std::size_t(-1);
+  return std::size_t(total);
+}
+
+std::size_t available_memory() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  std::size_t value = 0;
+  std::string unit;
+  while (in >> key >> value >> unit) {
+    if (key == "MemAvailable:") return value * 1024;
+  }
+  return 0;
+}
+
+Lattice::Lattice(LatticeSize size, LatticeOptions options) : size_(size) {
+  if (size.nx <= 0 || size.ny <= 0 || size.nz <= 0) {
+    std::ostringstream m;
+    m << "lattice size " << size.nx << " x " << size.ny << " x " << size.nz
+      << " is invalid: every dimension must be at least 1 cell";
+    throw InputError(m.str());
+  }
+  const std::size_t need = memory_estimate(size);
+  const std::size_t limit = options.memory_limit ? options.memory_limit : available_memory();
+  if (limit != 0 && need > limit) {
+    std::ostringstream m;
+    m << "lattice " << size.nx << " x " << size.ny << " x " << size.nz << " (" << size.cells()
+      << " cells) needs " << format_bytes(need) << " for two D3Q19 population sets in double"
+      << " precision, but only " << format_bytes(limit)
+      << " is available; use a coarser grid (memory scales with dx^-3) or a smaller domain";
+    throw InputError(m.str());
+  }
+  px_ = size.nx + 2;
+  py_ = size.ny + 2;
+  pz_ = size.nz + 2;
+  padded_ = Index(px_) * py_ * pz_;
+  stride_ = round_up(padded_, kAlign);
+  for (int i = 0; i < Q; ++i)
+    offset_[i] = cx[i] + Index(px_) * (cy[i] + Index(py_) * cz[i]);
+  try {
+    storage_.reset(new double[std::size_t(2 * Q * stride_ + kAlign)]);
+    flags_.assign(std::size_t(padded_), fluid_flag);
+  } catch (const std::bad_alloc&) {
+    throw InputError("lattice allocation of " + format_bytes(need) + " failed (out of memory)");
+  }
+  auto addr = reinterpret_cast<std::uintptr_t>(storage_.get());
+  double* base = storage_.get() + (((64 - addr % 64) % 64) / sizeof(double));
+  for (int i = 0; i < Q; ++i) {
+    src_[i] = base + i * stride_;
+    dst_[i] = base + (Q + i) * stride_;
+  }
+  bcs_.push_back({"fluid", BoundaryKind::no_slip, 1.0, {0, 0, 0}});
+  bcs_.push_back({"solid", BoundaryKind::no_slip, 1.0, {0, 0, 0}});
+  set_equilibrium(1.0, {0, 0, 0});
+  std::swap(src_, dst_);
+  set_equilibrium(1.0, {0, 0, 0});
+}
+
+std::array<int, 3> Lattice::coords(Index n) const {
+  const int x = int(n % px_);
+  const int y = int((n / px_) % py_);
+  const int z = int(n / (Index(px_) * py_));
+  return {x - 1, y - 1, z - 1};
+}
+
+Flag Lattice::add_boundary(const BoundaryCondition& bc) {
+  if (bcs_.size() >= 255) throw InputError("more than 254 lattice boundary conditions");
+  if (bc.kind == BoundaryKind::pressure && !(bc.rho > 0 && std::isfinite(bc.rho)))
+    throw InputError("pressure boundary '" + bc.name + "': lattice density must be > 0");
+  bcs_.push_back(bc);
+  finalized_ = false;
+  return Flag(bcs_.size() - 1);
+}
+
+void Lattice::set_boundary_density(Flag id, double rho) {
+  if (id == 0 || id >= bcs_.size()) throw InputError("unknown lattice boundary id");
+  if (!(rho > 0 && std::isfinite(rho)))
+    throw InputError("boundary '" + bcs_[id].name + "': lattice density must be > 0");
+  bcs_[id].rho = rho;
+}
+
+void Lattice::set_boundary_velocity(Flag id, std::array<double, 3> u) {
+  if (id == 0 || id >= bcs_.size()) throw InputError("unknown lattice boundary id");
+  bcs_[id].u = u;
+}
+
+void Lattice::set_face(Face face, Flag id) {
+  if (id == 0 || id >= bcs_.size()) throw InputError("set_face: unknown boundary id");
+  const int f = int(face);
+  face_bc_[f] = id;
+  periodic_[f / 2] = false;
+  finalized_ = false;
+}
+
+void Lattice::set_periodic(int axis) {
+  face_bc_[2 * axis] = face_bc_[2 * axis + 1] = 0;
+  periodic_[axis] = true;
+  finalized_ = false;
+}
+
+void Lattice::require_interior(int i, int j, int k) const {
+  if (i < 0 || j < 0 || k < 0 || i >= size_.nx || j >= size_.ny || k >= size_.nz)
+    throw InputError("lattice cell (" + std::to_string(i) + ", " + std::to_string(j) + ", " +
+                     std::to_string(k) + ") is outside the lattice");
+}
+
+void Lattice::set_flag(int i, int j, int k, Flag id) {
+  require_interior(i, j, k);
+  if (id >= bcs_.size()) throw InputError("set_flag: unknown boundary id");
+  flags_[index(i, j, k)] = id;
+  finalized_ = false;
+}
+
+void Lattice::mark(Flag id, const std::function<bool(int, int, int)>& pred) {
+  if (id >= bcs_.size()) throw InputError("mark: unknown boundary id");
+  for (int k = 0; k < size_.nz; ++k)
+    for (int j = 0; j < size_.ny; ++j)
+      for (int i = 0; i < size_.nx; ++i)
+        if (pred(i, j, k)) flags_[index(i, j, k)] = id;
+  finalized_ = false;
+}
+
+// Ghost flags: faces with a condition first (z over y over x at shared edges), then the
+// periodic images, axis by axis over the full padded range so edges and corners follow.
+void Lattice::fill_periodic_flags() {
+  const int n[3] = {size_.nx, size_.ny, size_.nz};
+  const Index stride[3] = {1, px_, Index(px_) * py_};
+  const int p[3] = {px_, py_, pz_};
+  for (int a = 0; a < 3; ++a) {
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    for (int side = 0; side < 2; ++side) {
+      const Flag id = face_bc_[2 * a + side];
+      if (periodic_[a] || id == 0) continue;
+      const Index ghost = side == 0 ? 0 : n[a] + 1;
+      for (int v = 0; v < p[c]; ++v)
+        for (int u = 0; u < p[b]; ++u)
+          flags_[ghost * stride[a] + u * stride[b] + v * stride[c]] = id;
+    }
+  }
+  for (int a = 0; a < 3; ++a) {
+    if (!periodic_[a]) continue;
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    for (int v = 0; v < p[c]; ++v)
+      for (int u = 0; u < p[b]; ++u) {
+        const Index base = u * stride[b] + v * stride[c];
+        flags_[base] = flags_[base + n[a] * stride[a]];
+        flags_[base + (n[a] + 1) * stride[a]] = flags_[base + stride[a]];
+      }
+  }
+}
+
+void Lattice::fill_periodic_ghosts() {
+  const int n[3] = {size_.nx, size_.ny, size_.nz};
+  const Index stride[3] = {1, px_, Index(px_) * py_};
+  const int p[3] = {px_, py_, pz_};
+  const int* cv[3] = {cx, cy, cz};
+  for (int a = 0; a < 3; ++a) {
+    if (!periodic_[a]) continue;
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    int plus[5], minus[5], np = 0, nm = 0;
+    for (int i = 0; i < Q; ++i) {
+      if (cv[a][i] > 0) plus[np++] = i;
+      if (cv[a][i] < 0) minus[nm++] = i;
+    }
+    const Index lo_src = n[a] * stride[a], hi_dst = (n[a] + 1) * stride[a];
+    parallel_for(
+        std::size_t(p[c]),
+        [&](std::size_t v) {
+          for (int u = 0; u < p[b]; ++u) {
+            const Index base = u * stride[b] + Index(v) * stride[c];
+            for (int q = 0; q < 5; ++q) {
+              src_[plus[q]][base] = src_[plus[q]][base + lo_src];
+              src_[minus[q]][base + hi_dst] = src_[minus[q]][base + stride[a]];
+            }
+          }
+        },
+        8);
+  }
+}
+
+void Lattice::finalize() {
+  fill_periodic_flags();
+  runs_.clear();
+  wall_links_ = {};
+  pressure_links_ = {};
+  fluid_cells_ = 0;
+  std::vector<std::size_t> links_per_bc(bcs_.size(), 0);
+  for (int k = 0; k < size_.nz; ++k)
+    for (int j = 0; j < size_.ny; ++j) {
+      Index start = -1;
+      for (int i = 0; i <= size_.nx; ++i) {
+        const bool is_fluid = i < size_.nx && flags_[index(i, j, k)] == fluid_flag;
+        if (is_fluid && start < 0) start = index(i, j, k);
+        if (!is_fluid && start >= 0) {
+          runs_.push_back({start, index(i - 1, j, k) + 1});
+          start = -1;
+        }
+        if (!is_fluid) continue;
+        ++fluid_cells_;
+        const Index n = index(i, j, k);
+        for (int q = 1; q < Q; ++q) {
+          const Flag s = flags_[n - offset_[q]];
+          if (s == fluid_flag) continue;
+          LinkList& list = bcs_[s].kind == BoundaryKind::pressure ? pressure_links_ : wall_links_;
+          list.cell.push_back(n);
+          list.dir.push_back(std::uint8_t(q));
+          list.bc.push_back(s);
+          ++links_per_bc[s];
+        }
+      }
+    }
+  if (fluid_cells_ == 0) throw InputError("the lattice has no fluid cell");
+  for (std::size_t id = 2; id < bcs_.size(); ++id) {
+    if (bcs_[id].kind == BoundaryKind::no_slip || links_per_bc[id] > 0) continue;
+    throw InputError("lattice boundary '" + bcs_[id].name +
+                     "' has no boundary link: the cells or faces it was given touch no fluid"
+                     " cell (check its region against the lattice and the solid cells)");
+  }
+  finalized_ = true;
+}
+
+void Lattice::set_equilibrium(const std::function<double(int, int, int)>& rho,
+                              const std::function<std::array<double, 3>(int, int, int)>& u) {
+  for (int k = -1; k <= size_.nz; ++k)
+    for (int j = -1; j <= size_.ny; ++j)
+      for (int i = -1; i <= size_.nx; ++i) {
+        const int ic = std::clamp(i, 0, size_.nx - 1), jc = std::clamp(j, 0, size_.ny - 1),
+                  kc = std::clamp(k, 0, size_.nz - 1);
+        const auto v = u(ic, jc, kc);
+        double feq[Q];
+        equilibrium(rho(ic, jc, kc), v[0], v[1], v[2], feq);
+        const Index n = index(i, j, k);
+        for (int q = 0; q < Q; ++q) src_[q][n] = feq[q];
+      }
+}
+
+void Lattice::set_equilibrium(double rho, std::array<double, 3> u) {
+  double feq[Q];
+  equilibrium(rho, u[0], u[1], u[2], feq);
+  for (int q = 0; q < Q; ++q) std::fill(src_[q], src_[q] + stride_, feq[q]);
+}
+
+std::vector<double> Lattice::save_populations() const {
+  std::vector<double> out;
+  out.reserve(std::size_t(Q * size_.cells()));
+  for (int q = 0; q < Q; ++q)
+    for (int k = 0; k < size_.nz; ++k)
+      for (int j = 0; j < size_.ny; ++j) {
+        const double* row = src_[q] + index(0, j, k);
+        out.insert(out.end(), row, row + size_.nx);
+      }
+  return out;
+}
+
+void Lattice::load_populations(const std::vector<double>& flat) {
+  if (flat.size() != std::size_t(Q * size_.cells()))
+    throw InputError("lattice checkpoint has " + std::to_string(flat.size()) +
+                     " populations, expected " + std::to_string(Q * size_.cells()));
+  std::size_t at = 0;
+  for (int q = 0; q < Q; ++q)
+    for (int k = 0; k < size_.nz; ++k)
+      for (int j = 0; j < size_.ny; ++j) {
+        std::copy(flat.begin() + std::ptrdiff_t(at), flat.begin() + std::ptrdiff_t(at + size_.nx),
+                  src_[q] + index(0, j, k));
+        at += std::size_t(size_.nx);
+      }
+}
+
+}  // namespace softsand::lbm

@@ -1,0 +1,173 @@
+#pragma once
+// The D3Q19 lattice: populations, cell flags, boundary conditions and the lists the
+// stream-collide kernel runs over.
+//
+// Storage: structure of arrays, one contiguous array of doubles per direction i, over a
+// box padded by one ghost layer on every side (linear index n = x + px*(y + py*z), x in
+// [0, nx+1], interior x in [1, nx]). Two such lattices (src, dst): the kernel pulls
+// f_i(x) = src_i(x - c_i), collides and writes dst_i(x) (two-lattice pull, fused
+// stream-collide); the arrays hold post-collision populations between steps.
+//
+// Boundaries are links: a fluid cell x whose neighbour s = x - c_i is not fluid (a solid,
+// wall, inlet or outlet cell, in the interior or in the ghost layer) gets, before each
+// step, src_i(s) set to the population that the boundary returns to x. Each (s, i) slot is
+// read by exactly one fluid cell, so this is exact and leaves the kernel free of branches:
+//   no_slip / moving wall (half-way bounce-back, Ladd 1994; a velocity inlet is a moving
+//   wall): f_i(x) = f*_{-i}(x) + 6 w_i rho(x) c_i . u_w
+//   pressure (anti-bounce-back, Ginzburg 2008; Krueger et al. 2017 eq. 5.53):
+//   f_i(x) = -f*_{-i}(x) + 2 w_i rho_w [1 + 9/2 (c_i.u)^2 - 3/2 u^2], u = u(x)
+// The wall or pressure sits half-way along the link. Periodic faces are ghost copies.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/types.hpp"
+#include "lbm/d3q19.hpp"
+
+namespace softsand::lbm {
+
+enum class BoundaryKind : std::uint8_t {
+  no_slip,      // half-way bounce-back at rest
+  moving_wall,  // half-way bounce-back with wall velocity u (also: velocity inlet)
+  pressure,     // anti-bounce-back at density rho (p = (rho - 1) / 3 in lattice units)
+};
+
+struct BoundaryCondition {
+  std::string name;                 // for messages ("inlet", "outer perimeter")
+  BoundaryKind kind = BoundaryKind::no_slip;
+  double rho = 1.0;                 // pressure: lattice density at the boundary
+  std::array<double, 3> u{0, 0, 0}; // moving_wall: wall velocity; pressure: unused
+};
+
+enum class Face { x_min, x_max, y_min, y_max, z_min, z_max };
+
+// Flag of a cell: 0 fluid, otherwise the id of its boundary condition.
+using Flag = std::uint8_t;
+inline constexpr Flag fluid_flag = 0;
+inline constexpr Flag solid_flag = 1;  // id of the built-in no-slip condition "solid"
+
+struct LatticeSize {
+  int nx = 0, ny = 0, nz = 0;
+  Index cells() const { return Index(nx) * ny * nz; }
+};
+
+// Bytes the lattice will allocate (two population sets over the padded box, flags, and
+// an allowance for link and run lists), computed before any allocation.
+std::size_t memory_estimate(LatticeSize size);
+// Memory the system says is available (MemAvailable), or 0 if unknown.
+std::size_t available_memory();
+
+struct LatticeOptions {
+  // Refuse lattices whose memory_estimate exceeds this; 0 means the available memory.
+  std::size_t memory_limit = 0;
+};
+
+// A run of consecutive fluid cells [begin, end) along x (padded linear indices).
+struct Run {
+  Index begin, end;
+};
+
+// Boundary links of one kind, structure of arrays.
+struct LinkList {
+  std::vector<Index> cell;         // fluid cell x (padded index)
+  std::vector<std::uint8_t> dir;   // direction i pulled from x - c_i
+  std::vector<Flag> bc;            // boundary id
+  std::size_t size() const { return cell.size(); }
+};
+
+class Lattice {
+ public:
+  // Throws InputError for a non-positive size or when memory_estimate(size) exceeds the
+  // limit (the message gives both in bytes), before allocating anything.
+  explicit Lattice(LatticeSize size, LatticeOptions options = {});
+
+  const LatticeSize& size() const { return size_; }
+  int px() const { return px_; }
+  int py() const { return py_; }
+  int pz() const { return pz_; }
+  Index padded_cells() const { return padded_; }
+  // Padded linear index of interior cell (i, j, k), 0-based: i in [0, nx).
+  Index index(int i, int j, int k) const {
+    return Index(i + 1) + Index(px_) * (Index(j + 1) + Index(py_) * Index(k + 1));
+  }
+  // Interior coordinates of a padded index (may be -1 or n for ghost cells).
+  std::array<int, 3> coords(Index n) const;
+  Index offset(int i) const { return offset_[i]; }  // n(x + c_i) - n(x)
+
+  // --- geometry and boundary conditions (call before the first step, or call
+  // --- finalize() again after changes)
+  // Adds a condition and returns its id (1..254). Id 1 is the built-in no-slip "solid".
+  Flag add_boundary(const BoundaryCondition& bc);
+  const BoundaryCondition& boundary(Flag id) const { return bcs_.at(id); }
+  int boundary_count() const { return int(bcs_.size()) - 1; }
+  // Changes the value of a condition during a run (e.g. a pressure ramp); no re-finalize.
+  void set_boundary_density(Flag id, double rho);
+  void set_boundary_velocity(Flag id, std::array<double, 3> u);
+
+  // Faces are periodic by default. set_face makes the ghost layer of a face the
+  // condition id; an axis is periodic only if both of its faces are.
+  void set_face(Face face, Flag id);
+  void set_periodic(int axis);
+  bool periodic(int axis) const { return periodic_[axis]; }
+  // Marks interior cell (i, j, k) (or every cell where pred(i, j, k) holds) with id.
+  void set_flag(int i, int j, int k, Flag id);
+  void mark(Flag id, const std::function<bool(int, int, int)>& pred);
+  Flag flag(int i, int j, int k) const { return flags_[index(i, j, k)]; }
+  Flag flag_at(Index n) const { return flags_[n]; }
+
+  // Builds the fluid runs and boundary links. Throws InputError if a pressure or
+  // moving-wall condition ends up with no link (it touches no fluid cell), or if there is
+  // no fluid cell at all.
+  void finalize();
+  bool finalized() const { return finalized_; }
+
+  // --- populations
+  // Sets every cell (fluid or not) to the equilibrium of rho(i,j,k), u(i,j,k).
+  void set_equilibrium(const std::function<double(int, int, int)>& rho,
+                       const std::function<std::array<double, 3>(int, int, int)>& u);
+  void set_equilibrium(double rho, std::array<double, 3> u);
+  // Post-collision populations of the current state, direction i (padded layout).
+  const double* f(int i) const { return src_[i]; }
+  double* f(int i) { return src_[i]; }
+  double* f_next(int i) { return dst_[i]; }
+  void swap() { std::swap(src_, dst_); }
+
+  // Checkpoint: interior cells only, layout [i][k][j][x] (x fastest), Q * cells values.
+  // A state restored from these continues bitwise identically.
+  std::vector<double> save_populations() const;
+  void load_populations(const std::vector<double>& flat);  // InputError on wrong size
+
+  // --- lists for the kernels
+  const std::vector<Run>& runs() const { return runs_; }
+  const LinkList& wall_links() const { return wall_links_; }      // no_slip, moving_wall
+  const LinkList& pressure_links() const { return pressure_links_; }
+  Index fluid_cells() const { return fluid_cells_; }
+
+  // Refills the ghost copies of periodic faces in the current (src) populations.
+  void fill_periodic_ghosts();
+
+ private:
+  void fill_periodic_flags();
+  void require_interior(int i, int j, int k) const;
+
+  LatticeSize size_;
+  int px_, py_, pz_;
+  Index padded_;
+  Index offset_[Q];
+  std::unique_ptr<double[]> storage_;  // 2 * Q * stride_ doubles
+  Index stride_;                        // doubles per direction array (64-byte multiple)
+  std::array<double*, Q> src_{}, dst_{};
+  std::vector<Flag> flags_;
+  std::vector<BoundaryCondition> bcs_;  // index = id; [0] is a placeholder for fluid
+  std::array<Flag, 6> face_bc_{};       // 0 = periodic
+  std::array<bool, 3> periodic_{true, true, true};
+  bool finalized_ = false;
+  std::vector<Run> runs_;
+  LinkList wall_links_, pressure_links_;
+  Index fluid_cells_ = 0;
+};
+
+}  // namespace softsand::lbm

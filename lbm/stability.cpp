@@ -1,0 +1,120 @@
+#include "lbm/stability.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace softsand::lbm {
+
+double max_cell_reynolds(CollisionKind kind, double tau) {
+  (void)tau;
+  switch (kind) {
+    case CollisionKind::bgk: return 10.0;
+    case CollisionKind::trt: return 50.0;
+    case CollisionKind::regularized: return 1000.0;
+  }
+  return 0;
+}
+
+bool StabilityReport::has(Severity s) const {
+  for (const auto& i : issues)
+    if (i.severity == s) return true;
+  return false;
+}
+
+std::string StabilityReport::text() const {
+  std::ostringstream s;
+  s << "LBM stability (" << to_string(collision) << "): dx = " << dx << " m, dt = " << dt
+    << " s, tau = " << tau << ", lattice viscosity = " << nu_lattice << "\n"
+    << "  expected speed " << velocity << " m/s = " << velocity_lattice
+    << " lattice (Mach " << mach << "), delta rho/rho = " << delta_rho_over_rho
+    << ", cell Reynolds number = " << cell_reynolds << "\n";
+  if (issues.empty()) s << "  ok\n";
+  for (const auto& i : issues) {
+    s << "  " << (i.severity == Severity::warning ? "warning" : i.severity == Severity::error ? "error" : "fatal")
+      << ": " << i.problem << "\n    advice: " << i.advice << "\n";
+  }
+  return s.str();
+}
+
+StabilityReport assess_stability(const LbmUnits& u, const StabilityInput& in) {
+  StabilityReport r;
+  r.collision = in.collision;
+  r.dx = u.dx();
+  r.dt = u.dt();
+  r.tau = u.tau();
+  r.nu_lattice = u.nu_lattice();
+  const double c2 = u.lattice_speed() * u.lattice_speed();
+  r.delta_rho_over_rho = std::abs(in.max_pressure_difference) / (u.rho() * c2 * cs2);
+  const double bernoulli = std::sqrt(2.0 * std::abs(in.max_pressure_difference) / u.rho());
+  r.velocity = std::max(std::abs(in.max_velocity), bernoulli);
+  r.velocity_lattice = u.velocity_to_lattice(r.velocity);
+  r.mach = r.velocity_lattice / std::sqrt(cs2);
+  r.cell_reynolds = r.velocity * u.dx() / u.nu();
+
+  auto add = [&](Severity sev, std::string p, std::string a) {
+    r.issues.push_back({sev, std::move(p), std::move(a)});
+  };
+  std::ostringstream p;
+  if (!(r.tau > 0.5)) {
+    p << "tau = " << r.tau << " <= 0.5 (zero or negative viscosity)";
+    add(Severity::fatal, p.str(), "increase dt or the viscosity, or use a larger dx");
+    return r;
+  }
+  // dt that would bring Mach to 0.1 at this dx (velocity_lattice scales with dt).
+  const double dt_mach = r.mach > 0 ? u.dt() * 0.1 / r.mach : u.dt();
+  if (r.mach > 0.5) {
+    p.str("");
+    p << "expected Mach number " << r.mach << " > 0.5: the lattice cannot carry this speed";
+    std::ostringstream a;
+    a << "reduce dt to about " << dt_mach << " s (Mach 0.1) or lower the driving pressure";
+    add(Severity::error, p.str(), a.str());
+  } else if (r.mach > 0.2) {
+    p.str("");
+    p << "expected Mach number " << r.mach << " > 0.2: compressibility errors of order Ma^2";
+    std::ostringstream a;
+    a << "reduce dt to about " << dt_mach << " s for Mach 0.1";
+    add(Severity::warning, p.str(), a.str());
+  }
+  if (r.delta_rho_over_rho > 0.2) {
+    p.str("");
+    p << "density variation delta rho/rho = " << r.delta_rho_over_rho
+      << " > 0.2 from the pressure difference: not a weakly compressible flow";
+    add(Severity::error, p.str(), "reduce dt (delta rho/rho scales with dt^2)");
+  } else if (r.delta_rho_over_rho > 0.05) {
+    p.str("");
+    p << "density variation delta rho/rho = " << r.delta_rho_over_rho
+      << " > 0.05: compressibility error of that order in the flow rate";
+    add(Severity::warning, p.str(), "reduce dt (delta rho/rho scales with dt^2)");
+  }
+  const double re_max = max_cell_reynolds(in.collision, r.tau);
+  if (r.cell_reynolds > re_max) {
+    p.str("");
+    p << "cell Reynolds number " << r.cell_reynolds << " exceeds " << re_max << ", the largest at"
+      << " which " << to_string(in.collision) << " stayed bounded in the stiff test";
+    std::string a = "refine dx";
+    if (in.collision != CollisionKind::regularized) a += ", or use collision: regularized";
+    add(Severity::error, p.str(), a + ", or raise tau (larger dt, if Mach allows)");
+  }
+  if (in.collision == CollisionKind::bgk && r.tau < 0.55) {
+    p.str("");
+    p << "tau = " << r.tau << " < 0.55 with BGK: weakly damped ghost modes";
+    add(Severity::warning, p.str(), "use collision: trt or regularized");
+  }
+  if (r.tau > 2.0) {
+    p.str("");
+    p << "tau = " << r.tau << " > 2: bounce-back walls slip by a tau-dependent amount"
+      << (in.collision == CollisionKind::trt ? " (TRT keeps them in place)" : "");
+    add(Severity::warning, p.str(), "reduce dt, or use collision: trt (Lambda = 3/16)");
+  }
+  return r;
+}
+
+void enforce(const StabilityReport& report, StabilityPolicy policy) {
+  if (report.has(Severity::fatal) ||
+      (policy == StabilityPolicy::refuse && report.has(Severity::error)))
+    throw InputError("the LBM setup is refused:\n" + report.text());
+}
+
+}  // namespace softsand::lbm

@@ -1,0 +1,59 @@
+#pragma once
+// The stability and accuracy report of an LBM setup, printed by `softsand check` and at
+// the start of a run. Inputs are the unit conversion, the operator, and the largest
+// pressure difference and velocity the case imposes; the expected velocity is the larger
+// of the imposed one and the Bernoulli bound sqrt(2 dp / rho) (an upper bound: viscous
+// and porous flows are slower).
+#include <string>
+#include <vector>
+
+#include "lbm/collision.hpp"
+#include "lbm/units.hpp"
+
+namespace softsand::lbm {
+
+struct StabilityInput {
+  CollisionKind collision = CollisionKind::trt;
+  double max_pressure_difference = 0;  // Pa, largest imposed |p_a - p_b|
+  double max_velocity = 0;             // m/s, largest imposed (inlet, wall) speed
+};
+
+enum class Severity {
+  warning,  // inaccurate: reported, the run goes on
+  error,    // known unstable or badly inaccurate: refused unless the case says "warn"
+  fatal,    // impossible (tau <= 1/2): always refused
+};
+
+struct StabilityIssue {
+  Severity severity;
+  std::string problem;  // what is wrong, with the numbers
+  std::string advice;   // what to change
+};
+
+struct StabilityReport {
+  CollisionKind collision;
+  double dx, dt;                // m, s
+  double tau, nu_lattice;
+  double delta_rho_over_rho;    // from the largest pressure difference
+  double velocity;              // expected largest speed, m/s
+  double velocity_lattice;
+  double mach;                  // velocity_lattice / c_s
+  double cell_reynolds;         // velocity dx / nu
+  std::vector<StabilityIssue> issues;
+
+  bool has(Severity s) const;
+  std::string text() const;     // a few lines for humans
+};
+
+StabilityReport assess_stability(const LbmUnits& units, const StabilityInput& in);
+
+enum class StabilityPolicy { refuse, warn };
+// Throws InputError with text() when the report has a fatal issue, or an error issue under
+// StabilityPolicy::refuse.
+void enforce(const StabilityReport& report, StabilityPolicy policy);
+
+// Largest cell Reynolds number (u dx / nu) at which each operator stayed bounded in the
+// stiff test of tests/lbm (tau = 0.5 + 1e-4, 3-D Taylor-Green flow); used by the report.
+double max_cell_reynolds(CollisionKind kind, double tau);
+
+}  // namespace softsand::lbm

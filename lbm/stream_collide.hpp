@@ -1,0 +1,123 @@
+#pragma once
+// One lattice-Boltzmann time step: boundary links, then the fused pull-stream-collide
+// kernel over the runs of fluid cells, then the swap of the two population sets.
+//
+//   apply_boundaries(lat, force)    reads src at fluid cells, writes src at the
+//                                   non-fluid end of each boundary link (and the periodic
+//                                   ghost copies)
+//   stream_collide(lat, op, force)  reads src_i(x - c_i) for fluid x, writes dst_i(x)
+//
+// Every write goes to a slot owned by one loop index, so the result is bitwise the same
+// for any thread count. Op is a collision policy (collision.hpp), Force a forcing policy
+// (cell.hpp). The inner loop over a run is free of branches and vectorises (SoA, unit
+// stride for every direction).
+#include <algorithm>
+
+#include "core/parallel.hpp"
+#include "lbm/cell.hpp"
+#include "lbm/lattice.hpp"
+
+namespace softsand::lbm {
+
+template <class Force>
+void apply_boundaries(Lattice& lat, const Force& force) {
+  lat.fill_periodic_ghosts();
+  double* f[Q];
+  Index off[Q];
+  for (int i = 0; i < Q; ++i) {
+    f[i] = lat.f(i);
+    off[i] = lat.offset(i);
+  }
+  const LinkList& walls = lat.wall_links();
+  parallel_for(
+      walls.size(),
+      [&](std::size_t l) {
+        const Index n = walls.cell[l];
+        const int i = walls.dir[l];
+        const BoundaryCondition& bc = lat.boundary(walls.bc[l]);
+        double v = f[opposite(i)][n];
+        if (bc.kind == BoundaryKind::moving_wall) {
+          double rho = 0;
+          for (int q = 0; q < Q; ++q) rho += f[q][n];
+          const double cu = cx[i] * bc.u[0] + cy[i] * bc.u[1] + cz[i] * bc.u[2];
+          v += 6.0 * w[i] * rho * cu;
+        }
+        f[i][n - off[i]] = v;
+      },
+      1024);
+  const LinkList& press = lat.pressure_links();
+  parallel_for(
+      press.size(),
+      [&](std::size_t l) {
+        const Index n = press.cell[l];
+        const int i = press.dir[l];
+        const BoundaryCondition& bc = lat.boundary(press.bc[l]);
+        double cell[Q];
+        for (int q = 0; q < Q; ++q) cell[q] = f[q][n];
+        double Fx, Fy, Fz, rho, ux, uy, uz;
+        force.at(n, Fx, Fy, Fz);
+        // Post-collision populations carry momentum rho u + F/2: subtract F for u.
+        moments(cell, -Fx, -Fy, -Fz, rho, ux, uy, uz);
+        const double cu = cx[i] * ux + cy[i] * uy + cz[i] * uz;
+        const double usq = ux * ux + uy * uy + uz * uz;
+        f[i][n - off[i]] =
+            -cell[opposite(i)] + 2.0 * w[i] * bc.rho * (1.0 + 4.5 * cu * cu - 1.5 * usq);
+      },
+      256);
+}
+
+// Pull-stream, moments, collide, store, over [begin, end) of one run.
+template <class Op, class Force>
+inline void stream_collide_run(const double* const* src, double* const* dst, const Index* off,
+                               Index begin, Index end, const Op& op, const Force& force) {
+  const double* s[Q];
+  double* d[Q];
+  Index o[Q];
+  for (int i = 0; i < Q; ++i) {
+    s[i] = src[i];
+    d[i] = dst[i];
+    o[i] = off[i];
+  }
+#pragma GCC ivdep
+  for (Index n = begin; n < end; ++n) {
+    Cell c;
+    static_for<Q>([&](auto I) { c.f[I] = s[I][n - o[I]]; });
+    force.at(n, c.Fx, c.Fy, c.Fz);
+    moments(c.f, c.Fx, c.Fy, c.Fz, c.rho, c.ux, c.uy, c.uz);
+    c.n = n;
+    op.template collide<Force::active>(c);
+    static_for<Q>([&](auto I) { d[I][n] = c.f[I]; });
+  }
+}
+
+template <class Op, class Force>
+void stream_collide(Lattice& lat, const Op& op, const Force& force) {
+  const double* src[Q];
+  double* dst[Q];
+  Index off[Q];
+  for (int i = 0; i < Q; ++i) {
+    src[i] = lat.f(i);
+    dst[i] = lat.f_next(i);
+    off[i] = lat.offset(i);
+  }
+  const std::vector<Run>& runs = lat.runs();
+  const std::size_t grain =
+      std::max<std::size_t>(1, 8192 / std::size_t(std::max(1, lat.size().nx)));
+  parallel_for(
+      runs.size(),
+      [&](std::size_t r) {
+        stream_collide_run(src, dst, off, runs[r].begin, runs[r].end, op, force);
+      },
+      grain);
+}
+
+// A full step: boundaries, stream-collide, swap. Finalizes the lattice if needed.
+template <class Op, class Force>
+void step(Lattice& lat, const Op& op, const Force& force) {
+  if (!lat.finalized()) lat.finalize();
+  apply_boundaries(lat, force);
+  stream_collide(lat, op, force);
+  lat.swap();
+}
+
+}  // namespace softsand::lbm
