@@ -1,3 +1,7 @@
 # The discrete element method: particles, contacts, walls, integrator, measurements.
-add_library(softsand_dem INTERFACE)
-target_link_libraries(softsand_dem INTERFACE softsand_core)
+add_library(softsand_dem STATIC
+  dem_system.cpp
+  region.cpp
+  wall.cpp
+)
+target_link_libraries(softsand_dem PUBLIC softsand_core PRIVATE softsand_flags)

@@ -1,1 +1,5 @@
-# Tests of dem/ (added with the module).
+# Tests of dem/.
+softsand_add_test_exe(test_dem
+  test_contact.cpp
+)
+target_link_libraries(test_dem PRIVATE softsand_dem)
