@@ -3,7 +3,7 @@
 
 Usage: extract.py KIND SCENE FILE [key=value ...]
 Prints rows "scene,quantity,value,unit" (no header) on stdout.
-KIND is one of pp_normal, pw_normal, pw_oblique, cohesive_pair, coulomb.
+KIND is one of pp_normal, pw_normal, pw_oblique, cohesive_pair, pw_cohesive, coulomb.
 Only the Python standard library is used.
 """
 import math
@@ -166,6 +166,28 @@ def cohesive_pair(scene, rows, p):
     out(scene, "analytic_equilibrium_overlap", 0.5 * (lo + hi), "m")
 
 
+def pw_cohesive(scene, rows, p):
+    # columns: t z vz fz (every 100 steps)
+    ch = float(p.get("ch", 3e5))
+    last = rows[-1]
+    delta = R - last[1]
+    area = math.pi * (R * R - last[1] * last[1])
+    out(scene, "equilibrium_overlap", delta, "m")
+    out(scene, "net_normal_force", last[3], "N")
+    out(scene, "velocity_end", last[2], "m/s")
+    out(scene, "hertz_force_at_equilibrium", 4.0 / 3.0 * YSTAR * math.sqrt(R * delta) * delta, "N")
+    out(scene, "sjkr_force_at_equilibrium", ch * area, "N")
+    lo, hi = 1e-12, 1e-4
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        g = 4.0 / 3.0 * YSTAR * math.sqrt(R * mid) * mid - ch * math.pi * (2.0 * R * mid - mid * mid)
+        if g < 0.0:
+            lo = mid
+        else:
+            hi = mid
+    out(scene, "analytic_equilibrium_overlap", 0.5 * (lo + hi), "m")
+
+
 def coulomb(scene, rows, p):
     # columns: t x1 y1 x2 y2 fx1 fy1 fz1 ; stage 2 only; sphere 2 moves at vy = 0.01 m/s
     mu = 0.7
@@ -201,7 +223,7 @@ def coulomb(scene, rows, p):
 
 
 KINDS = {"pp_normal": pp_normal, "pw_normal": pw_normal, "pw_oblique": pw_oblique,
-         "cohesive_pair": cohesive_pair, "coulomb": coulomb}
+         "cohesive_pair": cohesive_pair, "pw_cohesive": pw_cohesive, "coulomb": coulomb}
 
 if __name__ == "__main__":
     kind, scene, path = sys.argv[1:4]

@@ -42,6 +42,9 @@ done
 run cohesive_pair.in coh.txt -var ch 3e5
 "$py" "$here/extract.py" cohesive_pair cohesive_pair_Ch3e5 "$work/coh.txt" ch=3e5 >> "$tmp"
 
+run pw_cohesive.in pwc.txt -var ch 3e5
+"$py" "$here/extract.py" pw_cohesive pw_cohesive_Ch3e5 "$work/pwc.txt" ch=3e5 >> "$tmp"
+
 run coulomb_with_cohesion.in cc_off.txt -var reduce off
 "$py" "$here/extract.py" coulomb coulomb_with_cohesion "$work/cc_off.txt" >> "$tmp"
 run coulomb_with_cohesion.in cc_on.txt -var reduce on
