@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Times LIGGGHTS 3.8 on a packing written by `softsand bench dem` (or by make_test_packing.in).
+# Usage: bench/liggghts/run_bench.sh DATAFILE NRANKS [WARM STEPS]
+#   DATAFILE  LIGGGHTS data file (atom_style granular, one atom type, periodic box)
+#   NRANKS    MPI ranks (1: plain serial run; >1: mpirun -np NRANKS)
+#   WARM      untimed warm-up steps (default 1000), STEPS timed steps (default 2000)
+# Prints on stdout one line:  particle_steps_per_s=<value>
+# computed as atoms * STEPS / (LIGGGHTS' own "Loop time" of the timed run). Everything else
+# (the LIGGGHTS log) goes to stderr only when it fails, or always with RUN_BENCH_VERBOSE=1.
+# Exit codes: 0 ok, 2 usage, 3 LIGGGHTS (or mpirun for NRANKS>1) not installed, 1 run failed.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+if [ $# -lt 2 ]; then
+  echo "usage: $0 DATAFILE NRANKS [WARM STEPS]" >&2
+  exit 2
+fi
+data="$1"; nranks="$2"; warm="${3:-1000}"; steps="${4:-2000}"
+lig="${LIGGGHTS:-liggghts}"
+[ -r "$data" ] || { echo "run_bench.sh: cannot read data file '$data'" >&2; exit 2; }
+case "$nranks" in ''|*[!0-9]*|0) echo "run_bench.sh: NRANKS must be a positive integer" >&2; exit 2;; esac
+command -v "$lig" >/dev/null || { echo "run_bench.sh: '$lig' not found (Debian: apt-get install -y liggghts)" >&2; exit 3; }
+
+data_abs="$(cd "$(dirname "$data")" && pwd)/$(basename "$data")"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+
+cmd=("$lig" -in "$here/bench_dem.in" -log none -echo none
+     -var data "$data_abs" -var warm "$warm" -var steps "$steps")
+if [ "$nranks" -gt 1 ]; then
+  command -v mpirun >/dev/null || { echo "run_bench.sh: mpirun not found" >&2; exit 3; }
+  mpi=(mpirun -np "$nranks")
+  # Debian's OpenMPI refuses root without this, and needs --oversubscribe when the
+  # requested ranks exceed the slots it detects.
+  [ "$(id -u)" = 0 ] && mpi+=(--allow-run-as-root)
+  mpi+=(--oversubscribe --bind-to none)
+  export OMPI_MCA_btl_vader_single_copy_mechanism=none   # containers without CMA/ptrace
+  cmd=("${mpi[@]}" "${cmd[@]}")
+fi
+
+if ! (cd "$work" && "${cmd[@]}") > "$work/out.txt" 2>&1; then
+  cat "$work/out.txt" >&2
+  echo "run_bench.sh: LIGGGHTS run failed" >&2
+  exit 1
+fi
+[ "${RUN_BENCH_VERBOSE:-0}" = 1 ] && cat "$work/out.txt" >&2
+
+# "Loop time of T on P procs for N steps with A atoms" -- the last one is the timed run
+line="$(grep '^Loop time of' "$work/out.txt" | tail -n 1 || true)"
+[ -n "$line" ] || { cat "$work/out.txt" >&2; echo "run_bench.sh: no 'Loop time' line" >&2; exit 1; }
+awk -v want="$steps" '{
+  t = $4; n = $9; a = $12;
+  if (n != want) { print "run_bench.sh: timed run has " n " steps, expected " want > "/dev/stderr"; exit 1 }
+  if (t <= 0) { print "run_bench.sh: zero loop time" > "/dev/stderr"; exit 1 }
+  printf "particle_steps_per_s=%.6g\n", a * n / t
+}' <<< "$line"
