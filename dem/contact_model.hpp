@@ -22,6 +22,8 @@
 //   setting of the sjkr model is off by default, so `sidata.Fn` is not reduced by F_coh.
 // Valid for small overlaps (deltan << R); the time step must resolve the contact.
 #include "core/types.hpp"
+
+#include <Eigen/Geometry>  // cross products
 #include "dem/material.hpp"
 
 #include <cmath>

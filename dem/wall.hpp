@@ -15,6 +15,8 @@
 #include "core/error.hpp"
 #include "core/types.hpp"
 
+#include <Eigen/Geometry>  // cross products
+
 #include <algorithm>
 #include <array>
 #include <string>

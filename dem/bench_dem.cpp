@@ -1,0 +1,132 @@
+#include "dem/bench_dem.hpp"
+
+#include "core/error.hpp"
+#include "dem/insertion.hpp"
+#include "dem/measure.hpp"
+#include "dem/particle_io.hpp"
+
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace softsand::dem {
+
+namespace {
+
+MaterialTable bench_materials(Real cohesion) {
+  Material m;  // defaults are the paper's material
+  MaterialTable t({m});
+  t.set_cohesion_all(cohesion);
+  return t;
+}
+
+DemSystem make_system(Real side, const MaterialTable& mt, const DemBenchOptions& opt) {
+  Domain d;
+  d.lo = Vec3::Zero();
+  d.hi = Vec3::Constant(side);
+  d.periodic = {true, true, true};
+  DemSettings st;
+  st.dt = opt.dt;
+  st.skin = opt.skin;
+  st.gravity = false;
+  return DemSystem(d, mt, st);
+}
+
+}  // namespace
+
+std::string DemBenchScene::describe() const {
+  std::ostringstream s;
+  s.precision(4);
+  s << system.particles().size() << " spheres, periodic cube " << system.domain().length().x()
+    << " m, packing fraction " << packing_fraction << ", mean coordination " << coordination << " (non-rattlers "
+    << coordination_non_rattlers << "), pressure Sigma/3 = " << pressure << " Pa, built in " << build_seconds << " s";
+  return s.str();
+}
+
+DemBenchScene build_dem_bench_scene(const DemBenchOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (opt.particles < 10) throw InputError("dem bench: needs at least 10 particles");
+  const SizeDistribution dist = SizeDistribution::paper();
+  const std::size_t n = static_cast<std::size_t>(opt.particles);
+  std::vector<Real> diam(n);
+  Real solid = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    diam[k] = draw_diameter(dist, opt.seed, k);
+    solid += std::numbers::pi / 6 * std::pow(diam[k], 3);
+  }
+  const Real side = std::cbrt(solid / opt.packing_fraction);
+  const Real phi0 = 0.28;
+  const Real s0 = std::cbrt(phi0 / opt.packing_fraction);
+
+  // Insert at scaled sizes, without cohesion.
+  DemSystem sys = make_system(side, bench_materials(0.0), opt);
+  InsertionSpec ins;
+  ins.region = Region::box(Vec3::Zero(), Vec3::Constant(side));
+  ins.count = opt.particles;
+  ins.size = dist;
+  ins.size.mean *= s0;
+  ins.size.sd *= s0;
+  ins.size.min *= s0;
+  ins.size.max *= s0;
+  ins.seed = opt.seed;
+  insert_particles(sys, ins);
+  // Target radius of each particle by id (insertion drew diameter k for the k-th draw;
+  // recompute from the id order: ids were given largest first, so map by sorted size).
+  std::vector<Real> target(n);
+  {
+    const ParticleStore& p = sys.particles();
+    for (std::size_t i = 0; i < n; ++i) target[static_cast<std::size_t>(p.id[i])] = p.radius[i] / s0;
+  }
+  // Grow radii in chunks (each chunk requests a neighbour rebuild).
+  const Index chunk = 25;
+  const Index nchunks = std::max<Index>(1, opt.growth_steps / chunk);
+  for (Index c = 1; c <= nchunks; ++c) {
+    const Real s = s0 + (1.0 - s0) * static_cast<Real>(c) / static_cast<Real>(nchunks);
+    ParticleStore& p = sys.particles_mut();
+    for (std::size_t i = 0; i < p.size(); ++i) p.set_radius(i, (c == nchunks ? 1.0 : s) * target[static_cast<std::size_t>(p.id[i])]);
+    sys.run(chunk);
+  }
+  // Relax with cohesion.
+  sys.set_materials(bench_materials(opt.cohesion));
+  sys.run(opt.relax_steps);
+
+  DemBenchScene scene{sys};
+  const Region box = Region::box(Vec3::Zero(), Vec3::Constant(side));
+  scene.packing_fraction = packing_fraction(scene.system, box);
+  const CoordinationStats cs = mean_coordination(scene.system);
+  scene.coordination = cs.mean_all;
+  scene.coordination_non_rattlers = cs.mean_non_rattlers;
+  scene.pressure = mean_stress_trace(scene.system) / 3.0;
+  scene.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return scene;
+}
+
+void write_dem_bench_data(const DemBenchScene& scene, const std::string& path) {
+  write_liggghts_data(path, scene.system, "softsand bench dem");
+}
+
+DemBenchResult run_dem_bench(const DemBenchScene& scene, int threads, const DemBenchOptions& opt) {
+  if (threads < 1) throw InputError("dem bench: threads must be >= 1");
+  DemBenchResult r;
+  r.threads = threads;
+  DemSystem sys = scene.system;
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    sys.run(opt.warmup_steps);
+    const Index rb0 = sys.rebuild_count();
+    const auto t0 = std::chrono::steady_clock::now();
+    sys.run(opt.timed_steps);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.rebuilds = sys.rebuild_count() - rb0;
+  });
+  r.particles = static_cast<Index>(sys.particles().size());
+  r.steps = opt.timed_steps;
+  r.particle_steps_per_s = static_cast<Real>(r.particles) * static_cast<Real>(r.steps) / r.seconds;
+  r.bytes_per_particle = static_cast<Real>(sys.bytes()) / static_cast<Real>(r.particles);
+  return r;
+}
+
+}  // namespace softsand::dem

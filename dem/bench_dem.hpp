@@ -1,0 +1,60 @@
+#pragma once
+// DEM benchmark (wired into `softsand bench dem` by apps/): the dense cohesive packing of
+// the issue, timed at a given thread count.
+//
+// Scene: N spheres of the paper's material and size distribution (Y = 1e7 Pa, nu = 0.15,
+// rho = 2650 kg/m^3, mu = 0.7, e = 0.055; truncated normal [0.9, 1.8] mm, mean 1.363 mm,
+// sd 0.3 mm) in a periodic cube at packing fraction 0.600. Built by random insertion at
+// radii scaled to a solid fraction of 0.28, radius growth to the true sizes (friction on,
+// no cohesion), then relaxation with SJKR cohesion Ch = 3e5 Pa. dt = 4e-6 s, skin 0.2 mm.
+// Timed: warm-up steps (untimed) then timed steps. The scene can be written as a LIGGGHTS
+// data file so that LIGGGHTS runs exactly the same packing (read_data).
+#include "core/types.hpp"
+#include "dem/dem_system.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace softsand::dem {
+
+struct DemBenchOptions {
+  Index particles = 20000;
+  Real packing_fraction = 0.600;
+  Real cohesion = 3e5;       // Pa
+  Real dt = 4e-6;            // s
+  Real skin = 2e-4;          // m
+  Index growth_steps = 4000; // radius growth (scene building)
+  Index relax_steps = 2000;  // relaxation with cohesion (scene building)
+  Index warmup_steps = 1000;
+  Index timed_steps = 2000;
+  std::uint64_t seed = 1;
+};
+
+struct DemBenchScene {
+  DemSystem system;
+  Real packing_fraction = 0;   // in the box
+  Real coordination = 0;       // mean over all particles
+  Real coordination_non_rattlers = 0;
+  Real pressure = 0;           // Sigma/3, Pa (repulsive contacts, Eq. (4))
+  Real build_seconds = 0;
+  std::string describe() const;
+};
+
+struct DemBenchResult {
+  int threads = 1;
+  Index particles = 0;
+  Index steps = 0;
+  Real seconds = 0;
+  Real particle_steps_per_s = 0;
+  Real bytes_per_particle = 0;
+  Index rebuilds = 0;          // neighbour rebuilds during the timed steps
+};
+
+// Builds the scene (a few tens of seconds for 20,000 particles).
+DemBenchScene build_dem_bench_scene(const DemBenchOptions& opt = {});
+// Writes the scene as a LIGGGHTS data file (atom_style granular).
+void write_dem_bench_data(const DemBenchScene& scene, const std::string& path);
+// Times a copy of the scene at `threads` threads (tbb::task_arena): warm-up, then timed steps.
+DemBenchResult run_dem_bench(const DemBenchScene& scene, int threads, const DemBenchOptions& opt = {});
+
+}  // namespace softsand::dem

@@ -1,0 +1,139 @@
+#include "dem/time_step.hpp"
+
+#include "core/error.hpp"
+#include "dem/dem_system.hpp"
+#include "dem/measure.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+namespace softsand::dem {
+
+Real rayleigh_time(Real radius, Real density, Real young, Real poisson) {
+  const Real g = young / (2 * (1 + poisson));
+  return std::numbers::pi * radius * std::sqrt(density / g) / (0.1631 * poisson + 0.8766);
+}
+
+Real hertz_max_overlap(Real reff, Real meff, Real yeff, Real speed) {
+  return std::pow(15.0 * meff * speed * speed / (16.0 * yeff * std::sqrt(reff)), 0.4);
+}
+
+Real hertz_contact_time(Real reff, Real meff, Real yeff, Real speed) {
+  // t_c = 2 (delta_max/v) (2/5) B(2/5, 1/2) = 2.9432... delta_max / v
+  const Real b = std::exp(std::lgamma(0.4) + std::lgamma(0.5) - std::lgamma(0.9));
+  return 2.0 * 0.4 * b * hertz_max_overlap(reff, meff, yeff, speed) / speed;
+}
+
+Real damped_central_difference_limit(Real omega, Real zeta) {
+  return 2.0 / omega * (std::sqrt(1 + zeta * zeta) - zeta);
+}
+
+namespace {
+
+TimeStepReport estimate(const MaterialTable& mt, Real r_min, Real r_mean, Real z, Real overlap, const TimeStepOptions& opt,
+                        const std::string& source) {
+  if (!(r_min > 0) || !(r_mean >= r_min)) throw InputError("dem: time step estimate needs 0 < r_min <= r_mean");
+  TimeStepReport rep;
+  rep.rayleigh = std::numeric_limits<Real>::infinity();
+  rep.contact_time = rep.limit_normal = rep.limit_tangential = std::numeric_limits<Real>::infinity();
+  Real worst_beta = 0;
+  for (std::size_t ti = 0; ti < mt.num_types(); ++ti) {
+    const Material& m = mt.material(ti);
+    rep.rayleigh = std::min(rep.rayleigh, rayleigh_time(r_min, m.density, m.young, m.poisson));
+    const Real mmin = ParticleStore::sphere_mass(r_min, m.density);
+    for (std::size_t tj = 0; tj < mt.num_types(); ++tj) {
+      const PairCoeffs& c = mt.pp(ti, tj);
+      worst_beta = std::min(worst_beta, c.beta);
+      const Real mj = ParticleStore::sphere_mass(r_min, mt.material(tj).density);
+      rep.contact_time = std::min(rep.contact_time,
+                                  hertz_contact_time(0.5 * r_min, mmin * mj / (mmin + mj), c.y_eff, opt.impact_speed));
+      const Real reff = r_min * r_mean / (r_min + r_mean);
+      const Real delta = overlap * r_mean;
+      const Real sn = 2 * c.y_eff * std::sqrt(reff * delta);
+      const Real st = c.st_over_sn * sn;
+      const Real zeta_n = 0.5 * c.damp;
+      const Real zeta_t = std::sqrt(3.5) * zeta_n;
+      const Real wn = std::sqrt(2 * z * sn / mmin);
+      const Real wt = std::sqrt(2 * z * 3.5 * st / mmin);
+      rep.limit_normal = std::min(rep.limit_normal, damped_central_difference_limit(wn, zeta_n));
+      rep.limit_tangential = std::min(rep.limit_tangential, damped_central_difference_limit(wt, zeta_t));
+    }
+  }
+  rep.limit = std::min(rep.limit_normal, rep.limit_tangential);
+  rep.recommended = std::min(opt.safety * rep.limit, rep.contact_time / 20.0);
+  std::ostringstream s;
+  s.precision(4);
+  s << "DEM time step (" << source << "):\n"
+    << "  Rayleigh time t_R (smallest radius " << r_min << " m): " << rep.rayleigh << " s\n"
+    << "  Hertz contact time at " << opt.impact_speed << " m/s: " << rep.contact_time << " s\n"
+    << "  stability limit of the damped multi-contact system (z = " << z << ", overlap " << overlap * 100
+    << "% of the mean radius, beta = " << worst_beta << "):\n"
+    << "    normal branch     " << rep.limit_normal << " s = " << rep.limit_normal / rep.rayleigh << " t_R\n"
+    << "    tangential branch " << rep.limit_tangential << " s = " << rep.limit_tangential / rep.rayleigh << " t_R\n"
+    << "  recommended dt = " << rep.recommended << " s = " << rep.recommended / rep.rayleigh << " t_R (safety "
+    << opt.safety << " x limit, and <= t_c/20)\n"
+    << "  note: dense, strongly damped packs are unstable well below the usual 20% of t_R: the limit falls with\n"
+    << "  the number of contacts and with damping (LIGGGHTS, e = 0.055, z ~ 5: blow-up at 0.21 t_R).\n";
+  rep.text = s.str();
+  return rep;
+}
+
+}  // namespace
+
+TimeStepReport recommend_time_step(const MaterialTable& materials, Real r_min, Real r_mean, const TimeStepOptions& opt) {
+  return estimate(materials, r_min, r_mean, opt.coordination, opt.overlap_ratio, opt, "assumed dense packing");
+}
+
+TimeStepReport recommend_time_step(const DemSystem& system, const TimeStepOptions& opt) {
+  const ParticleStore& p = system.particles();
+  if (p.empty()) throw InputError("dem: time step estimate needs particles");
+  Real rmin = p.radius[0], rsum = 0;
+  for (Real r : p.radius) {
+    rmin = std::min(rmin, r);
+    rsum += r;
+  }
+  const Real rmean = rsum / static_cast<Real>(p.size());
+  Real z = opt.coordination, overlap = opt.overlap_ratio;
+  std::string source = "assumed dense packing";
+  const PairList& L = system.pairs();
+  Real dsum = 0;
+  std::size_t nc = 0;
+  for (std::size_t k = 0; k < L.dn.size(); ++k)
+    if (L.dn[k] > 0) {
+      dsum += L.dn[k];
+      ++nc;
+    }
+  if (nc > 0) {
+    z = std::max(opt.coordination, 2.0 * static_cast<Real>(nc) / static_cast<Real>(p.size()));
+    overlap = std::max(overlap, dsum / static_cast<Real>(nc) / rmean);
+    source = "current packing (measured mean overlap; coordination max(measured, assumed))";
+  }
+  return estimate(system.materials(), rmin, rmean, z, overlap, opt, source);
+}
+
+std::string check_time_step(Real dt, const TimeStepReport& r) {
+  std::ostringstream s;
+  s.precision(4);
+  if (!(dt > 0)) throw InputError("dem: the time step must be > 0");
+  if (dt > r.limit)
+    throw InputError([&] {
+      std::ostringstream e;
+      e.precision(4);
+      e << "dem: time step " << dt << " s (" << dt / r.rayleigh << " t_R) is above the estimated stability limit "
+        << r.limit << " s (" << r.limit / r.rayleigh << " t_R) of the damped multi-contact system; use at most "
+        << r.recommended << " s.\n"
+        << r.text;
+      return e.str();
+    }());
+  if (dt > r.recommended)
+    s << "warning: time step " << dt << " s (" << dt / r.rayleigh << " t_R) is above the recommended " << r.recommended
+      << " s; dense strongly damped packs may slowly gain energy.";
+  else if (dt > r.contact_time / 20)
+    s << "warning: time step " << dt << " s resolves a collision at the impact speed with fewer than 20 steps.";
+  return s.str();
+}
+
+}  // namespace softsand::dem

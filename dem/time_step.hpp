@@ -1,0 +1,65 @@
+#pragma once
+// Time-step estimates for the Hertz contact law and the explicit (velocity Verlet =
+// central difference) integrator.
+//
+// * Rayleigh time t_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766), G = Y/(2(1+nu)), R the
+//   smallest radius (the usual DEM yardstick; LIGGGHTS warns above 0.2-0.3 t_R).
+// * Hertz contact time of a collision at speed v: t_c = 2.943 delta_max / v with
+//   delta_max = (15 m* v^2 / (16 Y* sqrt(R*)))^(2/5).
+// * Stability limit of the damped multi-contact system. The central-difference limit of a
+//   damped oscillator is dt < (2/omega) (sqrt(1 + zeta^2) - zeta). For a particle with z
+//   contacts of tangent stiffness k the largest eigenvalue is bounded (Gershgorin) by
+//   omega^2 = 2 z k / m. Two branches are evaluated at a typical overlap delta:
+//     normal:     k = Sn = 2 Y* sqrt(R* delta),  zeta = sqrt(5/6) |beta|
+//     tangential: k = St = 8 G* sqrt(R* delta), with the rolling coupling the effective
+//                 inverse mass is (1 + m R^2/I)/m = 3.5/m, zeta = sqrt(3.5) sqrt(5/6) |beta|
+//   and the smaller limit is taken. Strong damping (e = 0.055: zeta_t = 1.16) lowers the
+//   limit by a factor 0.37, which is why "20% of t_R" fails for the paper's material in a
+//   dense pack. With z = 5, delta = 1% of the mean radius and the paper's material this
+//   gives a limit of 0.16 t_R (LIGGGHTS measured: stable at 0.13, slow energy gain at 0.15,
+//   blow-up at 0.21 t_R) and for e = 0.5 0.30 t_R (measured stable at 0.21-0.31 t_R).
+//   The recommendation is safety (0.7) x limit, and at most t_c/20 at the impact speed.
+#include "core/types.hpp"
+#include "dem/material.hpp"
+
+#include <string>
+
+namespace softsand::dem {
+
+class DemSystem;
+
+Real rayleigh_time(Real radius, Real density, Real young, Real poisson);
+Real hertz_max_overlap(Real reff, Real meff, Real yeff, Real speed);
+Real hertz_contact_time(Real reff, Real meff, Real yeff, Real speed);
+// (2/omega)(sqrt(1+zeta^2) - zeta)
+Real damped_central_difference_limit(Real omega, Real zeta);
+
+struct TimeStepOptions {
+  Real coordination = 6.0;     // expected contacts per particle (dense pack: 5-6)
+  Real overlap_ratio = 0.01;   // expected typical overlap / mean radius
+  Real impact_speed = 0.1;     // largest expected collision speed, m/s
+  Real safety = 0.7;           // recommended = safety x stability limit
+};
+
+struct TimeStepReport {
+  Real rayleigh = 0;          // s, of the smallest particle
+  Real contact_time = 0;      // s, Hertz contact time at the impact speed (smallest pair)
+  Real limit_normal = 0;      // s
+  Real limit_tangential = 0;  // s
+  Real limit = 0;             // s, min of the two branches
+  Real recommended = 0;       // s
+  std::string text;           // human-readable breakdown (for `softsand check`)
+};
+
+// From the material table and the radius range (every particle type is considered).
+TimeStepReport recommend_time_step(const MaterialTable& materials, Real r_min, Real r_mean,
+                                   const TimeStepOptions& opt = {});
+// From a system: radii from its particles; if it has contacts, the measured mean
+// coordination (at least opt.coordination is not assumed then) and mean overlap are used.
+TimeStepReport recommend_time_step(const DemSystem& system, const TimeStepOptions& opt = {});
+
+// Refuses (InputError) a dt above the stability limit; returns a warning text (empty if
+// none) when dt is above the recommended value or above t_c/20.
+std::string check_time_step(Real dt, const TimeStepReport& report);
+
+}  // namespace softsand::dem
