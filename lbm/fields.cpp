@@ -25,7 +25,9 @@ LatticeMoments lattice_moments(const Lattice& lat, std::array<double, 3> F) {
       const Flag fl = lat.flag_at(n);
       if (fl != fluid_flag) {
         const BoundaryCondition& bc = lat.boundary(fl);
-        m.rho[out] = bc.kind == BoundaryKind::pressure ? bc.rho : 1.0;
+        m.rho[out] = (bc.kind == BoundaryKind::pressure || bc.kind == BoundaryKind::pressure_abb)
+                         ? bc.rho
+                         : 1.0;
         const bool moving = bc.kind == BoundaryKind::moving_wall;
         m.ux[out] = moving ? bc.u[0] : 0.0;
         m.uy[out] = moving ? bc.u[1] : 0.0;

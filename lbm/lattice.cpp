@@ -108,7 +108,8 @@ std::array<int, 3> Lattice::coords(Index n) const {
 
 Flag Lattice::add_boundary(const BoundaryCondition& bc) {
   if (bcs_.size() >= 255) throw InputError("more than 254 lattice boundary conditions");
-  if (bc.kind == BoundaryKind::pressure && !(bc.rho > 0 && std::isfinite(bc.rho)))
+  if ((bc.kind == BoundaryKind::pressure || bc.kind == BoundaryKind::pressure_abb) &&
+      !(bc.rho > 0 && std::isfinite(bc.rho)))
     throw InputError("pressure boundary '" + bc.name + "': lattice density must be > 0");
   bcs_.push_back(bc);
   finalized_ = false;
@@ -244,10 +245,28 @@ void Lattice::finalize() {
         for (int q = 1; q < Q; ++q) {
           const Flag s = flags_[n - offset_[q]];
           if (s == fluid_flag) continue;
-          LinkList& list = bcs_[s].kind == BoundaryKind::pressure ? pressure_links_ : wall_links_;
+          LinkList& list = (bcs_[s].kind == BoundaryKind::pressure || bcs_[s].kind == BoundaryKind::pressure_abb)
+                               ? pressure_links_
+                               : wall_links_;
           list.cell.push_back(n);
           list.dir.push_back(std::uint8_t(q));
           list.bc.push_back(s);
+          if (&list == &pressure_links_) {
+            // The ghost's own fluid neighbour: one axis step from the ghost along c_q.
+            const Index ghost = n - offset_[q];
+            const int c[3] = {cx[q], cy[q], cz[q]};
+            const Index step[3] = {1, px_, Index(px_) * py_};
+            Index m = n;
+            for (int a = 0; a < 3 && m == n; ++a) {
+              if (c[a] == 0) continue;
+              const Index cand = ghost + c[a] * step[a];
+              const auto cc = coords(cand);
+              const bool inside = cc[0] >= 0 && cc[1] >= 0 && cc[2] >= 0 && cc[0] < size_.nx &&
+                                  cc[1] < size_.ny && cc[2] < size_.nz;
+              if (inside && flags_[cand] == fluid_flag) m = cand;
+            }
+            list.next.push_back(m);
+          }
           ++links_per_bc[s];
         }
       }

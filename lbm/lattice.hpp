@@ -14,8 +14,20 @@
 // read by exactly one fluid cell, so this is exact and leaves the kernel free of branches:
 //   no_slip / moving wall (half-way bounce-back, Ladd 1994; a velocity inlet is a moving
 //   wall): f_i(x) = f*_{-i}(x) + 6 w_i rho(x) c_i . u_w
-//   pressure (anti-bounce-back, Ginzburg 2008; Krueger et al. 2017 eq. 5.53):
-//   f_i(x) = -f*_{-i}(x) + 2 w_i rho_w [1 + 9/2 (c_i.u)^2 - 3/2 u^2], u = u(x)
+//   pressure_abb (anti-bounce-back, Ginzburg 2008; Krueger et al. 2017 eq. 5.53):
+//   f_i(x) = -f*_{-i}(x) + rho_w E_i,   E_i = 2 w_i [1 + 9/2 (c_i.u)^2 - 3/2 u^2], u = u(x)
+//   This fixes f_i + f_{-i} = 2 f_i^eq,+(rho_w) on the link, but the even non-equilibrium
+//   2 (1 - 1/tau) f_i^neq,+ (shear stress on diagonal links) is missing from that sum, so
+//   the imposed pressure is off by a viscous amount: +5% in the pressure gradient of a
+//   Poiseuille channel at tau = 0.9, independent of resolution (tests/lbm).
+//   pressure (the default): non-equilibrium extrapolation (Guo, Zheng & Shi 2002, Chin.
+//   Phys. 11 366) on the ghost s = x - c_i: s takes the post-collision state of its own
+//   fluid neighbour m (s plus one axis step of c_i, so m = x for a face-normal link and
+//   the tangentially shifted cell for a diagonal one), with the density set to
+//   rho_s = 2 rho_w - rho(m) (rho_w at the midpoint between s and m):
+//   f_i(x) = f*_i(m) + (rho_s - rho(m)) w_i [1 + 3 c_i.u + 9/2 (c_i.u)^2 - 3/2 u^2], u = u(m).
+//   Keeps the shear stress and the velocity profile across the boundary; exact for fully
+//   developed channel flow up to the density dependence of f^neq.
 // The wall or pressure sits half-way along the link. Periodic faces are ghost copies.
 #include <array>
 #include <cstdint>
@@ -32,7 +44,9 @@ namespace softsand::lbm {
 enum class BoundaryKind : std::uint8_t {
   no_slip,      // half-way bounce-back at rest
   moving_wall,  // half-way bounce-back with wall velocity u (also: velocity inlet)
-  pressure,     // anti-bounce-back at density rho (p = (rho - 1) / 3 in lattice units)
+  pressure,     // density rho (p = (rho - 1)/3 lattice) half-way on the link, with the
+                // non-equilibrium of the boundary cell carried over (see below)
+  pressure_abb, // plain anti-bounce-back at density rho (viscous error, see below)
 };
 
 struct BoundaryCondition {
@@ -75,6 +89,7 @@ struct LinkList {
   std::vector<Index> cell;         // fluid cell x (padded index)
   std::vector<std::uint8_t> dir;   // direction i pulled from x - c_i
   std::vector<Flag> bc;            // boundary id
+  std::vector<Index> next;         // pressure links: the fluid neighbour m of the ghost
   std::size_t size() const { return cell.size(); }
 };
 

@@ -49,19 +49,24 @@ void apply_boundaries(Lattice& lat, const Force& force) {
   parallel_for(
       press.size(),
       [&](std::size_t l) {
-        const Index n = press.cell[l];
         const int i = press.dir[l];
         const BoundaryCondition& bc = lat.boundary(press.bc[l]);
+        // pressure: the ghost takes the state of its own fluid neighbour m (press.next)
+        // with the density set to 2 rho_w - rho(m); pressure_abb: from the cell x.
+        const bool abb = bc.kind == BoundaryKind::pressure_abb;
+        const Index m = abb ? press.cell[l] : press.next[l];
         double cell[Q];
-        for (int q = 0; q < Q; ++q) cell[q] = f[q][n];
+        for (int q = 0; q < Q; ++q) cell[q] = f[q][m];
         double Fx, Fy, Fz, rho, ux, uy, uz;
-        force.at(n, Fx, Fy, Fz);
+        force.at(m, Fx, Fy, Fz);
         // Post-collision populations carry momentum rho u + F/2: subtract F for u.
         moments(cell, -Fx, -Fy, -Fz, rho, ux, uy, uz);
         const double cu = cx[i] * ux + cy[i] * uy + cz[i] * uz;
         const double usq = ux * ux + uy * uy + uz * uz;
-        f[i][n - off[i]] =
-            -cell[opposite(i)] + 2.0 * w[i] * bc.rho * (1.0 + 4.5 * cu * cu - 1.5 * usq);
+        const double even = w[i] * (1.0 + 4.5 * cu * cu - 1.5 * usq);
+        f[i][press.cell[l] - off[i]] =
+            abb ? -cell[opposite(i)] + 2.0 * bc.rho * even
+                : cell[i] + 2.0 * (bc.rho - rho) * (even + 3.0 * w[i] * cu);
       },
       256);
 }

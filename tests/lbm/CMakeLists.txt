@@ -2,5 +2,10 @@
 softsand_add_test_exe(test_lbm
   test_d3q19.cpp
   test_lattice.cpp
+  test_poiseuille.cpp
 )
 target_link_libraries(test_lbm PRIVATE softsand_lbm)
+
+# Not a test: runs the LBM benchmark by hand until `softsand bench lbm` exists.
+add_executable(bench_lbm_run bench_lbm_run.cpp)
+target_link_libraries(bench_lbm_run PRIVATE softsand_lbm softsand_flags)
