@@ -3,6 +3,7 @@ softsand_add_test_exe(test_lbm
   test_d3q19.cpp
   test_lattice.cpp
   test_poiseuille.cpp
+  test_taylor_green.cpp
 )
 target_link_libraries(test_lbm PRIVATE softsand_lbm)
 
