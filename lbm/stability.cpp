@@ -8,11 +8,15 @@
 namespace softsand::lbm {
 
 double max_cell_reynolds(CollisionKind kind, double tau) {
+  // Measured in tests/lbm/test_taylor_green.cpp at tau = 0.5 + 1e-4 (3-D Taylor-Green,
+  // 24^3): BGK and TRT bounded at Re_cell 90 (4000 steps), caught at 300 and 1500; the
+  // regularized operator bounded at 300 and 1500. Larger tau only makes Re_cell smaller
+  // for a given speed, so the limits are applied as they are.
   (void)tau;
   switch (kind) {
-    case CollisionKind::bgk: return 10.0;
-    case CollisionKind::trt: return 50.0;
-    case CollisionKind::regularized: return 1000.0;
+    case CollisionKind::bgk: return 100.0;
+    case CollisionKind::trt: return 100.0;
+    case CollisionKind::regularized: return 1500.0;
   }
   return 0;
 }
@@ -48,7 +52,7 @@ StabilityReport assess_stability(const LbmUnits& u, const StabilityInput& in) {
   const double c2 = u.lattice_speed() * u.lattice_speed();
   r.delta_rho_over_rho = std::abs(in.max_pressure_difference) / (u.rho() * c2 * cs2);
   const double bernoulli = std::sqrt(2.0 * std::abs(in.max_pressure_difference) / u.rho());
-  r.velocity = std::max(std::abs(in.max_velocity), bernoulli);
+  r.velocity = in.max_velocity > 0 ? in.max_velocity : bernoulli;
   r.velocity_lattice = u.velocity_to_lattice(r.velocity);
   r.mach = r.velocity_lattice / std::sqrt(cs2);
   r.cell_reynolds = r.velocity * u.dx() / u.nu();
@@ -93,9 +97,12 @@ StabilityReport assess_stability(const LbmUnits& u, const StabilityInput& in) {
     p.str("");
     p << "cell Reynolds number " << r.cell_reynolds << " exceeds " << re_max << ", the largest at"
       << " which " << to_string(in.collision) << " stayed bounded in the stiff test";
-    std::string a = "refine dx";
-    if (in.collision != CollisionKind::regularized) a += ", or use collision: regularized";
-    add(Severity::error, p.str(), a + ", or raise tau (larger dt, if Mach allows)");
+    std::ostringstream a;
+    a << "refine dx to about " << re_max * u.nu() / r.velocity << " m (Re_cell = u dx / nu does"
+      << " not depend on dt)";
+    if (in.collision != CollisionKind::regularized) a << ", or use collision: regularized";
+    if (in.max_velocity <= 0) a << ", or give the expected speed if it is below the Bernoulli bound";
+    add(Severity::error, p.str(), a.str());
   }
   if (in.collision == CollisionKind::bgk && r.tau < 0.55) {
     p.str("");

@@ -1,9 +1,9 @@
 #pragma once
 // The stability and accuracy report of an LBM setup, printed by `softsand check` and at
 // the start of a run. Inputs are the unit conversion, the operator, and the largest
-// pressure difference and velocity the case imposes; the expected velocity is the larger
-// of the imposed one and the Bernoulli bound sqrt(2 dp / rho) (an upper bound: viscous
-// and porous flows are slower).
+// pressure difference and, if the case knows it, the expected largest speed; without it
+// the speed is the Bernoulli bound sqrt(2 dp / rho) (an upper bound: viscous and porous
+// flows are slower, so this is pessimistic for Mach and cell Reynolds number).
 #include <string>
 #include <vector>
 
@@ -15,7 +15,7 @@ namespace softsand::lbm {
 struct StabilityInput {
   CollisionKind collision = CollisionKind::trt;
   double max_pressure_difference = 0;  // Pa, largest imposed |p_a - p_b|
-  double max_velocity = 0;             // m/s, largest imposed (inlet, wall) speed
+  double max_velocity = 0;             // m/s, expected largest speed; 0: Bernoulli bound
 };
 
 enum class Severity {
