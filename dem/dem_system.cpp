@@ -109,7 +109,9 @@ std::vector<Index> DemSystem::delete_particles(const Region& region, bool delete
     transfer_history();
     for (std::size_t i = 0; i < store_.size(); ++i) store_.x_ref[i] = store_.x[i];
     for (Wall& w : walls_) w.moved.setZero();
-    forces_valid_ = false;
+    // Forces stay valid: the remaining particles keep this step's forces for the next half
+    // kick (a deleted neighbour's push is felt for half a step more), so a deletion does not
+    // perturb contacts elsewhere.
   }
   return removed;
 }

@@ -108,7 +108,7 @@ class DemSystem {
   // Mutable access (e.g. to grow radii or set velocities); the next step rebuilds neighbours.
   ParticleStore& particles_mut() { request_rebuild(); return store_; }
   // Deletes particles inside (or outside) a region; returns their ids. History of the
-  // remaining contacts survives.
+  // remaining contacts survives; the remaining particles' forces are kept (no re-setup).
   std::vector<Index> delete_particles(const Region& region, bool delete_inside);
   // Particles removed because they left a non-periodic axis (all so far).
   const std::vector<LostParticle>& lost_particles() const { return lost_; }
