@@ -26,14 +26,6 @@ if(SOFTSAND_NATIVE)
 endif()
 # No -ffast-math: results must be reproducible and NaN checks must work.
 
-# The git commit, for --version and the resolved case of every run.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-  OUTPUT_VARIABLE SOFTSAND_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SOFTSAND_GIT_COMMIT)
-  set(SOFTSAND_GIT_COMMIT "unknown")
-endif()
-
 add_subdirectory(core)
 add_subdirectory(dem)
 add_subdirectory(lbm)

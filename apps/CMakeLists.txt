@@ -1,1 +1,24 @@
-# The softsand command line program.
+# The softsand command line program. The scene and stage logic is a library so that the
+# tests can drive it without the executable.
+add_custom_target(softsand_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/version.cpp.in
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/version.cpp -DVERSION=${PROJECT_VERSION}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/version.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
+  COMMENT "git commit for --version")
+
+add_library(softsand_app STATIC
+  cli.cpp
+  dem_case.cpp
+  dem_scene.cpp
+  runner.cpp
+  bench.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
+)
+add_dependencies(softsand_app softsand_version)
+target_compile_definitions(softsand_app PRIVATE SOFTSAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(softsand_app PUBLIC softsand_coupling softsand_dem softsand_lbm softsand_core
+  PRIVATE softsand_flags)
+
+add_executable(softsand main.cpp)
+target_link_libraries(softsand PRIVATE softsand_app softsand_flags)

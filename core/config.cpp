@@ -236,6 +236,16 @@ double ConfigNode::quantity(std::string_view key, Dimension d, double def, Range
   return x;
 }
 
+std::optional<double> ConfigNode::optional_quantity(std::string_view key, Dimension d, Range r,
+                                                  std::string_view doc) {
+  impl_->ask(key, describe(d), "none", r.describe(), doc);
+  YAML::Node v = impl_->get(key);
+  if (!v.IsDefined() || v.IsNull()) return std::nullopt;
+  const double x = checked(*this, key, scalar_quantity(*this, key, v, d), r);
+  impl_->resolved[std::string(key)] = format_double(x);
+  return x;
+}
+
 std::vector<double> ConfigNode::quantity_list(std::string_view key, Dimension d, Range r, std::string_view doc) {
   impl_->ask(key, "list of " + describe(d), "required", r.describe(), doc);
   YAML::Node v = impl_->get(key);
@@ -356,6 +366,29 @@ static std::string checked_choice(const ConfigNode& self, std::string_view key, 
   std::string msg = "'" + x + "' is not one of: " + join(options);
   if (auto n = nearest(x, options); !n.empty()) msg += "; did you mean '" + n + "'?";
   self.fail(key, msg);
+}
+
+std::vector<std::string> ConfigNode::choice_list(std::string_view key, const std::vector<std::string>& options,
+                                                 std::string_view doc) {
+  impl_->ask(key, "list of: " + join(options), "[]", "", doc);
+  YAML::Node v = impl_->get(key);
+  std::vector<std::string> out;
+  if (!v.IsDefined() || v.IsNull()) return out;
+  if (v.IsScalar()) {
+    out.push_back(checked_choice(*this, key, v.Scalar(), options));
+  } else if (v.IsSequence()) {
+    for (const auto& e : v) {
+      if (!e.IsScalar()) fail(key, "expected a list of words, got " + node_kind(e));
+      out.push_back(checked_choice(*this, key, e.Scalar(), options));
+    }
+  } else {
+    fail(key, "expected a list of: " + join(options) + "; got " + node_kind(v));
+  }
+  YAML::Node res(YAML::NodeType::Sequence);
+  res.SetStyle(YAML::EmitterStyle::Flow);
+  for (const auto& x : out) res.push_back(x);
+  impl_->resolved[std::string(key)] = res;
+  return out;
 }
 
 std::string ConfigNode::choice(std::string_view key, const std::vector<std::string>& options, std::string_view def,

@@ -49,6 +49,9 @@ class ConfigNode {
   // --- numbers with a physical dimension (SI number or "value unit" string) ---
   double quantity(std::string_view key, Dimension d, Range r, std::string_view doc);
   double quantity(std::string_view key, Dimension d, double default_si, Range r, std::string_view doc);
+  // An optional quantity without a default: absent reads as nullopt (and stays absent in
+  // the resolved case).
+  std::optional<double> optional_quantity(std::string_view key, Dimension d, Range r, std::string_view doc);
   // --- plain values ---
   double number(std::string_view key, Range r, std::string_view doc);
   double number(std::string_view key, double def, Range r, std::string_view doc);
@@ -61,6 +64,9 @@ class ConfigNode {
   std::string choice(std::string_view key, const std::vector<std::string>& options,
                      std::string_view def, std::string_view doc);
   std::string choice(std::string_view key, const std::vector<std::string>& options, std::string_view doc);
+  // A list of words, each one of `options` (empty list when absent).
+  std::vector<std::string> choice_list(std::string_view key, const std::vector<std::string>& options,
+                                       std::string_view doc);
   // A list of quantities of one dimension, e.g. [1e5 Pa, 2e5 Pa].
   std::vector<double> quantity_list(std::string_view key, Dimension d, Range r, std::string_view doc);
   // A fixed-length vector of quantities, e.g. origin: [0, 0, 1 mm].

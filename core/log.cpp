@@ -37,6 +37,12 @@ void Log::write(const std::string& line) {
 }
 
 void Log::info(const std::string& message) { write(message); }
+void Log::file_only(const std::string& message) {
+  if (!file_) return;
+  std::fputs(message.c_str(), file_);
+  std::fputc('\n', file_);
+  std::fflush(file_);
+}
 void Log::warn(const std::string& message) { write("warning: " + message); }
 
 void Log::progress(const std::string& stage, double t, double t_end, long long steps) {

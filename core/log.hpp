@@ -15,6 +15,8 @@ class Log {
   void close_file();
   void info(const std::string& message);
   void warn(const std::string& message);
+  // To the log file only (e.g. an error that main() prints to stderr itself).
+  void file_only(const std::string& message);
   void set_quiet(bool q) { quiet_ = q; }
 
   // Progress of a stage: simulated time t of t_end (t_end <= 0 when unknown), steps done.

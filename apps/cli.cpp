@@ -1,0 +1,132 @@
+#include "apps/cli.hpp"
+
+#include "core/error.hpp"
+
+#include <charconv>
+
+namespace softsand::app {
+
+std::string help_text(const std::string& topic) {
+  if (topic == "run")
+    return R"(usage: softsand run CASE.yaml [--out DIR] [--overwrite] [--threads N]
+                    [--set path.to.key=value ...] [--restart CHECKPOINT.h5]
+
+Runs every stage of the case. The run folder (default runs/<case name>, or the first free
+runs/<case name>-N) receives: case.resolved.yaml (every default filled in, with version,
+commit, threads and seed), log.txt, summary.json, CSV time series per stage, VTK series
+(.pvd) for ParaView and an HDF5 checkpoint after each stage. An existing non-empty --out is
+refused unless --overwrite is given. --restart continues from a checkpoint of the same case
+(written by a stage or on SIGINT/SIGTERM); the run continues with the stage it stopped in.
+)";
+  if (topic == "check")
+    return R"(usage: softsand check CASE.yaml [--set path.to.key=value ...]
+
+Validates the case and prints what a run will do: materials and derived contact constants,
+time step against the Rayleigh and Hertz times and the damped multi-contact stability limit,
+number of grains, memory estimate, stages with their step counts and a rough run time on
+this machine. Nothing is written.
+)";
+  if (topic == "bench")
+    return R"(usage: softsand bench dem|lbm [--json]
+
+Timed benchmarks (not tests). `dem`: a dense cohesive packing of 20,000 spheres; particle-
+steps per second at 1 and 2 threads, bytes per particle, and LIGGGHTS on the same packing
+when Debian's liggghts is installed. `lbm`: MLUPS on a 128^3 periodic box against the memory
+bandwidth roofline measured in the same run, and Palabos when libplb-dev is installed.
+--json prints the figures as one JSON object.
+)";
+  if (topic == "keys")
+    return R"(usage: softsand keys CASE.yaml [CASE.yaml ...]
+
+Loads the cases and prints the reference of every case-file key the loaders read, as
+Markdown (docs/case_reference.md is generated this way from cases/*.yaml).
+)";
+  return R"(softsand - DEM and lattice-Boltzmann simulation of weakly cemented sand
+
+usage: softsand <command> [options]
+
+commands:
+  run CASE.yaml      run a case (see softsand run --help)
+  check CASE.yaml    validate a case and print what a run would do
+  bench dem|lbm      timed benchmarks against peers and physical limits
+  keys CASE.yaml...  print the case-file key reference
+  --version          program version and git commit
+  --help             this text; `softsand <command> --help` for one command
+
+exit codes:
+  0 success; 2 invalid input (case file, command line); 3 numerical instability detected
+  (the message names the particle or cell, step, likely cause and remedy); 4 I/O failure;
+  130 interrupted by SIGINT/SIGTERM (a checkpoint was written first)
+)";
+}
+
+Options parse_command_line(int argc, char** argv) {
+  Options o;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) {
+    o.command = "help";
+    return o;
+  }
+  std::size_t i = 0;
+  const std::string first = args[0];
+  if (first == "--help" || first == "-h" || first == "help") {
+    o.command = "help";
+    if (args.size() > 1) o.positional.push_back(args[1]);
+    return o;
+  }
+  if (first == "--version") {
+    o.command = "version";
+    return o;
+  }
+  if (first != "run" && first != "check" && first != "bench" && first != "keys")
+    throw InputError("unknown command '" + first + "'; try softsand --help");
+  o.command = first;
+  ++i;
+  auto value = [&](const std::string& flag) -> std::string {
+    if (i + 1 >= args.size()) throw InputError(flag + " needs a value; see softsand " + o.command + " --help");
+    return args[++i];
+  };
+  for (; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--help" || a == "-h") {
+      o.positional = {o.command};
+      o.command = "help";
+      return o;
+    } else if (a == "--out") {
+      o.out_dir = value(a);
+    } else if (a == "--restart") {
+      o.restart = value(a);
+    } else if (a == "--set") {
+      o.overrides.push_back(value(a));
+    } else if (a.rfind("--set=", 0) == 0) {
+      o.overrides.push_back(a.substr(6));
+    } else if (a == "--threads") {
+      const std::string v = value(a);
+      auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), o.threads);
+      if (ec != std::errc{} || p != v.data() + v.size() || o.threads < 1)
+        throw InputError("--threads needs a positive integer, got '" + v + "'");
+    } else if (a == "--overwrite") {
+      o.overwrite = true;
+    } else if (a == "--json") {
+      o.json = true;
+    } else if (a == "--quick") {
+      o.quick = true;
+    } else if (!a.empty() && a[0] == '-') {
+      throw InputError("unknown option '" + a + "' for softsand " + o.command + "; see softsand " + o.command +
+                       " --help");
+    } else {
+      o.positional.push_back(a);
+    }
+  }
+  if (o.command == "run" || o.command == "check") {
+    if (o.positional.size() != 1)
+      throw InputError("softsand " + o.command + " needs exactly one case file; see softsand " + o.command + " --help");
+    o.case_file = o.positional[0];
+  }
+  if (o.command == "keys" && o.positional.empty()) throw InputError("softsand keys needs at least one case file");
+  if (o.command == "bench" && (o.positional.size() != 1 || (o.positional[0] != "dem" && o.positional[0] != "lbm")))
+    throw InputError("softsand bench needs one target: dem or lbm");
+  return o;
+}
+
+}  // namespace softsand::app

@@ -1,0 +1,255 @@
+#include "apps/dem_case.hpp"
+
+#include "core/error.hpp"
+
+#include <cmath>
+
+namespace softsand::app {
+namespace {
+
+Vec3 vec(const std::vector<double>& v) { return Vec3(v[0], v[1], v[2]); }
+
+int read_axis(ConfigNode& n, std::string_view key, std::string_view def) {
+  const std::string a = n.choice(key, {"x", "y", "z"}, def, "axis of the shape");
+  return a == "x" ? 0 : a == "y" ? 1 : 2;
+}
+
+RegionSpec read_region(ConfigNode& parent, std::string_view key, std::string_view doc) {
+  ConfigNode r = parent.child(key, doc);
+  RegionSpec s;
+  s.kind = r.which_of({"box", "cylinder", "octagon"}, "region shape");
+  ConfigNode g = r.child(s.kind, "region geometry");
+  if (s.kind == "box") {
+    s.lo = vec(g.quantity_vector("lo", 3, dim::length, "lower corner of the box"));
+    s.hi = vec(g.quantity_vector("hi", 3, dim::length, "upper corner of the box"));
+    for (int a = 0; a < 3; ++a)
+      if (!(s.hi[a] > s.lo[a])) g.fail("hi", "every coordinate of hi must exceed lo");
+  } else {
+    s.centre = vec(g.quantity_vector("centre", 3, dim::length, {0, 0, 0}, "a point on the axis"));
+    s.axis = read_axis(g, "axis", "z");
+    s.radius = g.quantity(s.kind == "cylinder" ? "radius" : "inradius", dim::length, Range::positive(),
+                          s.kind == "cylinder" ? "cylinder radius" : "centre-to-face distance of the octagon");
+    s.from = g.quantity("from", dim::length, Range::any(), "start of the shape along its axis");
+    s.to = g.quantity("to", dim::length, Range::any(), "end of the shape along its axis");
+    if (!(s.to > s.from)) g.fail("to", "'to' must exceed 'from'");
+  }
+  g.finish();
+  r.finish();
+  return s;
+}
+
+DiameterSpec read_diameter(ConfigNode n) {
+  DiameterSpec d;
+  d.distribution = n.choice("distribution", {"truncated_normal", "uniform", "fixed"}, "truncated_normal",
+                            "grain diameter distribution");
+  if (d.distribution == "fixed") {
+    d.value = n.quantity("value", dim::length, Range::positive(), "the diameter of every grain");
+    d.min = d.max = d.mean = d.value;
+  } else {
+    d.min = n.quantity("min", dim::length, Range::positive(), "smallest diameter");
+    d.max = n.quantity("max", dim::length, Range::positive(), "largest diameter");
+    if (!(d.max >= d.min)) n.fail("max", "max must be at least min");
+    if (d.distribution == "truncated_normal") {
+      d.mean = n.quantity("mean", dim::length, Range::positive(), "mean of the untruncated normal");
+      d.sd = n.quantity("sd", dim::length, Range::positive(), "standard deviation of the untruncated normal");
+    } else {
+      d.mean = 0.5 * (d.min + d.max);
+    }
+  }
+  n.finish();
+  return d;
+}
+
+dem::Material read_material(ConfigNode m) {
+  dem::Material out;
+  out.density = m.quantity("density", dim::density, 2650.0, Range::positive(), "grain density (quartz: 2650 kg/m^3)");
+  out.young = m.quantity("young", dim::pressure, Range::positive(), "Young's modulus Y");
+  out.poisson = m.number("poisson", Range::open(-1.0, 0.5), "Poisson ratio");
+  out.friction = m.number("friction", Range::non_negative(), "Coulomb friction coefficient mu");
+  out.restitution = m.number("restitution", Range::closed(1e-6, 1.0), "normal coefficient of restitution e");
+  m.finish();
+  return out;
+}
+
+WallSpec read_wall(ConfigNode w, std::size_t ntypes) {
+  WallSpec s;
+  s.name = w.text("name", "name used by stages to move or remove the wall");
+  s.kind = w.which_of({"plane", "rectangle", "cylinder", "octagon"}, "wall shape");
+  s.material_type = static_cast<int>(w.integer("material", 0, Range::closed(0, double(ntypes) - 1),
+                                               "material type of the wall (index into materials)"));
+  s.fluid_transparent = w.boolean("fluid_transparent", false, "lets fluid through (screens), grains not");
+  ConfigNode g = w.child(s.kind, "wall geometry");
+  if (s.kind == "plane" || s.kind == "rectangle") {
+    s.point = vec(g.quantity_vector(s.kind == "plane" ? "point" : "centre", 3, dim::length,
+                                    s.kind == "plane" ? "a point of the plane" : "centre of the rectangle"));
+    s.normal = vec(g.quantity_vector("normal", 3, dim::none, "normal pointing towards the grains"));
+    if (s.normal.norm() == 0) g.fail("normal", "the normal must not be zero");
+    if (s.kind == "rectangle") {
+      s.u_axis = vec(g.quantity_vector("u_axis", 3, dim::none, "first in-plane axis"));
+      s.half_u = g.quantity("half_u", dim::length, Range::positive(), "half extent along u_axis");
+      s.half_v = g.quantity("half_v", dim::length, Range::positive(), "half extent along normal x u_axis");
+    }
+  } else {
+    s.point = vec(g.quantity_vector("centre", 3, dim::length, {0, 0, 0}, "a point on the axis"));
+    s.axis = read_axis(g, "axis", "z");
+    s.from = g.quantity("from", dim::length, Range::any(), "start along the axis");
+    s.to = g.quantity("to", dim::length, Range::any(), "end along the axis");
+    if (s.kind == "cylinder") {
+      s.radius = g.quantity("radius", dim::length, Range::positive(), "cylinder radius");
+      s.inside = g.boolean("grains_inside", true, "grains inside the cylinder (true) or outside (false)");
+    } else {
+      s.radius = g.quantity("inradius", dim::length, Range::positive(), "centre-to-face distance of the octagon");
+      s.side_factor = g.number("side_factor", 1.0, Range::closed(0.5, 1.0),
+                               "piston width relative to the octagon side (< 1 leaves gaps at the corners)");
+    }
+  }
+  g.finish();
+  w.finish();
+  return s;
+}
+
+WallControl read_control(ConfigNode c, const std::vector<std::string>& wall_names) {
+  WallControl w;
+  w.wall = c.choice("wall", wall_names, "name of the wall (from the walls section)");
+  w.motion = c.which_of({"fixed", "velocity", "servo"}, "motion law");
+  if (w.motion == "velocity") {
+    w.velocity = vec(c.quantity_vector("velocity", 3, dim::velocity, "constant wall velocity"));
+  } else if (w.motion == "servo") {
+    ConfigNode s = c.child("servo", "force-controlled wall");
+    w.force = s.quantity("force", dim::force, Range::non_negative(),
+                         "compressive force to hold (per wall: each piston of an octagon pushes with it)");
+    w.max_speed = s.quantity("max_speed", dim::velocity, 0.05, Range::positive(), "speed limit of the wall");
+    w.gain = s.quantity("gain", dim::velocity / dim::force, 0.0, Range::non_negative(),
+                        "speed per unit force error; 0 derives it from the contact stiffness");
+    w.ramp_time = s.quantity("ramp_time", dim::time, 0.0, Range::non_negative(),
+                             "ramp the target force linearly from the wall's current load over this time");
+    s.finish();
+  } else {
+    c.boolean("fixed", true, "hold the wall where it is");
+  }
+  c.finish();
+  return w;
+}
+
+UntilSpec read_until(ConfigNode u) {
+  UntilSpec s;
+  s.kind = u.which_of({"static", "time", "strain"}, "end condition of the stage");
+  if (s.kind == "time") {
+    s.time = u.quantity("time", dim::time, Range::positive(), "simulated duration of the stage");
+  } else if (s.kind == "strain") {
+    s.strain = u.number("strain", Range::positive(), "axial strain at which the stage ends");
+  } else {
+    ConfigNode st = u.child("static", "quiescence: kinetic energy low and servo walls on target");
+    s.ke_per_particle = st.quantity("kinetic_energy_per_grain", dim::energy, 1e-12, Range::positive(),
+                                    "mean kinetic energy per grain below which the packing is static");
+    s.force_tolerance = st.number("force_tolerance", 0.02, Range::positive(),
+                                  "servo walls must hold their target within this relative error");
+    s.min_time = st.quantity("min_time", dim::time, 0.01, Range::non_negative(),
+                             "the stage runs at least this long before it may be declared static (lets the "
+                             "pack respond to new cohesion or wall laws)");
+    st.finish();
+  }
+  s.max_time = u.quantity("max_time", dim::time, 10.0, Range::positive(),
+                          "a stage that has not ended after this simulated time stops with an error");
+  u.finish();
+  return s;
+}
+
+StageSpec read_stage(ConfigNode s, const std::vector<WallSpec>& walls) {
+  StageSpec st;
+  st.name = s.text("name", "stage name (output files and summary keys)");
+  st.cohesion_pp = s.optional_quantity("cohesion", dim::pressure, Range::non_negative(),
+                                       "grain-grain cohesion energy density Ch (SJKR); unchanged when absent");
+  st.cohesion_pw = s.optional_quantity("wall_cohesion", dim::pressure, Range::non_negative(),
+                                       "grain-wall cohesion energy density; unchanged when absent");
+  std::vector<std::string> names;
+  for (const WallSpec& w : walls) names.push_back(w.name);
+  for (ConfigNode wc : s.optional_list("walls", "motion laws of walls during the stage (others keep theirs)"))
+    st.walls.push_back(read_control(wc, names));
+  st.remove_walls = s.choice_list("remove_walls", names, "walls removed at the start of the stage");
+  st.strain_wall = s.text("strain_wall", "", "wall whose displacement defines the axial strain (stage 'strain')");
+  if (s.has("keep_inside")) st.keep_inside = read_region(s, "keep_inside", "delete grains outside this region");
+  else s.optional_child("keep_inside", "delete grains outside this region (at the start of the stage)");
+  st.until = read_until(s.child("until", "end condition"));
+  st.output_every = s.quantity("vtk_every", dim::time, 0.0, Range::non_negative(),
+                               "simulated time between VTK snapshots (0: only at the end of the stage)");
+  st.record_every = s.quantity("record_every", dim::time, 0.0, Range::non_negative(),
+                               "simulated time between rows of the stage's CSV time series (0: 200 rows)");
+  st.checkpoint = s.boolean("checkpoint", true, "write an HDF5 checkpoint at the end of the stage");
+  s.finish();
+  return st;
+}
+
+}  // namespace
+
+dem::Region RegionSpec::build() const {
+  if (kind == "box") return dem::Region::box(lo, hi);
+  if (kind == "cylinder") return dem::Region::cylinder(centre, axis, radius, from, to);
+  return dem::Region::octagonal_prism(centre, axis, radius, from, to);
+}
+
+DemCase load_dem_case(ConfigNode root) {
+  DemCase c;
+  c.name = root.text("name", "case", "name of the case (used in outputs)");
+  c.seed = static_cast<unsigned long long>(root.integer("seed", 1, Range::non_negative(), "random seed"));
+  for (ConfigNode m : root.list("materials", "material types; grains and walls refer to them by index"))
+    c.materials.push_back(read_material(m));
+
+  ConfigNode d = root.child("domain", "simulation box");
+  c.domain_lo = vec(d.quantity_vector("lo", 3, dim::length, "lower corner"));
+  c.domain_hi = vec(d.quantity_vector("hi", 3, dim::length, "upper corner"));
+  for (int a = 0; a < 3; ++a)
+    if (!(c.domain_hi[a] > c.domain_lo[a])) d.fail("hi", "every coordinate of hi must exceed lo");
+  {
+    ConfigNode p = d.child("periodic", "periodic axes");
+    c.periodic = {p.boolean("x", false, "periodic along x"), p.boolean("y", false, "periodic along y"),
+                  p.boolean("z", false, "periodic along z")};
+    p.finish();
+  }
+  d.finish();
+
+  ConfigNode p = root.child("particles", "initial grains: inserted at random or read from a file");
+  const std::string src = p.which_of({"insert", "file"}, "source of grains");
+  if (src == "insert") {
+    ConfigNode ins = p.child("insert", "random loose insertion without overlap");
+    InsertSpec is;
+    is.count = ins.integer("count", Range::closed(1, 5e7), "number of grains");
+    is.type = static_cast<int>(ins.integer("material", 0, Range::closed(0, double(c.materials.size()) - 1),
+                                           "material type of the grains"));
+    is.region = read_region(ins, "region", "where the grains are inserted");
+    is.diameter = read_diameter(ins.child("diameter", "grain diameters"));
+    ins.finish();
+    c.particles.insert = is;
+  } else {
+    c.particles.file = p.text("file", "CSV (id,type,x,y,z,radius[,vx,vy,vz]) or LIGGGHTS data file");
+  }
+  p.finish();
+
+  for (ConfigNode w : root.optional_list("walls", "walls: planes, rectangles, cylinders, octagons of 8 pistons"))
+    c.walls.push_back(read_wall(w, c.materials.size()));
+  for (std::size_t i = 0; i < c.walls.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (c.walls[i].name == c.walls[j].name) throw InputError("walls: the name '" + c.walls[i].name + "' is used twice");
+
+  ConfigNode t = root.child("time", "time stepping");
+  c.time.mode = t.choice("mode", {"auto", "fixed"}, "auto", "automatic (stability limit) or fixed time step");
+  c.time.dt = t.quantity("dt", dim::time, 0.0, Range::non_negative(), "the time step when mode is fixed");
+  if (c.time.mode == "fixed" && c.time.dt <= 0) t.fail("dt", "a fixed time step needs dt > 0");
+  c.time.safety = t.number("safety", 1.0, Range::closed(0.01, 1.0), "factor applied to the automatic time step");
+  c.time.skin = t.quantity("skin", dim::length, 2e-4, Range::positive(), "Verlet skin of the neighbour lists");
+  c.time.gravity = t.boolean("gravity", false, "gravity along -z (the paper runs without)");
+  c.time.impact_speed = t.quantity("impact_speed", dim::velocity, 0.5, Range::positive(),
+                                   "largest expected impact speed (for the Hertz contact time)");
+  c.time.max_overlap_ratio =
+      t.number("max_overlap_ratio", 0.4, Range::open(0.0, 1.0),
+               "watchdog: an overlap above this fraction of the smaller radius stops the run (soft grains "
+               "such as the paper's Y = 1e7 Pa reach 10-20% physically at 100 kPa)");
+  t.finish();
+
+  for (ConfigNode s : root.list("stages", "the protocol, run in order")) {
+    c.stages.push_back(read_stage(s, c.walls));
+  }
+  return c;
+}
+
+}  // namespace softsand::app

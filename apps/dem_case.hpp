@@ -1,0 +1,118 @@
+#pragma once
+// The DEM part of a case file as plain structs: materials, domain, particles, walls, time
+// settings and the list of stages. Loaded strictly from YAML (core/config.hpp); every key
+// is documented in docs/case_reference.md, generated from this loader.
+#include "core/config.hpp"
+#include "core/types.hpp"
+#include "dem/material.hpp"
+#include "dem/region.hpp"
+#include "dem/wall.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace softsand::app {
+
+struct RegionSpec {
+  std::string kind;  // box, cylinder, octagon
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  // box
+  Vec3 centre = Vec3::Zero();
+  int axis = 2;
+  double radius = 0;        // cylinder radius / octagon inradius
+  double from = 0, to = 0;  // extent along the axis
+  dem::Region build() const;
+};
+
+struct DiameterSpec {
+  std::string distribution;  // truncated_normal, uniform, fixed
+  double mean = 0, sd = 0, min = 0, max = 0, value = 0;
+};
+
+struct InsertSpec {
+  long long count = 0;
+  int type = 0;
+  RegionSpec region;
+  DiameterSpec diameter;
+  double max_packing = 0.3;  // refuse insertions denser than this (they would not fit loosely)
+};
+
+struct ParticlesSpec {
+  std::optional<InsertSpec> insert;
+  std::string file;  // CSV or LIGGGHTS data file
+};
+
+struct WallSpec {
+  std::string name;
+  std::string kind;  // plane, rectangle, cylinder, octagon
+  Vec3 point = Vec3::Zero(), normal = Vec3::UnitZ(), u_axis = Vec3::UnitX();
+  double half_u = 0, half_v = 0;
+  int axis = 2;
+  double radius = 0, from = 0, to = 0;
+  bool inside = true;
+  double side_factor = 1.0;
+  int material_type = 0;
+  bool fluid_transparent = false;
+};
+
+// What a stage does to one named wall (for an octagon: to each of its 8 pistons).
+struct WallControl {
+  std::string wall;
+  std::string motion;      // fixed, velocity, servo
+  Vec3 velocity = Vec3::Zero();
+  double force = 0;        // servo target (compressive, N)
+  double max_speed = 0;    // servo speed limit, m/s
+  double gain = 0;         // servo gain, (m/s)/N; 0: derived from stiffness
+  double ramp_time = 0;    // servo: ramp the target from its current value over this time
+};
+
+struct UntilSpec {
+  std::string kind;  // static, time, strain
+  double time = 0;
+  double strain = 0;
+  double max_time = 0;          // static: give up (error) after this simulated time
+  double ke_per_particle = 0;   // static: mean kinetic energy per particle below this, J
+  double force_tolerance = 0.01;  // static: servo walls within this relative error of target
+  double min_time = 0.01;         // static: not before this simulated time into the stage
+  double strain_wall_gap = 0;   // strain: reference height h (0: measured at stage start)
+};
+
+struct StageSpec {
+  std::string name;
+  std::optional<double> cohesion_pp, cohesion_pw;  // Pa
+  std::vector<WallControl> walls;
+  std::vector<std::string> remove_walls;
+  std::optional<RegionSpec> keep_inside;  // delete particles outside
+  std::string strain_wall;                // wall whose displacement defines strain
+  UntilSpec until;
+  double output_every = 0;   // s of simulated time between VTK snapshots (0: stage end only)
+  double record_every = 0;   // s between CSV rows
+  bool checkpoint = true;    // write a checkpoint at the end of the stage
+};
+
+struct TimeSpec {
+  std::string mode;       // auto or fixed
+  double dt = 0;          // fixed step
+  double safety = 1.0;    // multiplies the automatic step
+  double skin = 2e-4;
+  bool gravity = false;
+  double impact_speed = 0.5;  // largest expected relative speed, for the Hertz time
+  double max_overlap_ratio = 0.4;  // watchdog: overlap / smaller radius that means a blow-up
+};
+
+struct DemCase {
+  std::string name;
+  unsigned long long seed = 1;
+  std::vector<dem::Material> materials;
+  Vec3 domain_lo = Vec3::Zero(), domain_hi = Vec3::Zero();
+  std::array<bool, 3> periodic{false, false, false};
+  ParticlesSpec particles;
+  std::vector<WallSpec> walls;
+  TimeSpec time;
+  std::vector<StageSpec> stages;
+};
+
+// Reads the whole DEM case and refuses anything unknown or inconsistent.
+DemCase load_dem_case(ConfigNode root);
+
+}  // namespace softsand::app

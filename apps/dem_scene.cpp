@@ -1,0 +1,619 @@
+#include "apps/dem_scene.hpp"
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "core/signals.hpp"
+#include "core/table.hpp"
+#include "dem/fields.hpp"
+#include "dem/insertion.hpp"
+#include "dem/measure.hpp"
+#include "dem/particle_io.hpp"
+#include "dem/time_step.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <sstream>
+
+namespace softsand::app {
+
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+dem::SizeDistribution size_distribution(const DiameterSpec& d) {
+  if (d.distribution == "fixed") return dem::SizeDistribution::fixed_diameter(d.value);
+  if (d.distribution == "uniform") return dem::SizeDistribution::uniform(d.min, d.max);
+  return dem::SizeDistribution::truncated_normal(d.mean, d.sd, d.min, d.max);
+}
+
+// Radius range of what the case will hold (for the time step before grains exist).
+std::pair<double, double> radius_range(const DemCase& c) {
+  if (c.particles.insert) {
+    const DiameterSpec& d = c.particles.insert->diameter;
+    return {0.5 * d.min, 0.5 * (d.distribution == "truncated_normal" ? d.mean : 0.5 * (d.min + d.max))};
+  }
+  return {0, 0};
+}
+
+}  // namespace
+
+DemScene::DemScene(DemCase c) : case_(std::move(c)), materials_(case_.materials) {}
+
+void DemScene::create_system() {
+  dem::Domain domain;
+  domain.lo = case_.domain_lo;
+  domain.hi = case_.domain_hi;
+  domain.periodic = case_.periodic;
+  dem::DemSettings settings;
+  settings.skin = case_.time.skin;
+  settings.gravity = case_.time.gravity;
+  settings.max_overlap_ratio = case_.time.max_overlap_ratio;
+  sys_ = std::make_unique<dem::DemSystem>(domain, materials_, settings);
+
+  for (const WallSpec& w : case_.walls) {
+    std::vector<dem::Wall> made;
+    if (w.kind == "plane") {
+      made.push_back(dem::Wall::plane(w.point, w.normal));
+    } else if (w.kind == "rectangle") {
+      made.push_back(dem::Wall::rectangle(w.point, w.normal, w.u_axis, w.half_u, w.half_v));
+    } else if (w.kind == "cylinder") {
+      Vec3 p = w.point;
+      p[w.axis] = 0.0;
+      made.push_back(dem::Wall::cylinder(p, Vec3::Unit(w.axis), w.radius, w.inside, w.from, w.to));
+    } else {
+      Vec3 centre = w.point;
+      centre[w.axis] = 0.5 * (w.from + w.to);
+      made = dem::octagon_pistons(centre, w.axis, w.radius, 0.5 * (w.to - w.from), w.side_factor);
+    }
+    for (std::size_t k = 0; k < made.size(); ++k) {
+      dem::Wall& m = made[k];
+      m.name = made.size() > 1 ? w.name + std::to_string(k) : w.name;
+      m.material_type = w.material_type;
+      m.fluid_transparent = w.fluid_transparent;
+      walls_by_name_[w.name].push_back(sys_->add_wall(m));
+    }
+  }
+}
+
+void DemScene::build() {
+  create_system();
+  if (case_.particles.insert) {
+    const InsertSpec& is = *case_.particles.insert;
+    dem::InsertionSpec spec;
+    spec.region = is.region.build();
+    spec.count = is.count;
+    spec.size = size_distribution(is.diameter);
+    spec.type = is.type;
+    spec.seed = case_.seed;
+    dem::insert_particles(*sys_, spec);
+  } else {
+    const std::string& f = case_.particles.file;
+    const bool csv = f.size() > 4 && f.substr(f.size() - 4) == ".csv";
+    if (csv) {
+      dem::add_particles(*sys_, dem::read_particles_csv(f));
+    } else {
+      dem::add_particles(*sys_, dem::read_liggghts_data(f).atoms);
+    }
+  }
+
+  // Time step: fixed for the whole run, so that every stage and a restart see the same dt.
+  double r_min = 1e300, r_sum = 0;
+  for (double r : sys_->particles().radius) r_min = std::min(r_min, r), r_sum += r;
+  const double r_mean = sys_->particles().empty() ? radius_range(case_).second : r_sum / sys_->particles().size();
+  if (sys_->particles().empty()) r_min = radius_range(case_).first;
+  dem::TimeStepOptions opt;
+  opt.impact_speed = case_.time.impact_speed;
+  opt.safety = 0.7 * case_.time.safety;
+  dem::TimeStepReport rep = dem::recommend_time_step(materials_, r_min, r_mean, opt);
+  std::string warning;
+  if (case_.time.mode == "fixed") {
+    dt_ = case_.time.dt;
+    warning = dem::check_time_step(dt_, rep);  // refuses a dt above the stability limit
+  } else {
+    dt_ = rep.recommended;
+  }
+  sys_->set_time_step(dt_);
+  dt_report_ = rep.text + "\ntime step used: " + fmt("%.4g", dt_) + " s (" + case_.time.mode + ", " +
+               fmt("%.3f", dt_ / rep.rayleigh) + " of the Rayleigh time)";
+  if (!warning.empty()) dt_report_ += "\nwarning: " + warning;
+}
+
+std::vector<Index> DemScene::wall_group(const std::string& name) const {
+  auto it = walls_by_name_.find(name);
+  if (it == walls_by_name_.end()) return {};
+  return it->second;
+}
+
+double DemScene::group_load(const std::string& name) const {
+  double sum = 0;
+  for (Index id : wall_group(name)) sum += sys_->wall(id).normal_load();
+  return sum;
+}
+
+double DemScene::kinetic_energy() const { return dem::kinetic_energy(*sys_).total(); }
+
+bool DemScene::servos_on_target(double tolerance) const {
+  for (const dem::Wall& w : sys_->walls()) {
+    if (w.motion != dem::WallMotion::servo) continue;
+    if (ramps_.count(w.id) && sys_->time() < ramps_.at(w.id).t0 + ramps_.at(w.id).duration) return false;
+    const double target = w.servo.target_force;
+    const double scale = std::max(target, 1e-9);
+    if (std::fabs(w.normal_load() - target) > tolerance * scale) return false;
+  }
+  return true;
+}
+
+void DemScene::apply_cohesion(std::optional<double> pp, std::optional<double> pw) {
+  if (!pp && !pw) return;
+  if (pp) materials_.set_cohesion_all(*pp);
+  if (pw)
+    for (std::size_t i = 0; i < materials_.num_types(); ++i)
+      for (std::size_t j = 0; j < materials_.num_types(); ++j) materials_.set_wall_cohesion(i, j, *pw);
+  sys_->set_materials(materials_);
+}
+
+void DemScene::apply_stage_settings(const StageSpec& s, nlohmann::json& entry) {
+  for (const std::string& name : s.remove_walls) {
+    for (Index id : wall_group(name)) sys_->remove_wall(id);
+    walls_by_name_.erase(name);
+  }
+  if (s.keep_inside) {
+    const std::size_t before = sys_->particles().size();
+    sys_->delete_particles(s.keep_inside->build(), false);
+    entry["grains_deleted"] = before - sys_->particles().size();
+    if (s.keep_inside->kind == "cylinder") stress_area_ = std::numbers::pi * std::pow(s.keep_inside->radius, 2);
+  }
+  apply_cohesion(s.cohesion_pp, s.cohesion_pw);
+  ramps_.clear();
+  for (const WallControl& c : s.walls) {
+    const std::vector<Index> ids = wall_group(c.wall);
+    if (ids.empty()) throw InputError("stage '" + s.name + "': wall '" + c.wall + "' was removed earlier");
+    for (Index id : ids) {
+      dem::Wall& w = sys_->wall(id);
+      if (c.motion == "fixed") {
+        w.fixed();
+      } else if (c.motion == "velocity") {
+        w.with_velocity(c.velocity);
+      } else {
+        // Default gain: full speed at zero load, proportional slow-down near the target.
+        dem::ServoParams p;
+        p.target_force = c.force;  // per wall: each piston of an octagon pushes with `force`
+        p.max_speed = c.max_speed;
+        p.gain = c.gain > 0 ? c.gain : c.max_speed / std::max(p.target_force, 1e-6);
+        const double start_load = std::max(0.0, w.normal_load());
+        w.with_servo(p);
+        if (c.ramp_time > 0) {
+          ramps_[id] = Ramp{start_load, p.target_force, sys_->time(), c.ramp_time};
+          w.servo.target_force = start_load;
+        }
+      }
+    }
+  }
+}
+
+nlohmann::json DemScene::measure() const {
+  nlohmann::json m;
+  const dem::CoordinationStats z = dem::mean_coordination(*sys_);
+  m["grains"] = sys_->particles().size();
+  m["z_c"] = z.mean_all;
+  m["z_c_non_rattlers"] = z.mean_non_rattlers;
+  m["rattlers"] = z.rattlers;
+  m["contacts"] = z.contacts;
+  m["sigma_pa"] = dem::mean_stress_trace(*sys_);
+  m["kinetic_energy_j"] = kinetic_energy();
+  // Packing fraction in the region the grains occupy: the last cylinder cut, else the box
+  // between the walls (bounding box of the grains).
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  const auto& P = sys_->particles();
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    lo = lo.cwiseMin(P.x[i] - Vec3::Constant(P.radius[i]));
+    hi = hi.cwiseMax(P.x[i] + Vec3::Constant(P.radius[i]));
+  }
+  if (!P.empty()) {
+    // Shrink the bounding box by one mean radius so that the ragged surface layer does
+    // not dilute the bulk value.
+    double rsum = 0;
+    for (double r : P.radius) rsum += r;
+    const double rm = rsum / P.size();
+    const Vec3 pad = Vec3::Constant(rm);
+    const dem::Region bulk = dem::Region::box(lo + pad, hi - pad);
+    const double phi = dem::packing_fraction(*sys_, bulk);
+    m["phi"] = phi;
+    m["Phi_c"] = z.mean_all * phi;
+  }
+  nlohmann::json walls = nlohmann::json::object();
+  for (const auto& [name, ids] : walls_by_name_) walls[name] = {{"load_n", group_load(name)}};
+  m["walls"] = walls;
+  return m;
+}
+
+nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
+  const StageSpec& s = case_.stages.at(k);
+  Log& log = Log::get();
+  nlohmann::json entry;
+  entry["name"] = s.name;
+  const auto wall_start = std::chrono::steady_clock::now();
+  apply_stage_settings(s, entry);
+  sys_->setup();
+
+  // The strain wall: displacement along its normal over the reference height h0 (the gap
+  // to the opposite plane wall, else the extent of the grains along the normal).
+  Index strain_id = -1;
+  double h0 = 0;
+  Vec3 strain_origin = Vec3::Zero(), strain_normal = Vec3::UnitZ();
+  if (!s.strain_wall.empty()) {
+    const auto ids = wall_group(s.strain_wall);
+    if (ids.size() != 1) throw InputError("stage '" + s.name + "': strain_wall must name a single existing wall");
+    strain_id = ids[0];
+    const dem::Wall& w = sys_->wall(strain_id);
+    strain_origin = w.origin;
+    strain_normal = w.normal;
+    for (const dem::Wall& o : sys_->walls())
+      if (o.id != w.id && o.shape == dem::WallShape::plane && o.normal.dot(w.normal) < -0.999)
+        h0 = std::fabs((o.origin - w.origin).dot(w.normal));
+    if (h0 <= 0) {
+      double lo = 1e300, hi = -1e300;
+      const auto& P = sys_->particles();
+      for (std::size_t i = 0; i < P.size(); ++i) {
+        const double t = P.x[i].dot(w.normal);
+        lo = std::min(lo, t - P.radius[i]);
+        hi = std::max(hi, t + P.radius[i]);
+      }
+      h0 = hi - lo;
+    }
+    entry["reference_height_m"] = h0;
+    entry["stress_area_m2"] = stress_area_;
+  } else if (s.until.kind == "strain") {
+    throw InputError("stage '" + s.name + "': 'until: strain' needs strain_wall");
+  }
+
+  // Time series of the stage.
+  std::vector<std::string> cols = {"time_s", "kinetic_energy_j"};
+  std::vector<std::string> groups;
+  for (const auto& [name, ids] : walls_by_name_) {
+    groups.push_back(name);
+    cols.push_back("load_" + name + "_n");
+  }
+  if (strain_id >= 0) {
+    cols.insert(cols.begin() + 1, {"strain", "axial_stress_pa", "top_force_n"});
+  }
+  const std::string csv_name = strain_id >= 0 ? "stress_strain.csv" : ("stage_" + s.name + ".csv");
+  CsvSeries csv(ctx.dir / csv_name, cols);
+
+  const double t0 = sys_->time();
+  const double dt = dt_;
+  const double t_end = s.until.kind == "time" ? t0 + s.until.time : t0 + s.until.max_time;
+  double strain_speed = 0;
+  if (strain_id >= 0) strain_speed = std::fabs(sys_->wall(strain_id).velocity.dot(strain_normal));
+  const double expected_end =
+      s.until.kind == "time" ? t_end
+      : (s.until.kind == "strain" && strain_speed > 0) ? t0 + s.until.strain * h0 / strain_speed
+                                                       : -1.0;
+  const double record_dt =
+      s.record_every > 0 ? s.record_every : (expected_end > 0 ? (expected_end - t0) / 200.0 : 100 * dt);
+  const Index record_every = std::max<Index>(1, static_cast<Index>(std::llround(record_dt / dt)));
+  const Index vtk_every = s.output_every > 0 ? std::max<Index>(1, static_cast<Index>(std::llround(s.output_every / dt))) : 0;
+  const Index check_every = 50;
+  const double ke_threshold = s.until.ke_per_particle * std::max<std::size_t>(1, sys_->particles().size());
+
+  double peak_stress = -1e300, strain_at_peak = 0, peak_time = t0;
+  double strain = 0;
+  std::string reason;
+  Index n = 0;
+  write_vtk(ctx, s.name + "_start");
+  while (true) {
+    // Servo ramps: target moves linearly to its final value.
+    for (const auto& [id, r] : ramps_) {
+      const double a = std::clamp((sys_->time() - r.t0) / r.duration, 0.0, 1.0);
+      sys_->wall(id).servo.target_force = r.from + a * (r.to - r.from);
+    }
+    sys_->step();
+    ++n;
+    const double t = sys_->time();
+    // Moving along its own normal (into the sample) compresses.
+    if (strain_id >= 0) strain = (sys_->wall(strain_id).origin - strain_origin).dot(strain_normal) / h0;
+    if (n % record_every == 0) {
+      std::vector<double> row = {t - t0};
+      if (strain_id >= 0) {
+        const double f = sys_->wall(strain_id).normal_load();
+        const double stress = stress_area_ > 0 ? f / stress_area_ : 0.0;
+        row.insert(row.end(), {strain, stress, f});
+        if (stress > peak_stress) peak_stress = stress, strain_at_peak = strain, peak_time = t;
+      }
+      row.push_back(kinetic_energy());
+      for (const std::string& g : groups) row.push_back(group_load(g));
+      csv.add(row);
+      if (csv.rows() % 50 == 0) csv.flush();
+    }
+    if (vtk_every > 0 && n % vtk_every == 0) write_vtk(ctx, s.name);
+    if (n % check_every == 0) {
+      if (interrupt_requested()) {
+        csv.flush();
+        throw Interrupted{};
+      }
+      log.progress(s.name, t - t0, expected_end > 0 ? expected_end - t0 : -1, n);
+      if (s.until.kind == "static" && t - t0 >= s.until.min_time && kinetic_energy() < ke_threshold &&
+          servos_on_target(s.until.force_tolerance)) {
+        reason = "static";
+        break;
+      }
+    }
+    if (s.until.kind == "strain" && strain >= s.until.strain) {
+      reason = "strain reached";
+      break;
+    }
+    if (t >= t_end - 0.5 * dt) {
+      if (s.until.kind == "time") {
+        reason = "time reached";
+        break;
+      }
+      csv.flush();
+      throw InputError("stage '" + s.name + "' did not reach its end condition (" + s.until.kind + ") within max_time = " +
+                       fmt("%g", s.until.max_time) + " s of simulated time; raise max_time or loosen the criterion" +
+                       (s.until.kind == "static" ? " (kinetic_energy_per_grain, force_tolerance)" : ""));
+    }
+  }
+  log.end_progress();
+  csv.flush();
+  write_vtk(ctx, s.name + "_end");
+
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  entry["end_reason"] = reason;
+  entry["steps"] = n;
+  entry["simulated_time_s"] = sys_->time() - t0;
+  entry["wall_time_s"] = wall_s;
+  entry["steps_per_s"] = wall_s > 0 ? n / wall_s : 0.0;
+  entry["measurements"] = measure();
+  if (strain_id >= 0) {
+    entry["final_strain"] = strain;
+    entry["ucs_pa"] = std::max(0.0, peak_stress);
+    entry["strain_at_peak"] = strain_at_peak;
+    entry["peak_time_s"] = peak_time - t0;
+  }
+  const auto& lost = sys_->lost_particles();
+  entry["grains_lost_total"] = lost.size();
+  log.info("stage " + s.name + ": " + reason + " after " + std::to_string(n) + " steps (" +
+           fmt("%.4g", sys_->time() - t0) + " s simulated, " + fmt("%.1f", wall_s) + " s wall), " +
+           std::to_string(sys_->particles().size()) + " grains");
+  return entry;
+}
+
+void DemScene::write_vtk(RunContext& ctx, const std::string& tag) {
+  if (ctx.dry) return;
+  const dem::ParticleFields f = dem::particle_fields(*sys_, true);
+  PolyData p;
+  const std::size_t n = f.id.size();
+  p.points.reserve(3 * n);
+  DataArray radius{"radius", 1, {}}, vel{"velocity", 3, {}}, omg{"angular_velocity", 3, {}}, force{"force", 3, {}},
+      stress{"stress", 9, {}};
+  IntArray id{"id", {}}, type{"type", {}}, coord{"coordination", {}};
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      p.points.push_back(f.position[i][a]);
+      vel.values.push_back(f.velocity[i][a]);
+      omg.values.push_back(f.omega[i][a]);
+      force.values.push_back(f.force[i][a]);
+    }
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) stress.values.push_back(f.stress[i](a, b));
+    radius.values.push_back(f.radius[i]);
+    id.values.push_back(f.id[i]);
+    type.values.push_back(f.type[i]);
+    coord.values.push_back(f.coordination[i]);
+  }
+  p.point_data = {radius, vel, omg, force, stress};
+  p.point_ints = {id, type, coord};
+  const std::string file = "particles_" + std::to_string(vtk_count_) + ".vtp";
+  write_vtp(ctx.dir / file, p);
+  ctx.pvd("particles").add(sys_->time(), file);
+
+  const dem::WallMesh m = dem::wall_mesh(*sys_);
+  if (!m.triangles.empty()) {
+    PolyData w;
+    for (const Vec3& v : m.vertices) w.points.insert(w.points.end(), {v.x(), v.y(), v.z()});
+    for (const auto& t : m.triangles) w.triangles.push_back({t[0], t[1], t[2]});
+    const std::string wf = "walls_" + std::to_string(vtk_count_) + ".vtp";
+    write_vtp(ctx.dir / wf, w);
+    ctx.pvd("walls").add(sys_->time(), wf);
+  }
+  (void)tag;
+  ++vtk_count_;
+}
+
+std::string DemScene::check_report(int threads) const {
+  std::ostringstream os;
+  const auto& P = sys_->particles();
+  os << "grains: " << P.size() << " (" << case_.materials.size() << " material type(s))\n";
+  for (std::size_t t = 0; t < case_.materials.size(); ++t) {
+    const dem::Material& m = case_.materials[t];
+    os << "  material " << t << ": density " << m.density << " kg/m^3, Y " << m.young << " Pa, nu " << m.poisson
+       << ", mu " << m.friction << ", e " << m.restitution << "\n";
+  }
+  os << "walls: " << sys_->walls().size() << " (";
+  bool first = true;
+  for (const auto& [name, ids] : walls_by_name_) os << (first ? "" : ", ") << name << " x" << ids.size(), first = false;
+  os << ")\n";
+  os << dt_report_ << "\n";
+  const double bytes = static_cast<double>(sys_->bytes());
+  os << "memory now: " << fmt("%.1f", bytes / 1048576.0) << " MiB ("
+     << fmt("%.0f", P.empty() ? 0.0 : bytes / P.size()) << " bytes per grain; contact lists grow as the pack densifies, "
+     << "about 700 bytes per grain in a dense pack)\n";
+  // Cost model: ns per grain-step per thread, measured by `softsand bench dem` on this machine kind.
+  const double ns_per_grain_step = 100.0;
+  const int th = threads > 0 ? threads : 2;
+  double total_steps = 0;
+  os << "stages:\n";
+  for (const StageSpec& s : case_.stages) {
+    double steps = 0;
+    std::string how;
+    if (s.until.kind == "time") {
+      steps = s.until.time / dt_;
+      how = "time " + fmt("%g", s.until.time) + " s";
+    } else if (s.until.kind == "strain") {
+      double v = 0;
+      for (const WallControl& c : s.walls)
+        if (c.wall == s.strain_wall && c.motion == "velocity") v = c.velocity.norm();
+      double h = 0;
+      for (const WallSpec& a : case_.walls)
+        for (const WallSpec& b : case_.walls)
+          if (a.kind == "plane" && b.kind == "plane" && a.normal.normalized().dot(b.normal.normalized()) < -0.999)
+            h = std::max(h, std::fabs((a.point - b.point).dot(a.normal.normalized())));
+      steps = (v > 0 && h > 0) ? s.until.strain * h / v / dt_ : s.until.max_time / dt_;
+      how = "strain " + fmt("%g", s.until.strain) + (v > 0 ? " at " + fmt("%g", v) + " m/s" : "");
+    } else {
+      steps = s.until.max_time / dt_;
+      how = "static (at most " + fmt("%g", s.until.max_time) + " s)";
+    }
+    total_steps += steps;
+    os << "  " << s.name << ": until " << how << ", up to " << fmt("%.3g", steps) << " steps\n";
+  }
+  const double seconds = total_steps * static_cast<double>(P.size()) * ns_per_grain_step * 1e-9 / (0.9 * th);
+  os << "rough run time on " << th << " thread(s): up to " << fmt("%.3g", seconds) << " s ("
+     << fmt("%.2g", seconds / 3600) << " h), assuming " << ns_per_grain_step
+     << " ns per grain-step per thread and static stages running to max_time\n";
+  return os.str();
+}
+
+void DemScene::save(Checkpoint& ck) const {
+  const dem::DemState st = sys_->state();
+  ck.put_scalar_int("dem/step", st.step);
+  ck.put_scalar("dem/time", st.time);
+  ck.put("dem/id", std::vector<std::int64_t>(st.id.begin(), st.id.end()));
+  ck.put("dem/type", std::vector<std::int64_t>(st.type.begin(), st.type.end()));
+  ck.put("dem/radius", st.radius);
+  ck.put("dem/mass", st.mass);
+  ck.put("dem/inertia", st.inertia);
+  ck.put("dem/x", st.x);
+  ck.put("dem/v", st.v);
+  ck.put("dem/omega", st.omega);
+  ck.put("dem/f", st.f);
+  ck.put("dem/torque", st.torque);
+  ck.put("dem/x_ref", st.x_ref);
+  ck.put("dem/contact_ids", std::vector<std::int64_t>(st.contact_ids.begin(), st.contact_ids.end()));
+  ck.put("dem/contact_shear", st.contact_shear);
+  ck.put("dem/contact_force", st.contact_force);
+  ck.put("dem/contact_tor", st.contact_tor);
+  ck.put("dem/contact_dn", st.contact_dn);
+  ck.put("dem/wall_contact_ids", std::vector<std::int64_t>(st.wall_contact_ids.begin(), st.wall_contact_ids.end()));
+  ck.put("dem/wall_contact_shear", st.wall_contact_shear);
+  ck.put("dem/wall_contact_force", st.wall_contact_force);
+  ck.put("dem/wall_contact_torque_p", st.wall_contact_torque_p);
+  ck.put("dem/wall_contact_torque_w", st.wall_contact_torque_w);
+  ck.put("dem/wall_contact_dn", st.wall_contact_dn);
+  ck.put("dem/wall_ids", std::vector<std::int64_t>(st.wall_ids.begin(), st.wall_ids.end()));
+  ck.put("dem/wall_origin", st.wall_origin);
+  ck.put("dem/wall_velocity", st.wall_velocity);
+  ck.put("dem/wall_moved", st.wall_moved);
+  ck.put("dem/wall_force", st.wall_force);
+  ck.put("dem/wall_torque", st.wall_torque);
+  ck.put("dem/lost_ids", std::vector<std::int64_t>(st.lost_ids.begin(), st.lost_ids.end()));
+  ck.put_scalar_int("dem/next_id", st.next_id);
+  // Scene bookkeeping: which walls still exist (by name), their motion laws, cohesion.
+  std::vector<std::int64_t> motion, alive;
+  std::vector<double> servo;
+  for (const dem::Wall& w : sys_->walls()) {
+    motion.push_back(static_cast<std::int64_t>(w.motion));
+    servo.insert(servo.end(), {w.servo.target_force, w.servo.max_speed, w.servo.gain});
+  }
+  ck.put("scene/wall_motion", motion);
+  ck.put("scene/wall_servo", servo);
+  std::string names;
+  for (const auto& [name, ids] : walls_by_name_) {
+    names += name + "\n";
+    ck.put("scene/walls_by_name/" + name, std::vector<std::int64_t>(ids.begin(), ids.end()));
+  }
+  ck.put_text("scene/wall_names", names);
+  std::vector<double> coh;
+  for (std::size_t i = 0; i < materials_.num_types(); ++i)
+    for (std::size_t j = 0; j < materials_.num_types(); ++j)
+      coh.insert(coh.end(), {materials_.pp(i, j).cohesion, materials_.pw(i, j).cohesion});
+  ck.put("scene/cohesion", coh);
+  ck.put_scalar("scene/dt", dt_);
+  ck.put_scalar("scene/stress_area", stress_area_);
+  ck.put_scalar_int("scene/vtk_count", vtk_count_);
+}
+
+void DemScene::load(const Checkpoint& ck) {
+  create_system();  // walls and settings from the case; particles come from the checkpoint
+  auto ints = [&](const std::string& k) { return ck.ints(k); };
+  // Walls: keep those the checkpoint has, in its order.
+  std::map<std::string, std::vector<Index>> by_name;
+  std::istringstream names(ck.text("scene/wall_names"));
+  for (std::string name; std::getline(names, name);) {
+    const auto ids = ints("scene/walls_by_name/" + name);
+    by_name[name] = std::vector<Index>(ids.begin(), ids.end());
+  }
+  std::vector<Index> keep;
+  for (const auto& [name, ids] : by_name) keep.insert(keep.end(), ids.begin(), ids.end());
+  std::vector<Index> all;
+  for (const dem::Wall& w : sys_->walls()) all.push_back(w.id);
+  for (Index id : all)
+    if (std::find(keep.begin(), keep.end(), id) == keep.end()) sys_->remove_wall(id);
+  walls_by_name_ = by_name;
+  const auto motion = ints("scene/wall_motion");
+  const auto& servo = ck.reals("scene/wall_servo");
+  if (motion.size() != sys_->walls().size()) throw InputError("checkpoint does not match the case's walls");
+  for (std::size_t k = 0; k < sys_->walls().size(); ++k) {
+    dem::Wall& w = sys_->wall(sys_->walls()[k].id);
+    w.motion = static_cast<dem::WallMotion>(motion[k]);
+    w.servo = dem::ServoParams{servo[3 * k], servo[3 * k + 1], servo[3 * k + 2]};
+  }
+  const auto& coh = ck.reals("scene/cohesion");
+  const std::size_t nt = materials_.num_types();
+  for (std::size_t i = 0; i < nt; ++i)
+    for (std::size_t j = 0; j < nt; ++j) {
+      materials_.set_cohesion(i, j, coh[2 * (i * nt + j)]);
+      materials_.set_wall_cohesion(i, j, coh[2 * (i * nt + j) + 1]);
+    }
+  sys_->set_materials(materials_);
+  dt_ = ck.scalar("scene/dt");
+  sys_->set_time_step(dt_);
+  stress_area_ = ck.scalar("scene/stress_area");
+  vtk_count_ = static_cast<int>(ck.scalar_int("scene/vtk_count"));
+
+  dem::DemState st;
+  st.step = ck.scalar_int("dem/step");
+  st.time = ck.scalar("dem/time");
+  auto to_index = [](const std::vector<std::int64_t>& v) { return std::vector<Index>(v.begin(), v.end()); };
+  st.id = to_index(ints("dem/id"));
+  const auto ty = ints("dem/type");
+  st.type.assign(ty.begin(), ty.end());
+  st.radius = ck.reals("dem/radius");
+  st.mass = ck.reals("dem/mass");
+  st.inertia = ck.reals("dem/inertia");
+  st.x = ck.reals("dem/x");
+  st.v = ck.reals("dem/v");
+  st.omega = ck.reals("dem/omega");
+  st.f = ck.reals("dem/f");
+  st.torque = ck.reals("dem/torque");
+  st.x_ref = ck.reals("dem/x_ref");
+  st.contact_ids = to_index(ints("dem/contact_ids"));
+  st.contact_shear = ck.reals("dem/contact_shear");
+  st.contact_force = ck.reals("dem/contact_force");
+  st.contact_tor = ck.reals("dem/contact_tor");
+  st.contact_dn = ck.reals("dem/contact_dn");
+  st.wall_contact_ids = to_index(ints("dem/wall_contact_ids"));
+  st.wall_contact_shear = ck.reals("dem/wall_contact_shear");
+  st.wall_contact_force = ck.reals("dem/wall_contact_force");
+  st.wall_contact_torque_p = ck.reals("dem/wall_contact_torque_p");
+  st.wall_contact_torque_w = ck.reals("dem/wall_contact_torque_w");
+  st.wall_contact_dn = ck.reals("dem/wall_contact_dn");
+  st.wall_ids = to_index(ints("dem/wall_ids"));
+  st.wall_origin = ck.reals("dem/wall_origin");
+  st.wall_velocity = ck.reals("dem/wall_velocity");
+  st.wall_moved = ck.reals("dem/wall_moved");
+  st.wall_force = ck.reals("dem/wall_force");
+  st.wall_torque = ck.reals("dem/wall_torque");
+  st.lost_ids = to_index(ints("dem/lost_ids"));
+  st.next_id = ck.scalar_int("dem/next_id");
+  sys_->set_state(st);
+}
+
+}  // namespace softsand::app

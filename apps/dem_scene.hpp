@@ -1,0 +1,67 @@
+#pragma once
+// A DEM scene built from a case: the DemSystem, its named walls, and the stage protocol
+// (cohesion switches, wall motion laws, wall removal, cutting, end conditions, recording).
+#include "apps/dem_case.hpp"
+#include "apps/run_context.hpp"
+#include "core/checkpoint.hpp"
+#include "dem/dem_system.hpp"
+
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace softsand::app {
+
+// Thrown out of a stage when SIGINT/SIGTERM arrived; the runner checkpoints and exits 130.
+struct Interrupted {};
+
+class DemScene {
+ public:
+  explicit DemScene(DemCase c);
+
+  // Inserts or reads the grains and creates the walls.
+  void build();
+  // Text of `softsand check`: time step analysis, sizes, stages, estimates. Needs build().
+  std::string check_report(int threads) const;
+  // Runs stage k to its end condition; returns its summary entry.
+  nlohmann::json run_stage(std::size_t k, RunContext& ctx);
+  std::size_t stage_count() const { return case_.stages.size(); }
+  const DemCase& spec() const { return case_; }
+
+  // Complete state (particles, contacts, walls and their servo state, stage bookkeeping).
+  void save(Checkpoint& ck) const;
+  void load(const Checkpoint& ck);
+
+  // Writes particles and walls to the VTK series at the current time.
+  void write_vtk(RunContext& ctx, const std::string& tag);
+
+  dem::DemSystem& system() { return *sys_; }
+  double dt() const { return dt_; }
+  std::string dt_report() const { return dt_report_; }
+
+ private:
+  void create_system();  // the DemSystem with the case's walls, no grains
+  void apply_stage_settings(const StageSpec& s, nlohmann::json& entry);
+  void apply_cohesion(std::optional<double> pp, std::optional<double> pw);
+  std::vector<Index> wall_group(const std::string& name) const;
+  double group_load(const std::string& name) const;  // summed compressive load, N
+  double kinetic_energy() const;
+  bool servos_on_target(double tolerance) const;
+  nlohmann::json measure() const;
+
+  DemCase case_;
+  std::unique_ptr<dem::DemSystem> sys_;
+  dem::MaterialTable materials_;
+  std::map<std::string, std::vector<Index>> walls_by_name_;
+  double dt_ = 0;
+  std::string dt_report_;
+  double stress_area_ = 0;  // m^2, cross-section of the last cylinder cut
+  int vtk_count_ = 0;
+  // Servo ramps of the current stage: wall id -> (start load, end load, start time, duration).
+  struct Ramp { double from, to, t0, duration; };
+  std::map<Index, Ramp> ramps_;
+};
+
+}  // namespace softsand::app

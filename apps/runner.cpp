@@ -1,0 +1,178 @@
+#include "apps/runner.hpp"
+
+#include "apps/dem_case.hpp"
+#include "apps/dem_scene.hpp"
+#include "apps/version.hpp"
+#include "core/config.hpp"
+#include "core/error.hpp"
+#include "core/fileio.hpp"
+#include "core/json_output.hpp"
+#include "core/log.hpp"
+#include "core/signals.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+namespace softsand::app {
+
+namespace fs = std::filesystem;
+
+void RunContext::flush_summary() const {
+  if (summary && !dry) write_json_atomic(dir / "summary.json", *summary);
+}
+
+namespace {
+
+struct LoadedCase {
+  CaseFile file;
+  DemCase dem;
+};
+
+LoadedCase load_case(const Options& o) {
+  CaseFile f = CaseFile::load(o.case_file, o.overrides);
+  DemCase d = load_dem_case(f.root());
+  return {std::move(f), std::move(d)};
+}
+
+fs::path choose_run_dir(const Options& o, const std::string& name) {
+  if (!o.out_dir.empty()) return o.out_dir;
+  // Default: runs/<name>, or the first free runs/<name>-N; an earlier run is never touched.
+  fs::path base = fs::path("runs") / name;
+  if (!fs::exists(base) || fs::is_empty(base)) return base;
+  for (int k = 2;; ++k) {
+    fs::path p = fs::path("runs") / (name + "-" + std::to_string(k));
+    if (!fs::exists(p)) return p;
+  }
+}
+
+}  // namespace
+
+int check_case(const Options& o) {
+  LoadedCase c = load_case(o);
+  DemScene scene(c.dem);
+  scene.build();
+  std::printf("case %s: %s\n", o.case_file.c_str(), c.dem.name.c_str());
+  std::fputs(scene.check_report(o.threads > 0 ? o.threads : 0).c_str(), stdout);
+  std::printf("check passed: the case is valid\n");
+  return 0;
+}
+
+int print_keys(const Options& o) {
+  for (const std::string& f : o.positional) {
+    CaseFile c = CaseFile::load(f);
+    load_dem_case(c.root());
+  }
+  std::fputs(key_reference_markdown().c_str(), stdout);
+  return 0;
+}
+
+int run_case(const Options& o, int threads) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  LoadedCase c = load_case(o);
+  const fs::path dir = choose_run_dir(o, c.dem.name);
+  prepare_run_directory(dir, o.overwrite);
+  Log& log = Log::get();
+  log.open_file(dir / "log.txt");
+  log.info("softsand " + std::string(version_string()) + " (commit " + git_commit() + "), " +
+           std::to_string(threads) + " threads");
+  log.info("case " + o.case_file + " -> run folder " + dir.string());
+  install_interrupt_handlers();
+
+  nlohmann::json summary;
+  summary["softsand_version"] = version_string();
+  summary["commit"] = git_commit();
+  summary["case"] = c.dem.name;
+  summary["case_file"] = o.case_file;
+  summary["threads"] = threads;
+  summary["seed"] = c.dem.seed;
+  summary["status"] = "running";
+  summary["stages"] = nlohmann::json::array();
+  RunContext ctx;
+  ctx.dir = dir;
+  ctx.summary = &summary;
+  ctx.threads = threads;
+
+  DemScene scene(c.dem);
+  std::size_t first_stage = 0;
+  if (!o.restart.empty()) {
+    Checkpoint ck = Checkpoint::load(o.restart);
+    if (ck.text("case_name") != c.dem.name)
+      throw InputError("--restart " + o.restart + ": the checkpoint is of case '" + ck.text("case_name") +
+                       "', not '" + c.dem.name + "'");
+    scene.load(ck);
+    first_stage = static_cast<std::size_t>(ck.scalar_int("stage_index"));
+    summary["restarted_from"] = o.restart;
+    summary["stages"] = nlohmann::json::parse(ck.text("stages_summary"));
+    log.info("restarted from " + o.restart + " at stage " + std::to_string(first_stage));
+  } else {
+    scene.build();
+  }
+
+  // The resolved case: every key read, defaults filled in, and how this run was made.
+  std::string header = "# softsand " + std::string(version_string()) + ", commit " + git_commit() + "\n# threads: " +
+                       std::to_string(threads) + ", seed: " + std::to_string(c.dem.seed) + "\n# from: " +
+                       o.case_file + "\n";
+  for (const auto& s : o.overrides) header += "# --set " + s + "\n";
+  if (!o.restart.empty()) header += "# --restart " + o.restart + "\n";
+  write_file_atomic(dir / "case.resolved.yaml", header + c.file.resolved_yaml());
+  log.info(scene.dt_report());
+
+  auto checkpoint = [&](const fs::path& path, std::size_t next_stage) {
+    Checkpoint ck;
+    scene.save(ck);
+    ck.put_text("case_name", c.dem.name);
+    ck.put_text("case_resolved", c.file.resolved_yaml());
+    ck.put_scalar_int("stage_index", static_cast<std::int64_t>(next_stage));
+    ck.put_text("stages_summary", summary["stages"].dump());
+    ck.save(path);
+  };
+  auto finish = [&](const std::string& status, const std::string& message) {
+    summary["status"] = status;
+    if (!message.empty()) summary["message"] = message;
+    summary["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    summary["steps"] = scene.system().step_count();
+    summary["simulated_time_s"] = scene.system().time();
+    summary["dt_s"] = scene.dt();
+    ctx.flush_summary();
+    log.end_progress();
+  };
+
+  std::size_t k = first_stage;
+  try {
+    for (; k < scene.stage_count(); ++k) {
+      nlohmann::json entry = scene.run_stage(k, ctx);
+      summary["stages"].push_back(entry);
+      if (c.dem.stages[k].checkpoint) {
+        const fs::path ck = dir / ("checkpoint_" + c.dem.stages[k].name + ".h5");
+        checkpoint(ck, k + 1);
+        log.info("checkpoint " + ck.string());
+      }
+      finish("running", "");
+    }
+  } catch (const Interrupted&) {
+    const fs::path ck = dir / "checkpoint_interrupted.h5";
+    checkpoint(ck, k);
+    finish("interrupted", "stopped by a signal during stage '" + c.dem.stages[k].name + "'; continue with --restart " +
+                              ck.string());
+    log.info("interrupted; checkpoint written to " + ck.string());
+    return static_cast<int>(ExitCode::interrupted);
+  } catch (const InstabilityError& e) {
+    finish("unstable", e.what());
+    log.file_only(std::string("numerical instability: ") + e.what());
+    log.close_file();
+    throw;
+  } catch (const std::exception& e) {
+    finish("failed", e.what());
+    log.file_only(std::string("error: ") + e.what());
+    log.close_file();
+    throw;
+  }
+  finish("completed", "");
+  log.info("run completed in " + std::to_string(summary["wall_time_s"].get<double>()) + " s; results in " +
+           dir.string());
+  log.close_file();
+  return 0;
+}
+
+}  // namespace softsand::app
