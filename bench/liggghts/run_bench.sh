@@ -34,6 +34,9 @@ if [ "$nranks" -gt 1 ]; then
   [ "$(id -u)" = 0 ] && mpi+=(--allow-run-as-root)
   mpi+=(--oversubscribe --bind-to none)
   export OMPI_MCA_btl_vader_single_copy_mechanism=none   # containers without CMA/ptrace
+  # a waiting rank yields its core instead of spinning: on a shared, busy machine a spinning
+  # rank starves its partner (measured: 2-rank LIGGGHTS 0.56e6 -> 1.33e6 particle-steps/s)
+  export OMPI_MCA_mpi_yield_when_idle="${OMPI_MCA_mpi_yield_when_idle:-1}"
   cmd=("${mpi[@]}" "${cmd[@]}")
 fi
 

@@ -62,6 +62,9 @@ mpirun_cmd=(mpirun)
 [ "$(id -u)" = 0 ] && mpirun_cmd+=(--allow-run-as-root)
 mpirun_cmd+=(--oversubscribe --bind-to none)
 export OMPI_MCA_btl_vader_single_copy_mechanism=none   # containers without CMA/ptrace
+# a waiting rank yields its core instead of spinning: on a shared, busy machine a spinning
+# rank starves its partner (measured: 2-rank LIGGGHTS 0.56e6 -> 1.33e6 particle-steps/s)
+export OMPI_MCA_mpi_yield_when_idle="${OMPI_MCA_mpi_yield_when_idle:-1}"
 
 run_one() {  # run_one NRANKS OP -> prints the mlups value
   local np="$1" op="$2" out
