@@ -7,7 +7,11 @@
 
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <cstdio>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -16,8 +20,9 @@ namespace softsand::dem {
 
 namespace {
 
-MaterialTable bench_materials(Real cohesion) {
+MaterialTable bench_materials(Real cohesion, Real friction = 0.7) {
   Material m;  // defaults are the paper's material
+  m.friction = friction;
   MaterialTable t({m});
   t.set_cohesion_all(cohesion);
   return t;
@@ -46,8 +51,35 @@ std::string DemBenchScene::describe() const {
   return s.str();
 }
 
+namespace {
+void measure_scene(DemBenchScene& scene) {
+  const Real side = scene.system.domain().length().x();
+  const Region box = Region::box(Vec3::Zero(), Vec3::Constant(side));
+  scene.packing_fraction = packing_fraction(scene.system, box);
+  const CoordinationStats cs = mean_coordination(scene.system);
+  scene.coordination = cs.mean_all;
+  scene.coordination_non_rattlers = cs.mean_non_rattlers;
+  scene.pressure = mean_stress_trace(scene.system) / 3.0;
+}
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
+
 DemBenchScene build_dem_bench_scene(const DemBenchOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
+  if (!opt.cache_file.empty() && std::filesystem::exists(opt.cache_file)) {
+    const LiggghtsData d = read_liggghts_data(opt.cache_file);
+    DemSystem sys = make_system(d.hi.x() - d.lo.x(), bench_materials(opt.cohesion), opt);
+    add_particles(sys, d.atoms);
+    DemBenchScene scene{sys};
+    scene.system.setup();
+    measure_scene(scene);
+    scene.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return scene;
+  }
   if (opt.particles < 10) throw InputError("dem bench: needs at least 10 particles");
   const SizeDistribution dist = SizeDistribution::paper();
   const std::size_t n = static_cast<std::size_t>(opt.particles);
@@ -62,7 +94,7 @@ DemBenchScene build_dem_bench_scene(const DemBenchOptions& opt) {
   const Real s0 = std::cbrt(phi0 / opt.packing_fraction);
 
   // Insert at scaled sizes, without cohesion.
-  DemSystem sys = make_system(side, bench_materials(0.0), opt);
+  DemSystem sys = make_system(side, bench_materials(0.0, opt.growth_friction), opt);
   InsertionSpec ins;
   ins.region = Region::box(Vec3::Zero(), Vec3::Constant(side));
   ins.count = opt.particles;
@@ -88,18 +120,30 @@ DemBenchScene build_dem_bench_scene(const DemBenchOptions& opt) {
     ParticleStore& p = sys.particles_mut();
     for (std::size_t i = 0; i < p.size(); ++i) p.set_radius(i, (c == nchunks ? 1.0 : s) * target[static_cast<std::size_t>(p.id[i])]);
     sys.run(chunk);
+    if (opt.verbose && c % 80 == 0) {
+      const CoordinationStats cs = mean_coordination(sys);
+      Real dmax = 0;
+      for (Real d : sys.pairs().dn) dmax = std::max(dmax, d);
+      std::printf("growth %lld/%lld: z = %.3f, max overlap %.3g m, Sigma/3 = %.4g Pa, KE = %.3g J\n",
+                  static_cast<long long>(c), static_cast<long long>(nchunks), cs.mean_all, dmax,
+                  mean_stress_trace(sys) / 3, kinetic_energy(sys).total());
+    }
   }
   // Relax with cohesion.
   sys.set_materials(bench_materials(opt.cohesion));
-  sys.run(opt.relax_steps);
+  for (Index k = 0; k < opt.relax_steps; k += 500) {
+    sys.run(std::min<Index>(500, opt.relax_steps - k));
+    if (opt.verbose) {
+      const CoordinationStats cs = mean_coordination(sys);
+      std::printf("relax %lld: z = %.3f (non-rattlers %.3f), Sigma/3 = %.4g Pa, KE = %.3g J\n",
+                  static_cast<long long>(k + 500), cs.mean_all, cs.mean_non_rattlers, mean_stress_trace(sys) / 3,
+                  kinetic_energy(sys).total());
+    }
+  }
 
   DemBenchScene scene{sys};
-  const Region box = Region::box(Vec3::Zero(), Vec3::Constant(side));
-  scene.packing_fraction = packing_fraction(scene.system, box);
-  const CoordinationStats cs = mean_coordination(scene.system);
-  scene.coordination = cs.mean_all;
-  scene.coordination_non_rattlers = cs.mean_non_rattlers;
-  scene.pressure = mean_stress_trace(scene.system) / 3.0;
+  measure_scene(scene);
+  if (!opt.cache_file.empty()) write_dem_bench_data(scene, opt.cache_file);
   scene.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return scene;
 }
@@ -118,13 +162,16 @@ DemBenchResult run_dem_bench(const DemBenchScene& scene, int threads, const DemB
     sys.run(opt.warmup_steps);
     const Index rb0 = sys.rebuild_count();
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpu_now();
     sys.run(opt.timed_steps);
+    r.cpu_seconds = cpu_now() - c0;
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.rebuilds = sys.rebuild_count() - rb0;
   });
   r.particles = static_cast<Index>(sys.particles().size());
   r.steps = opt.timed_steps;
   r.particle_steps_per_s = static_cast<Real>(r.particles) * static_cast<Real>(r.steps) / r.seconds;
+  r.particle_steps_per_cpu_s = static_cast<Real>(r.particles) * static_cast<Real>(r.steps) / r.cpu_seconds;
   r.bytes_per_particle = static_cast<Real>(sys.bytes()) / static_cast<Real>(r.particles);
   return r;
 }

@@ -23,11 +23,17 @@ struct DemBenchOptions {
   Real cohesion = 3e5;       // Pa
   Real dt = 4e-6;            // s
   Real skin = 2e-4;          // m
-  Index growth_steps = 4000; // radius growth (scene building)
-  Index relax_steps = 2000;  // relaxation with cohesion (scene building)
+  Index growth_steps = 8000;  // radius growth (scene building)
+  Index relax_steps = 5000;   // relaxation with cohesion (scene building)
   Index warmup_steps = 1000;
   Index timed_steps = 2000;
+  Real growth_friction = 0.0; // friction while growing (0: reaches 0.600 unjammed), then 0.7
   std::uint64_t seed = 1;
+  bool verbose = false;      // print the building progress
+  // If set and the file exists, the scene is read from this LIGGGHTS data file instead of
+  // being built (no contact history, as LIGGGHTS' read_data); if set and missing, the built
+  // scene is written there.
+  std::string cache_file;
 };
 
 struct DemBenchScene {
@@ -45,7 +51,9 @@ struct DemBenchResult {
   Index particles = 0;
   Index steps = 0;
   Real seconds = 0;
-  Real particle_steps_per_s = 0;
+  Real particle_steps_per_s = 0;      // wall clock
+  Real cpu_seconds = 0;               // CPU time of the process during the timed steps
+  Real particle_steps_per_cpu_s = 0;  // per CPU-second (less sensitive to a shared machine)
   Real bytes_per_particle = 0;
   Index rebuilds = 0;          // neighbour rebuilds during the timed steps
 };

@@ -371,7 +371,10 @@ void DemSystem::transfer_history() {
       for (std::int32_t p = pairs_.start[i]; p < pairs_.start[i + 1]; ++p) {
         const std::size_t q = static_cast<std::size_t>(p);
         const Index b = store_.id[static_cast<std::size_t>(pairs_.j[q])];
-        if (const HistEntry* h = find(hist_pp_, pair_key(a, b))) pairs_.shear[q] = a < b ? h->shear : Vec3(-h->shear);
+        if (const HistEntry* h = find(hist_pp_, pair_key(a, b))) {
+          pairs_.shear[q] = a < b ? h->shear : Vec3(-h->shear);
+          pairs_.dn[q] = -1;  // "has history": the pair pass clears it if not touching
+        }
       }
     });
   }
@@ -473,8 +476,10 @@ void DemSystem::pair_pass(bool update_history) {
         const Real radsum = ri + rj;
         const Real r2 = d.squaredNorm();
         if (r2 >= radsum * radsum) {
-          dn[p] = 0;
-          shear[p].setZero();
+          if (dn[p] != 0) {  // contact just ended (or history handed over): clear it
+            dn[p] = 0;
+            shear[p].setZero();
+          }
           continue;
         }
         const Real r = std::sqrt(r2);

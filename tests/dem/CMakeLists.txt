@@ -6,3 +6,7 @@ softsand_add_test_exe(test_dem
   test_input.cpp
 )
 target_link_libraries(test_dem PRIVATE softsand_dem)
+
+# Manual benchmark driver (not registered with ctest).
+add_executable(bench_dem_manual bench_dem_main.cpp)
+target_link_libraries(bench_dem_manual PRIVATE softsand_dem softsand_flags)

@@ -1,0 +1,24 @@
+// Manual driver of the DEM benchmark (not a ctest test; `softsand bench dem` is the real entry).
+//   bench_dem_manual [particles] [data_file] [growth_steps]
+#include "dem/bench_dem.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+int main(int argc, char** argv) {
+  softsand::dem::DemBenchOptions opt;
+  if (argc > 1) opt.particles = std::atoll(argv[1]);
+  if (argc > 3) opt.growth_steps = std::atoll(argv[3]);
+  if (argc > 4) opt.growth_friction = std::atof(argv[4]);
+  opt.verbose = true;
+  if (argc > 2) opt.cache_file = argv[2];
+  const auto scene = softsand::dem::build_dem_bench_scene(opt);
+  std::printf("scene: %s\n", scene.describe().c_str());
+  for (int t : {1, 2}) {
+    const auto r = softsand::dem::run_dem_bench(scene, t, opt);
+    std::printf("threads %d: %.4g particle-steps/s wall (%.3f s for %lld steps), %.4g per CPU-s, %.0f bytes/particle, "
+                "%lld rebuilds\n", t, r.particle_steps_per_s, r.seconds, static_cast<long long>(r.steps),
+                r.particle_steps_per_cpu_s, r.bytes_per_particle, static_cast<long long>(r.rebuilds));
+  }
+}
