@@ -1,6 +1,9 @@
 #include "lbm/lattice.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <new>
@@ -30,7 +33,8 @@ std::string format_bytes(std::size_t b) {
 }  // namespace
 
 std::size_t memory_estimate(LatticeSize size) {
-  const double px = size.nx + 2.0, py = size.ny + 2.0, pz = size.nz + 2.0;
+  const double px = std::ceil((size.nx + 2.0) / kAlign) * kAlign, py = size.ny + 2.0,
+               pz = size.nz + 2.0;
   const double padded = px * py * pz;
   const double stride = std::ceil(padded / kAlign) * kAlign;
   const double populations = 2.0 * Q * stride * sizeof(double);
@@ -56,6 +60,8 @@ std::size_t available_memory() {
   return 0;
 }
 
+void Lattice::FreeDeleter::operator()(double* p) const { std::free(p); }
+
 Lattice::Lattice(LatticeSize size, LatticeOptions options) : size_(size) {
   if (size.nx <= 0 || size.ny <= 0 || size.nz <= 0) {
     std::ostringstream m;
@@ -73,21 +79,30 @@ Lattice::Lattice(LatticeSize size, LatticeOptions options) : size_(size) {
       << " is available; use a coarser grid (memory scales with dx^-3) or a smaller domain";
     throw InputError(m.str());
   }
-  px_ = size.nx + 2;
+  // Rows padded to a multiple of 8 doubles and the arrays shifted by 7, so that every
+  // interior row (x = 1) starts on a 64-byte line: the stores and the 9 loads with
+  // c_x = 0 are aligned vector accesses.
+  px_ = int(round_up(size.nx + 2, kAlign));
   py_ = size.ny + 2;
   pz_ = size.nz + 2;
   padded_ = Index(px_) * py_ * pz_;
   stride_ = round_up(padded_, kAlign);
   for (int i = 0; i < Q; ++i)
     offset_[i] = cx[i] + Index(px_) * (cy[i] + Index(py_) * cz[i]);
+  // 2 MiB alignment and MADV_HUGEPAGE: the kernel streams 38 arrays at once, and with
+  // 4 KiB pages the TLB misses of that many streams cost measurable bandwidth.
+  constexpr std::size_t huge = std::size_t(2) << 20;
+  const std::size_t bytes =
+      (std::size_t(2 * Q * stride_ + kAlign) * sizeof(double) + huge - 1) / huge * huge;
+  storage_.reset(static_cast<double*>(std::aligned_alloc(huge, bytes)));
+  if (!storage_) throw InputError("lattice allocation of " + format_bytes(need) + " failed (out of memory)");
+  madvise(storage_.get(), bytes, MADV_HUGEPAGE);  // advice only: failure is harmless
   try {
-    storage_.reset(new double[std::size_t(2 * Q * stride_ + kAlign)]);
     flags_.assign(std::size_t(padded_), fluid_flag);
   } catch (const std::bad_alloc&) {
     throw InputError("lattice allocation of " + format_bytes(need) + " failed (out of memory)");
   }
-  auto addr = reinterpret_cast<std::uintptr_t>(storage_.get());
-  double* base = storage_.get() + (((64 - addr % 64) % 64) / sizeof(double));
+  double* base = storage_.get() + (kAlign - 1);
   for (int i = 0; i < Q; ++i) {
     src_[i] = base + i * stride_;
     dst_[i] = base + (Q + i) * stride_;

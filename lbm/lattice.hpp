@@ -4,7 +4,8 @@
 //
 // Storage: structure of arrays, one contiguous array of doubles per direction i, over a
 // box padded by one ghost layer on every side (linear index n = x + px*(y + py*z), x in
-// [0, nx+1], interior x in [1, nx]). Two such lattices (src, dst): the kernel pulls
+// [0, nx+1], interior x in [1, nx]; px is nx + 2 rounded up to 8 so that interior rows
+// start on a cache line). Two such lattices (src, dst): the kernel pulls
 // f_i(x) = src_i(x - c_i), collides and writes dst_i(x) (two-lattice pull, fused
 // stream-collide); the arrays hold post-collision populations between steps.
 //
@@ -172,7 +173,10 @@ class Lattice {
   int px_, py_, pz_;
   Index padded_;
   Index offset_[Q];
-  std::unique_ptr<double[]> storage_;  // 2 * Q * stride_ doubles
+  struct FreeDeleter {
+    void operator()(double* p) const;
+  };
+  std::unique_ptr<double[], FreeDeleter> storage_;  // 2 * Q * stride_ doubles, 2 MiB aligned
   Index stride_;                        // doubles per direction array (64-byte multiple)
   std::array<double*, Q> src_{}, dst_{};
   std::vector<Flag> flags_;

@@ -1,8 +1,14 @@
-// Lattice geometry, boundary links, input refusals, checkpoints, thread independence.
+// Lattice geometry, boundary links, checkpoints, thread independence, watchdog, fields,
+// moving walls, velocity inlet, and a Hele-Shaw cell with a cylindrical inlet at constant
+// pressure and an open perimeter at p = 0.
 #include <doctest/doctest.h>
 
+#include <tbb/global_control.h>
+
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <limits>
 
 #include "core/error.hpp"
 #include "lbm/fields.hpp"
@@ -20,4 +26,187 @@ TEST_CASE("uniform rest state stays at rest in a periodic box") {
     CHECK(m.rho[c] == doctest::Approx(1.0).epsilon(1e-14));
     CHECK(std::abs(m.ux[c]) < 1e-15);
   }
+}
+
+namespace {
+
+// A busy little scene: walls, a solid block, a pressure inlet and outlet, a moving lid,
+// a body force, a perturbed initial state.
+void build_scene(Lattice& lat) {
+  const Flag in = lat.add_boundary({"inlet", BoundaryKind::pressure, 1.002});
+  const Flag out = lat.add_boundary({"outlet", BoundaryKind::pressure, 0.999});
+  const Flag lid = lat.add_boundary({"lid", BoundaryKind::moving_wall, 1.0, {0.02, 0, 0.01}});
+  lat.set_face(Face::x_min, in);
+  lat.set_face(Face::x_max, out);
+  lat.set_face(Face::y_min, solid_flag);
+  lat.set_face(Face::y_max, lid);
+  lat.mark(solid_flag, [](int i, int j, int k) { return i > 8 && i < 12 && j < 6 && k > 2; });
+  lat.set_equilibrium([](int i, int j, int k) { return 1.0 + 1e-3 * std::sin(i + 2 * j + 3 * k); },
+                      [](int i, int j, int k) {
+                        return std::array<double, 3>{0.01 * std::cos(j), 0.005 * std::sin(i * k), 0};
+                      });
+}
+
+std::vector<double> run_scene(CollisionKind kind, int threads, int steps) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+  Lattice lat({23, 17, 9});
+  build_scene(lat);
+  Solver s(lat, {kind, 0.7}, {1e-6, 0, 2e-6});
+  s.run(steps);
+  return lat.save_populations();
+}
+
+}  // namespace
+
+TEST_CASE("results are bitwise identical on 1 and 2 threads") {
+  for (auto kind : {CollisionKind::bgk, CollisionKind::trt, CollisionKind::regularized}) {
+    const auto a = run_scene(kind, 1, 30), b = run_scene(kind, 2, 30);
+    REQUIRE(a.size() == b.size());
+    CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+  }
+}
+
+TEST_CASE("a restored checkpoint continues bitwise identically") {
+  Lattice lat({23, 17, 9});
+  build_scene(lat);
+  Solver s(lat, {CollisionKind::trt, 0.7}, {1e-6, 0, 2e-6});
+  s.run(20);
+  const auto saved = lat.save_populations();
+  s.run(25);
+  const auto direct = lat.save_populations();
+
+  Lattice lat2({23, 17, 9});
+  build_scene(lat2);
+  lat2.load_populations(saved);
+  Solver s2(lat2, {CollisionKind::trt, 0.7}, {1e-6, 0, 2e-6});
+  s2.set_steps_done(20);
+  s2.run(25);
+  const auto restarted = lat2.save_populations();
+  REQUIRE(direct.size() == restarted.size());
+  CHECK(std::memcmp(direct.data(), restarted.data(), direct.size() * sizeof(double)) == 0);
+  CHECK(s2.steps_done() == 45);
+  CHECK_THROWS_AS(lat2.load_populations(std::vector<double>(10)), InputError);
+}
+
+TEST_CASE("Couette flow between a fixed and a moving wall is linear (exact)") {
+  const int H = 10;
+  Lattice lat({1, H, 1});
+  const double uw = 0.03;
+  const Flag lid = lat.add_boundary({"lid", BoundaryKind::moving_wall, 1.0, {uw, 0, 0}});
+  lat.set_face(Face::y_min, solid_flag);
+  lat.set_face(Face::y_max, lid);
+  for (auto kind : {CollisionKind::bgk, CollisionKind::trt, CollisionKind::regularized}) {
+    lat.set_equilibrium(1.0, {0, 0, 0});
+    Solver s(lat, {kind, 0.9});
+    s.run(6000);
+    const auto m = lattice_moments(lat, {0, 0, 0});
+    for (int j = 0; j < H; ++j)
+      CHECK(m.ux[std::size_t(j)] == doctest::Approx(uw * (j + 0.5) / H).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("velocity inlet: the imposed flux goes through the channel") {
+  // Plug inflow u_in at x = -1/2 (moving-wall links), pressure outlet at x = L - 1/2,
+  // plates at y. The steady flux through every cross-section is u_in H (rho ~ 1).
+  const int L = 24, H = 8;
+  Lattice lat({L, H, 1});
+  const double uin = 0.01;
+  const Flag in = lat.add_boundary({"inflow", BoundaryKind::moving_wall, 1.0, {uin, 0, 0}});
+  const Flag out = lat.add_boundary({"outlet", BoundaryKind::pressure, 1.0});
+  lat.set_face(Face::x_min, in);
+  lat.set_face(Face::x_max, out);
+  lat.set_face(Face::y_min, solid_flag);
+  lat.set_face(Face::y_max, solid_flag);
+  Solver s(lat, {CollisionKind::trt, 0.8});
+  s.run(8000);
+  const auto m = lattice_moments(lat, {0, 0, 0});
+  for (int i : {2, L / 2, L - 3}) {
+    double flux = 0;
+    for (int j = 0; j < H; ++j) flux += m.rho[std::size_t(i + L * j)] * m.ux[std::size_t(i + L * j)];
+    CHECK(flux == doctest::Approx(uin * H).epsilon(0.02));
+  }
+}
+
+TEST_CASE("watchdog: a non-finite cell is caught with its coordinates; fields refuse NaN") {
+  Lattice lat({8, 6, 4});
+  Solver s(lat, {CollisionKind::trt, 0.8}, {0, 0, 0}, {5, 0.5, 0.4});
+  s.run(3);
+  lat.f(3)[lat.index(5, 2, 1)] = std::numeric_limits<double>::quiet_NaN();
+  const auto rep = s.scan();
+  CHECK_FALSE(rep.ok);
+  CHECK(rep.i == 5);
+  CHECK(rep.j == 2);
+  CHECK(rep.k == 1);
+  CHECK(rep.message.find("cell (5, 2, 1)") != std::string::npos);
+  CHECK_THROWS_AS(s.check(), InstabilityError);
+  CHECK_THROWS_AS(fluid_fields(lat, LbmUnits::from_tau(1e-4, 0.8, 1e-6, 1000), {0, 0, 0}),
+                  InstabilityError);
+  // Within one interval of the watchdog, run() throws.
+  CHECK_THROWS_AS(s.run(5), InstabilityError);
+}
+
+TEST_CASE("fields in SI units") {
+  Lattice lat({4, 3, 2});
+  const LbmUnits u = LbmUnits::from_dt(1e-4, 1e-5, 1e-6, 1000);  // c = dx/dt = 10 m/s
+  lat.set_equilibrium(1.003, {0.01, -0.02, 0.0});
+  lat.set_flag(0, 0, 0, solid_flag);
+  lat.finalize();
+  const auto f = fluid_fields(lat, u, {0, 0, 0});
+  CHECK(f.pressure.size() == 24);
+  CHECK(f.velocity.size() == 72);
+  CHECK(f.flag[0] == solid_flag);
+  CHECK(f.velocity[0] == 0.0);
+  CHECK(f.pressure[1] == doctest::Approx(0.003 / 3.0 * 1000 * 100));  // Pa
+  CHECK(f.velocity[3] == doctest::Approx(0.1));                       // m/s
+  CHECK(f.velocity[4] == doctest::Approx(-0.2));
+  CHECK(f.density[1] == doctest::Approx(1003.0));
+}
+
+namespace {
+
+// Hele-Shaw cell: plates at z (gap 4 cells), inlet disk r < r0 = 4 at rho_in, everything
+// beyond R = 21 at rho = 1 (p = 0). The exact Stokes solution is parabolic across the gap
+// with the logarithmic pressure p(r) = p_in ln(R/r) / ln(R/r0). Returns the largest
+// |p - p_log| / p_in on the mid-plane between r0 + 2 and R - 2.
+double hele_shaw_error(BoundaryKind kind) {
+  const int N = 48, gap = 4;
+  const double c = 0.5 * (N - 1), r0 = 4.0, R = 21.0, drho = 1e-3;
+  Lattice lat({N, N, gap});
+  const Flag inlet = lat.add_boundary({"inlet", kind, 1.0 + drho});
+  const Flag outer = lat.add_boundary({"outer perimeter", kind, 1.0});
+  lat.set_face(Face::z_min, solid_flag);
+  lat.set_face(Face::z_max, solid_flag);
+  lat.mark(inlet, [&](int i, int j, int) { return std::hypot(i - c, j - c) < r0; });
+  lat.mark(outer, [&](int i, int j, int) { return std::hypot(i - c, j - c) > R; });
+  Solver s(lat, {CollisionKind::trt, 0.8, 3.0 / 16.0});
+  s.run(3000);
+  const auto m = lattice_moments(lat, {0, 0, 0});
+  double worst = 0;
+  int samples = 0;
+  for (int i = 0; i < N; ++i) {
+    const int j = N / 2, k = gap / 2;
+    const double r = std::hypot(i - c, j - c);
+    if (r < r0 + 2 || r > R - 2) continue;
+    const std::size_t n = std::size_t(i + N * (j + N * k));
+    const double ref = drho * std::log(R / r) / std::log(R / r0);
+    worst = std::max(worst, std::abs(m.rho[n] - 1.0 - ref) / drho);
+    ++samples;
+    CHECK(m.ux[n] * (i - c) / r > 0);  // outward
+  }
+  CHECK(samples >= 20);
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("Hele-Shaw cell: cylindrical inlet at constant pressure, open perimeter at p = 0") {
+  // Measured: at r0/h = 1 both pressure schemes make the inlet act smaller than drawn
+  // (effective r0 ~ 0.75 r0 with pressure, ~0.9 r0 with pressure_abb); at r0 = 8, h = 4
+  // the errors were 2.8% and 0.5%. The asserted bounds are those measurements + margin.
+  const double e_nee = hele_shaw_error(BoundaryKind::pressure);
+  const double e_abb = hele_shaw_error(BoundaryKind::pressure_abb);
+  std::printf("Hele-Shaw radial r0/h = 1: max |p - p_log| / p_in: pressure %.3f, pressure_abb %.3f\n",
+              e_nee, e_abb);
+  CHECK(e_nee < 0.12);
+  CHECK(e_abb < 0.06);
 }
