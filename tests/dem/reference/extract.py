@@ -3,7 +3,7 @@
 
 Usage: extract.py KIND SCENE FILE [key=value ...]
 Prints rows "scene,quantity,value,unit" (no header) on stdout.
-KIND is one of pp_normal, pw_normal, pw_oblique, cohesive_pair, pw_cohesive, coulomb.
+KIND is one of pp_normal, pw_normal, pw_oblique, cohesive_pair, pw_cohesive, coulomb, packing.
 Only the Python standard library is used.
 """
 import math
@@ -222,8 +222,22 @@ def coulomb(scene, rows, p):
     out(scene, "Ft_over_mu_absFnet", ft / (mu * abs(fn)), "1")
 
 
+def packing(scene, rows, p):
+    # columns: step ke_trans ke_rot contacts x1 y1 z1 vx1 omegax1 fx1 (every step from step 1)
+    names = ["ke_trans", "ke_rot", "contacts", "x_atom1", "y_atom1", "z_atom1", "vx_atom1",
+             "omegax_atom1", "fx_atom1"]
+    units = ["J", "J", "1", "m", "m", "m", "m/s", "rad/s", "N"]
+    bystep = {int(r[0]): r for r in rows}
+    for st in (1, 10, 100, 1000, 2000):
+        r = bystep[st]
+        for k, (nm, u) in enumerate(zip(names, units)):
+            v = r[k + 1]
+            out(scene, f"{nm}_step{st}", int(v) if nm == "contacts" else v, u)
+
+
 KINDS = {"pp_normal": pp_normal, "pw_normal": pw_normal, "pw_oblique": pw_oblique,
-         "cohesive_pair": cohesive_pair, "pw_cohesive": pw_cohesive, "coulomb": coulomb}
+         "cohesive_pair": cohesive_pair, "pw_cohesive": pw_cohesive, "coulomb": coulomb,
+         "packing": packing}
 
 if __name__ == "__main__":
     kind, scene, path = sys.argv[1:4]

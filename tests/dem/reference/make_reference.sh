@@ -50,5 +50,8 @@ run coulomb_with_cohesion.in cc_off.txt -var reduce off
 run coulomb_with_cohesion.in cc_on.txt -var reduce on
 "$py" "$here/extract.py" coulomb coulomb_with_cohesion_tangential_reduce_on "$work/cc_on.txt" >> "$tmp"
 
+run packing_periodic.in pk.txt -var data "$here/liggghts/packing_500.data"
+"$py" "$here/extract.py" packing packing_periodic_500 "$work/pk.txt" >> "$tmp"
+
 mv "$tmp" "$csv"
 echo "wrote $csv ($(($(wc -l < "$csv") - 1)) rows)"
