@@ -2,8 +2,9 @@
 # Builds the Palabos peer (palabos_peer.cpp) against Debian's Palabos 1.5 (libplb-dev) and times
 # it on a fully periodic N^3 D3Q19 box.
 #
-# Usage: bench/palabos/build_and_run.sh [--n N] [--warm W] [--iters I] [--ranks 1|2] [--trt]
-#   defaults: N = 128, W = 5 warm-up iterations, I = 30 timed iterations, 1 rank, BGK only.
+# Usage: bench/palabos/build_and_run.sh [--n N] [--warm W] [--iters I] [--reps R] [--ranks 1|2] [--trt]
+#   defaults: N = 128, W = 5 warm-up iterations, I = 30 timed iterations, R = 1, 1 rank, BGK only.
+#   --reps R times the I iterations R times back to back and keeps the fastest (shared machine).
 #   --ranks 2 also runs on 2 MPI ranks; --trt also times Palabos' TRTdynamics.
 # Prints on stdout, one per line:
 #   palabos_mlups_1t=<value>          (always; BGK, 1 rank)
@@ -15,15 +16,16 @@
 # reused while palabos_peer.cpp is unchanged. The softsand build never needs any of this.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-n=128; warm=5; iters=30; ranks=1; trt=0
+n=128; warm=5; iters=30; reps=1; ranks=1; trt=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --n) n="$2"; shift 2;;
     --warm) warm="$2"; shift 2;;
     --iters) iters="$2"; shift 2;;
+    --reps) reps="$2"; shift 2;;
     --ranks) ranks="$2"; shift 2;;
     --trt) trt=1; shift;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0;;
     *) echo "build_and_run.sh: unknown argument '$1'" >&2; exit 2;;
   esac
 done
@@ -69,9 +71,9 @@ export OMPI_MCA_mpi_yield_when_idle="${OMPI_MCA_mpi_yield_when_idle:-1}"
 run_one() {  # run_one NRANKS OP -> prints the mlups value
   local np="$1" op="$2" out
   if [ "$np" = 1 ]; then
-    out="$("$exe" "$n" "$warm" "$iters" "$op" 2>&1)" || { echo "$out" >&2; return 1; }
+    out="$("$exe" "$n" "$warm" "$iters" "$op" 0.6 "$reps" 2>&1)" || { echo "$out" >&2; return 1; }
   else
-    out="$("${mpirun_cmd[@]}" -np "$np" "$exe" "$n" "$warm" "$iters" "$op" 2>&1)" || { echo "$out" >&2; return 1; }
+    out="$("${mpirun_cmd[@]}" -np "$np" "$exe" "$n" "$warm" "$iters" "$op" 0.6 "$reps" 2>&1)" || { echo "$out" >&2; return 1; }
   fi
   [ "${PALABOS_PEER_VERBOSE:-0}" = 1 ] && echo "$out" >&2
   local v

@@ -2,8 +2,9 @@
 // BGK or TRT (Palabos 1.5's TRTdynamics, fixed odd-moment rate s- = 1.1), timed with
 // Palabos' own collideAndStream().
 //
-// Usage: palabos_peer [N=128] [WARM=10] [ITERS=50] [bgk|trt] [TAU=0.6]
-// Prints (rank 0 only):  mlups=<value>   (million lattice-cell updates per second, wall clock)
+// Usage: palabos_peer [N=128] [WARM=10] [ITERS=50] [bgk|trt] [TAU=0.6] [REPS=1]
+// Prints (rank 0 only):  mlups=<value>   (million lattice-cell updates per second, wall clock;
+// with REPS > 1, ITERS iterations are timed REPS times back to back and the fastest counts)
 //
 // Initial state: equilibrium at rho = 1 with a small Taylor-Green-like velocity field
 // (amplitude 0.01 in lattice units), so the collision does real work from the first step.
@@ -79,9 +80,11 @@ int main(int argc, char* argv[]) {
     const plint iters = argOr(argc, argv, 3, 50);
     const std::string op = argc > 4 ? argv[4] : "bgk";
     const T tau = argc > 5 ? std::atof(argv[5]) : 0.6;
+    const plint reps = argOr(argc, argv, 6, 1);
     const T omega = 1.0 / tau;
-    if (n < 4 || warm < 0 || iters < 1 || (op != "bgk" && op != "trt") || !(tau > 0.5)) {
-        pcout << "usage: palabos_peer [N>=4] [WARM>=0] [ITERS>=1] [bgk|trt] [TAU>0.5]" << std::endl;
+    if (n < 4 || warm < 0 || iters < 1 || reps < 1 || (op != "bgk" && op != "trt") || !(tau > 0.5)) {
+        pcout << "usage: palabos_peer [N>=4] [WARM>=0] [ITERS>=1] [bgk|trt] [TAU>0.5] [REPS>=1]"
+              << std::endl;
         return 2;
     }
 
@@ -98,22 +101,30 @@ int main(int argc, char* argv[]) {
 
     for (plint i = 0; i < warm; ++i) lattice.collideAndStream();
 
+    double secs = 0.0;
+    for (plint r = 0; r < reps; ++r) {
 #ifdef PLB_MPI_PARALLEL
-    MPI_Barrier(MPI_COMM_WORLD);
+        MPI_Barrier(MPI_COMM_WORLD);
 #endif
-    const auto t0 = std::chrono::steady_clock::now();
-    for (plint i = 0; i < iters; ++i) lattice.collideAndStream();
+        const auto t0 = std::chrono::steady_clock::now();
+        for (plint i = 0; i < iters; ++i) lattice.collideAndStream();
 #ifdef PLB_MPI_PARALLEL
-    MPI_Barrier(MPI_COMM_WORLD);
+        MPI_Barrier(MPI_COMM_WORLD);
 #endif
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+#ifdef PLB_MPI_PARALLEL
+        // every rank must agree on the time (rank 0 prints it)
+        MPI_Bcast(&s, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+#endif
+        if (r == 0 || s < secs) secs = s;
+    }
 
     // sanity: the mean density must stay 1 (periodic box, mass conserved)
     const T rhoMean = computeAverageDensity(lattice);
     const double cells = (double)n * (double)n * (double)n;
     pcout << "palabos_peer: N=" << n << " op=" << op << " tau=" << tau
           << " ranks=" << global::mpi().getSize() << " warm=" << warm << " iters=" << iters
-          << " seconds=" << secs << " mean_rho=" << rhoMean << std::endl;
+          << " reps=" << reps << " best_seconds=" << secs << " mean_rho=" << rhoMean << std::endl;
     if (!(std::fabs(rhoMean - 1.0) < 1e-6)) {
         pcout << "palabos_peer: mean density drifted, result rejected" << std::endl;
         return 1;
