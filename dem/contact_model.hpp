@@ -84,16 +84,16 @@ struct HertzHistory {
 // Cohesion off: the loops instantiated with it contain no cohesion code.
 struct NoCohesion {
   static constexpr bool enabled = false;
-  static inline Real pair(Real, Real, Real, Real) { return 0.0; }
+  static inline Real pair(Real, Real, Real, Real, Real) { return 0.0; }
   static inline Real wall(Real, Real, Real) { return 0.0; }
 };
 
 // SJKR cohesion: normal force -Ch A (N, along en; negative = attractive).
 struct SjkrCohesion {
   static constexpr bool enabled = true;
-  // ch: Pa; r: centre distance; ri, rj: radii.
-  static inline Real pair(Real ch, Real r, Real ri, Real rj) {
-    const Real a = -0.25 * std::numbers::pi * ((r - ri - rj) * (r + ri - rj) * (r - ri + rj) * (r + ri + rj)) / (r * r);
+  // ch: Pa; r: centre distance, rinv = 1/r; ri, rj: radii.
+  static inline Real pair(Real ch, Real r, Real rinv, Real ri, Real rj) {
+    const Real a = -0.25 * std::numbers::pi * ((r - ri - rj) * (r + ri - rj) * (r - ri + rj) * (r + ri + rj)) * (rinv * rinv);
     return -ch * a;
   }
   // r: distance from the particle centre to the wall contact point.

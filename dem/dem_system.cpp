@@ -45,8 +45,7 @@ std::size_t cap_bytes(const V& v) {
 }  // namespace
 
 std::size_t PairList::bytes() const {
-  return cap_bytes(start) + cap_bytes(j) + cap_bytes(shift) + cap_bytes(shear) + cap_bytes(force) + cap_bytes(tor) +
-         cap_bytes(dn) + cap_bytes(rev_start) + cap_bytes(rev);
+  return cap_bytes(start) + cap_bytes(j) + cap_bytes(shift) + cap_bytes(shear) + cap_bytes(out) + cap_bytes(dn) + cap_bytes(rev_start) + cap_bytes(rev);
 }
 std::size_t WallContactList::bytes() const {
   return cap_bytes(wall_start) + cap_bytes(particle) + cap_bytes(shear) + cap_bytes(force) + cap_bytes(torque_p) +
@@ -279,8 +278,7 @@ void DemSystem::build_lists(const std::vector<Vec3>& pos, const std::vector<Vec3
   sized(L.j);
   sized(L.shift);
   sized(L.shear);
-  sized(L.force);
-  sized(L.tor);
+  sized(L.out);
   sized(L.dn);
   parallel_for(n, [&](std::size_t i) {
     std::size_t p = static_cast<std::size_t>(L.start[i]);
@@ -288,8 +286,7 @@ void DemSystem::build_lists(const std::vector<Vec3>& pos, const std::vector<Vec3
       L.j[p] = static_cast<std::int32_t>(j);
       L.shift[p] = code;
       L.shear[p].setZero();
-      L.force[p].setZero();
-      L.tor[p].setZero();
+      L.out[p] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
       L.dn[p] = 0;
       ++p;
     });
@@ -459,11 +456,11 @@ void DemSystem::pair_pass(bool update_history) {
   const std::int32_t* J = L.j.data();
   const std::uint8_t* S = L.shift.data();
   Vec3* shear = L.shear.data();
-  Vec3* force = L.force.data();
-  Vec3* tor = L.tor.data();
+  PairList::Out* out = L.out.data();
   Real* dn = L.dn.data();
   const Vec3* shifts = shifts_.data();
-  parallel_for_chunks(n, [&](std::size_t b, std::size_t e) {
+  // Capture by value: the loop then keeps the array pointers in registers.
+  parallel_for_chunks(n, [=](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       const Vec3 xi = X[i], vi = V[i], wi = Wm[i];
       const Real ri = R[i], mi = M[i];
@@ -479,11 +476,17 @@ void DemSystem::pair_pass(bool update_history) {
           if (dn[p] != 0) {  // contact just ended (or history handed over): clear it
             dn[p] = 0;
             shear[p].setZero();
+            out[p] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
           }
           continue;
         }
         const Real r = std::sqrt(r2);
-        const Vec3 en = d / r;
+        const Real mj = M[j];
+        const Real msum = mi + mj;
+        // One division for 1/r, 1/(Ri+Rj) and 1/(mi+mj).
+        const Real q = 1.0 / (r * radsum * msum);
+        const Real rinv = q * radsum * msum;
+        const Vec3 en = d * rinv;
         const Real deltan = radsum - r;
         const Real cri = ri - 0.5 * deltan, crj = rj - 0.5 * deltan;
         const Vec3 vr = vi - V[j];
@@ -492,17 +495,16 @@ void DemSystem::pair_pass(bool update_history) {
         ContactKinematics k;
         k.en = en;
         k.deltan = deltan;
-        k.reff = ri * rj / radsum;
-        const Real mj = M[j];
-        k.meff = mi * mj / (mi + mj);
+        k.reff = ri * rj * (q * r * msum);
+        k.meff = mi * mj * (q * r * radsum);
         k.vn = vn;
         k.vtr = (vr - vn * en) - wr.cross(en);
         const PairCoeffs& c = row[static_cast<std::size_t>(T[j])];
         const ContactForce cf = HertzHistory::force(c, k, shear[p], dt, update_history);
         Real fn = cf.fn;
-        if constexpr (Coh::enabled) fn += Coh::pair(c.cohesion, r, ri, rj);
-        force[p] = fn * en + cf.ft;
-        tor[p] = en.cross(cf.ft);
+        if constexpr (Coh::enabled) fn += Coh::pair(c.cohesion, r, rinv, ri, rj);
+        const Vec3 tor = en.cross(cf.ft);
+        out[p] = {fn * en + cf.ft, -cri * tor, -crj * tor};
         dn[p] = deltan;
       }
     }
@@ -573,23 +575,21 @@ void DemSystem::gather() {
   const bool grav = settings_.gravity;
   const Vec3 g = settings_.g;
   const bool ext = !store_.ext_f.empty();
-  parallel_for_chunks(n, [&](std::size_t b, std::size_t e) {
+  ParticleStore& P = store_;
+  parallel_for_chunks(n, [=, &P, &L, &W](std::size_t b, std::size_t e) {
+    ParticleStore& store_ = P;  // shadows the member: keeps pointers local
     for (std::size_t i = b; i < e; ++i) {
       Vec3 F = Vec3::Zero(), Tq = Vec3::Zero();
-      const Real ri = store_.radius[i];
+      const PairList::Out* out = L.out.data();
       for (std::int32_t pp = L.start[i]; pp < L.start[i + 1]; ++pp) {
-        const std::size_t p = static_cast<std::size_t>(pp);
-        if (L.dn[p] > 0) {
-          F += L.force[p];
-          Tq -= (ri - 0.5 * L.dn[p]) * L.tor[p];
-        }
+        const PairList::Out& o = out[static_cast<std::size_t>(pp)];
+        F += o.f;
+        Tq += o.ti;
       }
       for (std::int32_t k = L.rev_start[i]; k < L.rev_start[i + 1]; ++k) {
-        const std::size_t p = static_cast<std::size_t>(L.rev[static_cast<std::size_t>(k)]);
-        if (L.dn[p] > 0) {
-          F -= L.force[p];
-          Tq -= (ri - 0.5 * L.dn[p]) * L.tor[p];
-        }
+        const PairList::Out& o = out[static_cast<std::size_t>(L.rev[static_cast<std::size_t>(k)])];
+        F -= o.f;
+        Tq += o.tj;
       }
       if constexpr (Walls) {
         for (std::int32_t k = W.p_start[i]; k < W.p_start[i + 1]; ++k) {
@@ -788,8 +788,9 @@ DemState DemSystem::state() const {
         s.contact_ids.push_back(store_.id[i]);
         s.contact_ids.push_back(store_.id[static_cast<std::size_t>(pairs_.j[q])]);
         put3(s.contact_shear, pairs_.shear[q]);
-        put3(s.contact_force, pairs_.force[q]);
-        put3(s.contact_tor, pairs_.tor[q]);
+        put3(s.contact_force, pairs_.out[q].f);
+        put3(s.contact_torque_i, pairs_.out[q].ti);
+        put3(s.contact_torque_j, pairs_.out[q].tj);
         s.contact_dn.push_back(pairs_.dn[q]);
       }
   }
@@ -832,7 +833,8 @@ void DemSystem::set_state(const DemState& s) {
   const std::size_t nc = s.contact_ids.size() / 2;
   need(s.contact_shear.size(), 3 * nc, "contact_shear");
   need(s.contact_force.size(), 3 * nc, "contact_force");
-  need(s.contact_tor.size(), 3 * nc, "contact_tor");
+  need(s.contact_torque_i.size(), 3 * nc, "contact_torque_i");
+  need(s.contact_torque_j.size(), 3 * nc, "contact_torque_j");
   need(s.contact_dn.size(), nc, "contact_dn");
   const std::size_t nwc = s.wall_contact_ids.size() / 2;
   need(s.wall_contact_shear.size(), 3 * nwc, "wall_contact_shear");
@@ -891,8 +893,8 @@ void DemSystem::set_state(const DemState& s) {
       const bool same = s.contact_ids[2 * k] == a;
       const Real sg = same ? 1.0 : -1.0;
       pairs_.shear[q] = sg * get3(s.contact_shear, k);
-      pairs_.force[q] = sg * get3(s.contact_force, k);
-      pairs_.tor[q] = get3(s.contact_tor, k);
+      const Vec3 ti = get3(s.contact_torque_i, k), tj = get3(s.contact_torque_j, k);
+      pairs_.out[q] = {sg * get3(s.contact_force, k), same ? ti : tj, same ? tj : ti};
       pairs_.dn[q] = s.contact_dn[k];
     }
   }

@@ -112,7 +112,7 @@ std::vector<Mat3> particle_stress(const DemSystem& s) {
     auto add = [&](std::size_t o, std::size_t q) {
       if (L.dn[q] <= 0) return;
       const Vec3 d = s.pair_vector(o, q);  // from the partner (image) to the owner
-      const Vec3& F = L.force[q];          // on the owner
+      const Vec3& F = L.out[q].f;          // on the owner
       if (F.dot(d) <= 0) return;           // net attractive: not counted
       acc -= d * F.transpose();            // r^ic f^ic is -d F for both sides
     };
