@@ -50,13 +50,13 @@ double triad_gbs(int repeats) {
   return 24.0 * double(n) / best * 1e-9;
 }
 
-template <class Op>
-double time_operator(Lattice& lat, const Op& op, int steps, int repeats) {
-  step(lat, op, NoForce{});  // warm-up (also finalizes)
+template <class Op, class Stores = OrdinaryStores>
+double time_operator(Lattice& lat, const Op& op, int steps, int repeats, Stores stores = {}) {
+  step(lat, op, NoForce{}, stores);  // warm-up (also finalizes)
   double best = 1e300;
   for (int r = 0; r < repeats; ++r) {
     const auto t0 = Clock::now();
-    for (int s = 0; s < steps; ++s) step(lat, op, NoForce{});
+    for (int s = 0; s < steps; ++s) step(lat, op, NoForce{}, stores);
     best = std::min(best, seconds_since(t0));
   }
   return double(lat.size().cells()) * steps / best * 1e-6;
@@ -90,6 +90,10 @@ LbmBenchResult bench_lbm(int threads, int n, int steps, int repeats) {
   r.mlups_bgk = time_operator(lat, Bgk(tau), steps, repeats);
   r.mlups_trt = time_operator(lat, Trt(tau, 3.0 / 16.0), steps, repeats);
   r.mlups_regularized = time_operator(lat, Regularized(tau), steps, repeats);
+#if defined(__AVX512F__)
+  r.mlups_bgk_streaming = time_operator(lat, Bgk(tau), steps, repeats, StreamingStores{});
+  r.mlups_trt_streaming = time_operator(lat, Trt(tau, 3.0 / 16.0), steps, repeats, StreamingStores{});
+#endif
   r.fraction_bgk = r.mlups_bgk / r.roofline_mlups;
   r.fraction_trt = r.mlups_trt / r.roofline_mlups;
   return r;
@@ -106,6 +110,8 @@ std::string LbmBenchResult::text() const {
     << "  BGK " << mlups_bgk << " MLUPS (" << 100 * fraction_bgk << "% of roofline), TRT "
     << mlups_trt << " MLUPS (" << 100 * fraction_trt << "%), regularized " << mlups_regularized
     << " MLUPS\n"
+    << "  with non-temporal stores (304 B per update, roofline " << triad_gbs_actual * 1e3 / 304.0
+    << " MLUPS): BGK " << mlups_bgk_streaming << ", TRT " << mlups_trt_streaming << " MLUPS\n"
     << "  (shared machine: timings are noisy; best of repeats)\n";
   return s.str();
 }

@@ -18,6 +18,7 @@ struct LbmBenchResult {
   int n = 128;
   int steps = 0;
   double mlups_bgk = 0, mlups_trt = 0, mlups_regularized = 0;
+  double mlups_bgk_streaming = 0, mlups_trt_streaming = 0;  // non-temporal stores (AVX-512)
   double triad_gbs_stream = 0;  // STREAM convention: 24 B per element
   double triad_gbs_actual = 0;  // with the write-allocate: 32 B per element
   double bytes_per_cell = 456;

@@ -52,7 +52,7 @@ struct CellForce {
 };
 
 // Second-order equilibrium f_i^eq = w_i rho (1 + 3 c.u + 9/2 (c.u)^2 - 3/2 u^2).
-inline void equilibrium(double rho, double ux, double uy, double uz, double (&feq)[Q]) {
+[[gnu::always_inline]] inline void equilibrium(double rho, double ux, double uy, double uz, double (&feq)[Q]) {
   const double usq = 1.5 * (ux * ux + uy * uy + uz * uz);
   static_for<Q>([&](auto I) {
     constexpr int i = I;
@@ -62,7 +62,7 @@ inline void equilibrium(double rho, double ux, double uy, double uz, double (&fe
 }
 
 // Density and Guo velocity of a population set with force density F.
-inline void moments(const double (&f)[Q], double Fx, double Fy, double Fz, double& rho,
+[[gnu::always_inline]] inline void moments(const double (&f)[Q], double Fx, double Fy, double Fz, double& rho,
                     double& ux, double& uy, double& uz) {
   double r = 0, jx = 0, jy = 0, jz = 0;
   static_for<Q>([&](auto I) {

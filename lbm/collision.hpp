@@ -35,7 +35,7 @@ struct Bgk {
   explicit Bgk(double tau) : omega(1.0 / tau) {}
 
   template <bool Forced>
-  void collide(Cell& c) const {
+  [[gnu::always_inline]] void collide(Cell& c) const {
     const double usq = 1.5 * (c.ux * c.ux + c.uy * c.uy + c.uz * c.uz);
     const double rw = c.rho * omega;
     [[maybe_unused]] const double kf = 1.0 - 0.5 * omega;
@@ -63,7 +63,7 @@ struct Trt {
   }
 
   template <bool Forced>
-  void collide(Cell& c) const {
+  [[gnu::always_inline]] void collide(Cell& c) const {
     const double usq = 1.5 * (c.ux * c.ux + c.uy * c.uy + c.uz * c.uz);
     const double kp = 1.0 - 0.5 * omega_plus, km = 1.0 - 0.5 * omega_minus;
     [[maybe_unused]] const double uF = c.ux * c.Fx + c.uy * c.Fy + c.uz * c.Fz;
@@ -97,7 +97,7 @@ struct Regularized {
   explicit Regularized(double tau) : omega(1.0 / tau) {}
 
   template <bool Forced>
-  void collide(Cell& c) const {
+  [[gnu::always_inline]] void collide(Cell& c) const {
     const double usq = 1.5 * (c.ux * c.ux + c.uy * c.uy + c.uz * c.uz);
     [[maybe_unused]] const double uF = c.ux * c.Fx + c.uy * c.Fy + c.uz * c.Fz;
     double feq[Q], half_s[Q];

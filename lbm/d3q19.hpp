@@ -23,16 +23,18 @@ constexpr int opposite(int i) { return i == 0 ? 0 : (i <= 9 ? i + 9 : i - 9); }
 
 // Calls f(std::integral_constant<int, I>{}) for I = 0..N-1, fully unrolled at compile time,
 // so that c_i and w_i are constants in the body and products with zero components vanish.
+template <class F, int... I>
+[[gnu::always_inline]] inline void static_for_impl(F& f, std::integer_sequence<int, I...>) {
+  (f(std::integral_constant<int, I>{}), ...);
+}
 template <int N, class F>
-inline void static_for(F&& f) {
-  [&]<int... I>(std::integer_sequence<int, I...>) {
-    (f(std::integral_constant<int, I>{}), ...);
-  }(std::make_integer_sequence<int, N>{});
+[[gnu::always_inline]] inline void static_for(F&& f) {
+  static_for_impl(f, std::make_integer_sequence<int, N>{});
 }
 
 // x if a == +1, -x if a == -1 (a != 0).
 template <int a>
-inline double signed_term(double x) {
+[[gnu::always_inline]] inline double signed_term(double x) {
   if constexpr (a > 0) return x;
   else return -x;
 }
@@ -40,7 +42,7 @@ inline double signed_term(double x) {
 // c_I . (x, y, z) with only the nonzero components of c_I evaluated (no 0 * x terms,
 // which the compiler may not drop without -ffast-math).
 template <int I>
-inline double cdot(double x, double y, double z) {
+[[gnu::always_inline]] inline double cdot(double x, double y, double z) {
   constexpr int a = cx[I], b = cy[I], c = cz[I];
   if constexpr (a != 0 && b != 0) return signed_term<a>(x) + signed_term<b>(y);
   else if constexpr (a != 0 && c != 0) return signed_term<a>(x) + signed_term<c>(z);

@@ -12,6 +12,10 @@
 // (cell.hpp). The inner loop over a run is free of branches and vectorises (SoA, unit
 // stride for every direction).
 #include <algorithm>
+#include <cstdint>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include "core/parallel.hpp"
 #include "lbm/cell.hpp"
@@ -71,10 +75,29 @@ void apply_boundaries(Lattice& lat, const Force& force) {
       256);
 }
 
+// Pull-stream, moments, collide for one cell n; post-collision populations in c.f.
+template <class Op, class Force>
+[[gnu::always_inline]] inline void update_cell(const double* const* s, const Index* o, Index n, const Op& op,
+                        const Force& force, Cell& c) {
+  static_for<Q>([&](auto I) { c.f[I] = s[I][n - o[I]]; });
+  force.at(n, c.Fx, c.Fy, c.Fz);
+  moments(c.f, c.Fx, c.Fy, c.Fz, c.rho, c.ux, c.uy, c.uz);
+  c.n = n;
+  op.template collide<Force::active>(c);
+}
+
+// Store policy of the kernel. Ordinary stores make the CPU read each destination line
+// before overwriting it (write-allocate: 456 B per cell update instead of 304 B).
+// StreamingStores computes 8 cells into a local block and writes it with non-temporal
+// stores on aligned 64-byte lines, which skip the write-allocate.
+struct OrdinaryStores {};
+struct StreamingStores {};
+
 // Pull-stream, moments, collide, store, over [begin, end) of one run.
 template <class Op, class Force>
 inline void stream_collide_run(const double* const* src, double* const* dst, const Index* off,
-                               Index begin, Index end, const Op& op, const Force& force) {
+                               Index begin, Index end, const Op& op, const Force& force,
+                               OrdinaryStores = {}) {
   const double* s[Q];
   double* d[Q];
   Index o[Q];
@@ -86,17 +109,53 @@ inline void stream_collide_run(const double* const* src, double* const* dst, con
 #pragma GCC ivdep
   for (Index n = begin; n < end; ++n) {
     Cell c;
-    static_for<Q>([&](auto I) { c.f[I] = s[I][n - o[I]]; });
-    force.at(n, c.Fx, c.Fy, c.Fz);
-    moments(c.f, c.Fx, c.Fy, c.Fz, c.rho, c.ux, c.uy, c.uz);
-    c.n = n;
-    op.template collide<Force::active>(c);
+    update_cell(s, o, n, op, force, c);
     static_for<Q>([&](auto I) { d[I][n] = c.f[I]; });
   }
 }
 
+#if defined(__AVX512F__)
 template <class Op, class Force>
-void stream_collide(Lattice& lat, const Op& op, const Force& force) {
+inline void stream_collide_run(const double* const* src, double* const* dst, const Index* off,
+                               Index begin, Index end, const Op& op, const Force& force,
+                               StreamingStores) {
+  const double* s[Q];
+  double* d[Q];
+  Index o[Q];
+  for (int i = 0; i < Q; ++i) {
+    s[i] = src[i];
+    d[i] = dst[i];
+    o[i] = off[i];
+  }
+  // Head up to the first 64-byte line of dst (all dst arrays share the alignment).
+  Index n = begin;
+  const auto misalign = [&](Index m) { return (reinterpret_cast<std::uintptr_t>(d[0] + m) & 63u); };
+  for (; n < end && misalign(n) != 0; ++n) {
+    Cell c;
+    update_cell(s, o, n, op, force, c);
+    static_for<Q>([&](auto I) { d[I][n] = c.f[I]; });
+  }
+  for (; n + 8 <= end; n += 8) {
+    alignas(64) double out[Q][8];
+#pragma GCC ivdep
+    for (int l = 0; l < 8; ++l) {
+      Cell c;
+      update_cell(s, o, n + l, op, force, c);
+      static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
+    }
+    static_for<Q>([&](auto I) { _mm512_stream_pd(d[I] + n, _mm512_load_pd(out[I])); });
+  }
+  for (; n < end; ++n) {
+    Cell c;
+    update_cell(s, o, n, op, force, c);
+    static_for<Q>([&](auto I) { d[I][n] = c.f[I]; });
+  }
+  _mm_sfence();
+}
+#endif
+
+template <class Op, class Force, class Stores = OrdinaryStores>
+void stream_collide(Lattice& lat, const Op& op, const Force& force, Stores stores = {}) {
   const double* src[Q];
   double* dst[Q];
   Index off[Q];
@@ -111,17 +170,17 @@ void stream_collide(Lattice& lat, const Op& op, const Force& force) {
   parallel_for(
       runs.size(),
       [&](std::size_t r) {
-        stream_collide_run(src, dst, off, runs[r].begin, runs[r].end, op, force);
+        stream_collide_run(src, dst, off, runs[r].begin, runs[r].end, op, force, stores);
       },
       grain);
 }
 
 // A full step: boundaries, stream-collide, swap. Finalizes the lattice if needed.
-template <class Op, class Force>
-void step(Lattice& lat, const Op& op, const Force& force) {
+template <class Op, class Force, class Stores = OrdinaryStores>
+void step(Lattice& lat, const Op& op, const Force& force, Stores stores = {}) {
   if (!lat.finalized()) lat.finalize();
   apply_boundaries(lat, force);
-  stream_collide(lat, op, force);
+  stream_collide(lat, op, force, stores);
   lat.swap();
 }
 
