@@ -5,6 +5,7 @@
 # Usage: bench/palabos/build_and_run.sh [--n N] [--warm W] [--iters I] [--reps R] [--ranks 1|2] [--trt]
 #   defaults: N = 128, W = 5 warm-up iterations, I = 30 timed iterations, R = 1, 1 rank, BGK only.
 #   --reps R times the I iterations R times back to back and keeps the fastest (shared machine).
+#   A bare number is taken as N (so `build_and_run.sh 64` works as `--n 64`).
 #   --ranks 2 also runs on 2 MPI ranks; --trt also times Palabos' TRTdynamics.
 # Prints on stdout, one per line:
 #   palabos_mlups_1t=<value>          (always; BGK, 1 rank)
@@ -25,11 +26,15 @@ while [ $# -gt 0 ]; do
     --reps) reps="$2"; shift 2;;
     --ranks) ranks="$2"; shift 2;;
     --trt) trt=1; shift;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0;;
+    [0-9]*) n="$1"; shift;;
     *) echo "build_and_run.sh: unknown argument '$1'" >&2; exit 2;;
   esac
 done
 case "$ranks" in 1|2) ;; *) echo "build_and_run.sh: --ranks must be 1 or 2" >&2; exit 2;; esac
+for v in "$n" "$warm" "$iters" "$reps"; do
+  case "$v" in ''|*[!0-9]*) echo "build_and_run.sh: N, W, I and R must be integers" >&2; exit 2;; esac
+done
 
 inc=/usr/include/palabos
 lib=""
