@@ -44,18 +44,24 @@ std::variant<Bgk, Trt, Regularized> make_op(const CollisionParams& p) {
 }  // namespace
 
 Solver::Solver(Lattice& lattice, CollisionParams collision, std::array<double, 3> body_force,
-               WatchdogParams watchdog)
+               WatchdogParams watchdog, KernelOptions kernel)
     : lat_(lattice), params_(collision), op_(make_op(collision)), force_(body_force),
-      watchdog_(watchdog) {
+      watchdog_(watchdog), kernel_(kernel) {
   if (watchdog_.interval < 1) watchdog_.interval = 1;
 }
 
 void Solver::step() {
   const bool forced = force_[0] != 0 || force_[1] != 0 || force_[2] != 0;
+  const auto run = [&](const auto& op, auto stores) {
+    if (forced) lbm::step(lat_, op, UniformForce{force_[0], force_[1], force_[2]}, stores);
+    else lbm::step(lat_, op, NoForce{}, stores);
+  };
   std::visit(
       [&](const auto& op) {
-        if (forced) lbm::step(lat_, op, UniformForce{force_[0], force_[1], force_[2]});
-        else lbm::step(lat_, op, NoForce{});
+#if defined(__AVX512F__)
+        if (kernel_.streaming_stores) return run(op, StreamingStores{});
+#endif
+        run(op, OrdinaryStores{});
       },
       op_);
   ++steps_;

@@ -13,6 +13,7 @@
 #include "core/error.hpp"
 #include "lbm/fields.hpp"
 #include "lbm/solver.hpp"
+#include "lbm/stream_collide.hpp"
 
 using namespace softsand;
 using namespace softsand::lbm;
@@ -64,6 +65,66 @@ TEST_CASE("results are bitwise identical on 1 and 2 threads") {
     REQUIRE(a.size() == b.size());
     CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
   }
+}
+
+TEST_CASE("non-temporal and ordinary stores agree to round-off") {
+  // Not bitwise: with FMA contraction (g++ default for C++) the 8-cell blocks of the
+  // streaming kernel and the plain loop may round differently. Each kernel on its own is
+  // bitwise reproducible for any thread count (test above).
+  std::vector<double> res[2];
+  for (int v = 0; v < 2; ++v) {
+    Lattice lat({23, 17, 9});
+    build_scene(lat);
+    Solver s(lat, {CollisionKind::regularized, 0.7}, {1e-6, 0, 2e-6}, {}, {v == 1});
+    s.run(12);
+    res[v] = lat.save_populations();
+  }
+  double worst = 0;
+  for (std::size_t i = 0; i < res[0].size(); ++i)
+    worst = std::max(worst, std::abs(res[0][i] - res[1][i]));
+  CHECK(worst < 1e-14);
+}
+
+namespace {
+// The shape of a collision decorator (what the partially saturated cells of coupling/
+// will be): per-cell data indexed by Cell::n, the wrapped operator called per cell.
+// With blend = 0 everywhere it must reproduce the wrapped operator exactly.
+template <class Base>
+struct BlendWithRest {
+  Base base;
+  const double* blend;  // per padded cell, in [0, 1]
+  template <bool Forced>
+  [[gnu::always_inline]] void collide(Cell& c) const {
+    base.template collide<Forced>(c);
+    const double b = blend[c.n];
+    double rest[Q];
+    equilibrium(c.rho, 0.0, 0.0, 0.0, rest);
+    for (int i = 0; i < Q; ++i) c.f[i] = (1.0 - b) * c.f[i] + b * rest[i];
+  }
+};
+}  // namespace
+
+TEST_CASE("a collision decorator with per-cell data plugs into lbm::step") {
+  Lattice a({23, 17, 9}), b({23, 17, 9});
+  build_scene(a);
+  build_scene(b);
+  std::vector<double> zero(std::size_t(b.padded_cells()), 0.0);
+  const Trt trt(0.7, 3.0 / 16.0);
+  const BlendWithRest<Trt> wrapped{trt, zero.data()};
+  const UniformForce force{1e-6, 0, 2e-6};
+  for (int s = 0; s < 10; ++s) {
+    step(a, trt, force);
+    step(b, wrapped, force);
+  }
+  const auto pa = a.save_populations(), pb = b.save_populations();
+  CHECK(std::memcmp(pa.data(), pb.data(), pa.size() * sizeof(double)) == 0);
+  // A full blend to rest stops the flow in one step.
+  std::vector<double> one(std::size_t(b.padded_cells()), 1.0);
+  step(b, BlendWithRest<Trt>{trt, one.data()}, NoForce{});
+  const auto m = lattice_moments(b, {0, 0, 0});
+  for (std::size_t c = 0; c < m.ux.size(); c += 97)
+    if (b.flag_at(b.index(int(c % 23), int((c / 23) % 17), int(c / (23 * 17)))) == fluid_flag)
+      CHECK(std::abs(m.ux[c]) < 1e-15);
 }
 
 TEST_CASE("a restored checkpoint continues bitwise identically") {
