@@ -568,7 +568,8 @@ void DemSystem::wall_pass(bool update_history) {
 }
 
 template <bool Walls>
-void DemSystem::gather() {
+void DemSystem::gather(bool kick) {
+  const Real hdt = 0.5 * settings_.dt;
   const std::size_t n = store_.size();
   const PairList& L = pairs_;
   const WallContactList& W = wcl_;
@@ -607,23 +608,27 @@ void DemSystem::gather() {
       }
       store_.f[i] = F;
       store_.torque[i] = Tq;
+      if (kick) {  // second half kick of velocity Verlet, fused into this pass
+        store_.v[i] += (hdt / store_.mass[i]) * F;
+        store_.omega[i] += (hdt / store_.inertia[i]) * Tq;
+      }
     }
   });
 }
 
-void DemSystem::compute_forces(bool update_history) {
+void DemSystem::compute_forces(bool update_history, bool kick) {
   if (materials_.any_pp_cohesion())
     pair_pass<SjkrCohesion>(update_history);
   else
     pair_pass<NoCohesion>(update_history);
   if (walls_.empty()) {
-    gather<false>();
+    gather<false>(kick);
   } else {
     if (materials_.any_pw_cohesion())
       wall_pass<SjkrCohesion>(update_history);
     else
       wall_pass<NoCohesion>(update_history);
-    gather<true>();
+    gather<true>(kick);
   }
   forces_valid_ = true;
 }
@@ -655,13 +660,7 @@ void DemSystem::integrate_first() {
 }
 
 void DemSystem::integrate_second() {
-  const Real hdt = 0.5 * settings_.dt;
-  parallel_for_chunks(store_.size(), [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) {
-      store_.v[i] += (hdt / store_.mass[i]) * store_.f[i];
-      store_.omega[i] += (hdt / store_.inertia[i]) * store_.torque[i];
-    }
-  });
+  // The particles' half kick is fused into gather(); walls update their servo speed.
   for (Wall& w : walls_) w.update_servo();
 }
 
@@ -673,7 +672,7 @@ void DemSystem::check_setup() const {
 void DemSystem::setup() {
   check_setup();
   if (needs_rebuild()) rebuild();
-  compute_forces(false);
+  compute_forces(false, false);
   for (Wall& w : walls_) w.update_servo();
 }
 
@@ -681,7 +680,7 @@ void DemSystem::step() {
   if (!forces_valid_) setup();
   integrate_first();
   if (needs_rebuild()) rebuild();
-  compute_forces(true);
+  compute_forces(true, true);
   integrate_second();
   ++step_;
   time_ += settings_.dt;

@@ -161,8 +161,8 @@ class DemSystem {
  private:
   template <class Coh> void pair_pass(bool update_history);
   template <class Coh> void wall_pass(bool update_history);
-  template <bool Walls> void gather();
-  void compute_forces(bool update_history);
+  template <bool Walls> void gather(bool kick);
+  void compute_forces(bool update_history, bool kick);
   void integrate_first();
   void integrate_second();
   bool needs_rebuild() const;

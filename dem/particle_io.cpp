@@ -178,7 +178,7 @@ void write_liggghts_data(const std::string& path, const DemSystem& s, const std:
   f << dom.lo.x() << " " << dom.hi.x() << " xlo xhi\n" << dom.lo.y() << " " << dom.hi.y() << " ylo yhi\n"
     << dom.lo.z() << " " << dom.hi.z() << " zlo zhi\n\nAtoms # granular\n\n";
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const Real density = p.mass[i] / ParticleStore::sphere_mass(p.radius[i], 1.0);
+    const Real density = s.materials().material(static_cast<std::size_t>(p.type[i])).density;
     // LIGGGHTS wants positions inside [lo, hi): wrap periodic axes.
     Vec3 x = p.x[i];
     for (int a = 0; a < 3; ++a)
