@@ -34,6 +34,10 @@ for e in 0.055 0.5 0.9 1.0; do
   "$py" "$here/extract.py" pw_normal "pw_normal_e$e" "$work/pw_$e.txt" analytic=$([ $e = 1.0 ] && echo 1 || echo 0) >> "$tmp"
 done
 
+# inside of a cylinder wall (radius 5 mm): LIGGGHTS treats it like a plane (R* = R)
+run pw_cylinder.in pc_0.5.txt -var e 0.5
+"$py" "$here/extract.py" pw_normal "pcyl_inside_normal_e0.5" "$work/pc_0.5.txt" >> "$tmp"
+
 for a in 10 30 45 60 80; do
   run pw_oblique.in obl_$a.txt -var angle $a
   "$py" "$here/extract.py" pw_oblique "pw_oblique_${a}deg" "$work/obl_$a.txt" angle=$a >> "$tmp"
