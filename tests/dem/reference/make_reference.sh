@@ -2,7 +2,7 @@
 # Regenerate liggghts_reference.csv from the LIGGGHTS inputs in liggghts/.
 # Needs the Debian package `liggghts` (LIGGGHTS-PUBLIC 3.8.0) and python3 (standard library only).
 # Usage: tests/dem/reference/make_reference.sh [OUTPUT_CSV]   (default: liggghts_reference.csv beside this script)
-# Takes about 15 s on one core. Every run is serial (1 MPI rank, no mpirun needed).
+# Takes about 15 s of CPU on one core. Every run is serial (1 MPI rank, no mpirun needed).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 csv="${1:-$here/liggghts_reference.csv}"
