@@ -107,8 +107,8 @@ Lattice::Lattice(LatticeSize size, LatticeOptions options) : size_(size) {
     src_[i] = base + i * stride_;
     dst_[i] = base + (Q + i) * stride_;
   }
-  bcs_.push_back({"fluid", BoundaryKind::no_slip, 1.0, {0, 0, 0}});
-  bcs_.push_back({"solid", BoundaryKind::no_slip, 1.0, {0, 0, 0}});
+  bcs_.push_back({"fluid", BoundaryKind::no_slip, 1.0, {0, 0, 0}, false});
+  bcs_.push_back({"solid", BoundaryKind::no_slip, 1.0, {0, 0, 0}, false});
   set_equilibrium(1.0, {0, 0, 0});
   std::swap(src_, dst_);
   set_equilibrium(1.0, {0, 0, 0});
@@ -271,16 +271,22 @@ void Lattice::finalize() {
             const Index ghost = n - offset_[q];
             const int c[3] = {cx[q], cy[q], cz[q]};
             const Index step[3] = {1, px_, Index(px_) * py_};
-            Index m = n;
-            for (int a = 0; a < 3 && m == n; ++a) {
+            const auto is_fluid = [&](Index cand) {
+              const auto cc = coords(cand);
+              return cc[0] >= 0 && cc[1] >= 0 && cc[2] >= 0 && cc[0] < size_.nx &&
+                     cc[1] < size_.ny && cc[2] < size_.nz && flags_[cand] == fluid_flag;
+            };
+            Index m = n, e = 0;
+            for (int a = 0; a < 3 && e == 0; ++a) {
               if (c[a] == 0) continue;
               const Index cand = ghost + c[a] * step[a];
-              const auto cc = coords(cand);
-              const bool inside = cc[0] >= 0 && cc[1] >= 0 && cc[2] >= 0 && cc[0] < size_.nx &&
-                                  cc[1] < size_.ny && cc[2] < size_.nz;
-              if (inside && flags_[cand] == fluid_flag) m = cand;
+              if (is_fluid(cand)) {
+                m = cand;
+                e = c[a] * step[a];
+              }
             }
             list.next.push_back(m);
+            list.next2.push_back(e != 0 && is_fluid(m + e) ? m + e : -1);
           }
           ++links_per_bc[s];
         }

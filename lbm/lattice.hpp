@@ -22,13 +22,14 @@
 //   the imposed pressure is off by a viscous amount: +5% in the pressure gradient of a
 //   Poiseuille channel at tau = 0.9, independent of resolution (tests/lbm).
 //   pressure (the default): non-equilibrium extrapolation (Guo, Zheng & Shi 2002, Chin.
-//   Phys. 11 366) on the ghost s = x - c_i: s takes the post-collision state of its own
-//   fluid neighbour m (s plus one axis step of c_i, so m = x for a face-normal link and
-//   the tangentially shifted cell for a diagonal one), with the density set to
-//   rho_s = 2 rho_w - rho(m) (rho_w at the midpoint between s and m):
-//   f_i(x) = f*_i(m) + (rho_s - rho(m)) w_i [1 + 3 c_i.u + 9/2 (c_i.u)^2 - 3/2 u^2], u = u(m).
-//   Keeps the shear stress and the velocity profile across the boundary; exact for fully
-//   developed channel flow up to the density dependence of f^neq.
+//   Phys. 11 366) on the ghost s = x - c_i: s takes the post-collision non-equilibrium of
+//   its own fluid neighbour m (s plus one axis step e of c_i: m = x for a face-normal
+//   link, the tangentially shifted cell for a diagonal one), the density
+//   rho_s = 2 rho_w - rho(m) (rho_w at the midpoint between s and m) and the velocity
+//   u_s = 2 u(m) - u(m + e) extrapolated along e (u(m) if m + e is not fluid):
+//   f_i(x) = f*_i(m) + f_i^eq(rho_s, u_s) - f_i^eq(rho(m), u(m)).
+//   Exact for fully developed channel flow; the velocity extrapolation carries the
+//   normal strain of diverging flows (a radial inlet) that a zero gradient would lose.
 // The wall or pressure sits half-way along the link. Periodic faces are ghost copies.
 #include <array>
 #include <cstdint>
@@ -55,6 +56,10 @@ struct BoundaryCondition {
   BoundaryKind kind = BoundaryKind::no_slip;
   double rho = 1.0;                 // pressure: lattice density at the boundary
   std::array<double, 3> u{0, 0, 0}; // moving_wall: wall velocity; pressure: unused
+  // pressure: extrapolate the ghost velocity linearly (accurate for diverging flow, e.g.
+  // a radial inlet) or copy it (zero gradient: more robust; needed for stability at
+  // tau -> 1/2 in tests/lbm, see the Hele-Shaw cases).
+  bool extrapolate_velocity = true;
 };
 
 enum class Face { x_min, x_max, y_min, y_max, z_min, z_max };
@@ -91,6 +96,7 @@ struct LinkList {
   std::vector<std::uint8_t> dir;   // direction i pulled from x - c_i
   std::vector<Flag> bc;            // boundary id
   std::vector<Index> next;         // pressure links: the fluid neighbour m of the ghost
+  std::vector<Index> next2;        // pressure links: m + (m - ghost) if fluid, else -1
   std::size_t size() const { return cell.size(); }
 };
 

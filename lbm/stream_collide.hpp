@@ -56,7 +56,8 @@ void apply_boundaries(Lattice& lat, const Force& force) {
         const int i = press.dir[l];
         const BoundaryCondition& bc = lat.boundary(press.bc[l]);
         // pressure: the ghost takes the state of its own fluid neighbour m (press.next)
-        // with the density set to 2 rho_w - rho(m); pressure_abb: from the cell x.
+        // with the density set to 2 rho_w - rho(m) and the velocity extrapolated from m
+        // and the next cell m2 along the same axis; pressure_abb: from the cell x.
         const bool abb = bc.kind == BoundaryKind::pressure_abb;
         const Index m = abb ? press.cell[l] : press.next[l];
         double cell[Q];
@@ -67,10 +68,42 @@ void apply_boundaries(Lattice& lat, const Force& force) {
         moments(cell, -Fx, -Fy, -Fz, rho, ux, uy, uz);
         const double cu = cx[i] * ux + cy[i] * uy + cz[i] * uz;
         const double usq = ux * ux + uy * uy + uz * uz;
-        const double even = w[i] * (1.0 + 4.5 * cu * cu - 1.5 * usq);
-        f[i][press.cell[l] - off[i]] =
-            abb ? -cell[opposite(i)] + 2.0 * bc.rho * even
-                : cell[i] + 2.0 * (bc.rho - rho) * (even + 3.0 * w[i] * cu);
+        if (abb) {
+          f[i][press.cell[l] - off[i]] =
+              -cell[opposite(i)] + 2.0 * bc.rho * w[i] * (1.0 + 4.5 * cu * cu - 1.5 * usq);
+          return;
+        }
+        double vx = ux, vy = uy, vz = uz;  // ghost velocity
+        if (const Index m2 = press.next2[l]; m2 >= 0 && bc.extrapolate_velocity) {
+          double c2[Q], r2, ux2, uy2, uz2;
+          for (int q = 0; q < Q; ++q) c2[q] = f[q][m2];
+          force.at(m2, Fx, Fy, Fz);
+          moments(c2, -Fx, -Fy, -Fz, r2, ux2, uy2, uz2);
+          vx = 2.0 * ux - ux2;
+          vy = 2.0 * uy - uy2;
+          vz = 2.0 * uz - uz2;
+        }
+        // Non-equilibrium of m, regularized: only its second-order Hermite part
+        // 9/2 w_i (c_i c_i - I/3) : Pi^neq is carried over (ghost modes are not fed back
+        // through the boundary, which keeps it stable at small tau).
+        double feq[Q];
+        equilibrium(rho, ux, uy, uz, feq);
+        double p[3][3] = {};
+        for (int q = 0; q < Q; ++q) {
+          const double g = cell[q] - feq[q];
+          const int c3[3] = {cx[q], cy[q], cz[q]};
+          for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) p[a][b] += c3[a] * c3[b] * g;
+        }
+        const int ci[3] = {cx[i], cy[i], cz[i]};
+        double qp = -(p[0][0] + p[1][1] + p[2][2]) / 3.0;
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b) qp += ci[a] * ci[b] * p[a][b];
+        const double rho_s = 2.0 * bc.rho - rho;
+        const double cv = cx[i] * vx + cy[i] * vy + cz[i] * vz;
+        const double vsq = vx * vx + vy * vy + vz * vz;
+        const double feq_s = w[i] * rho_s * (1.0 + 3.0 * cv + 4.5 * cv * cv - 1.5 * vsq);
+        f[i][press.cell[l] - off[i]] = feq_s + 4.5 * w[i] * qp;
       },
       256);
 }

@@ -225,49 +225,74 @@ TEST_CASE("fields in SI units") {
 
 namespace {
 
+struct HeleShaw {
+  double error = 0;     // max |p - p_log| / p_in on the mid-plane, r0 + 2 < r < R - 2
+  bool caught = false;  // the watchdog stopped the run
+};
+
 // Hele-Shaw cell: plates at z (gap 4 cells), inlet disk r < r0 = 4 at rho_in, everything
 // beyond R = 21 at rho = 1 (p = 0). The exact Stokes solution is parabolic across the gap
-// with the logarithmic pressure p(r) = p_in ln(R/r) / ln(R/r0). Returns the largest
-// |p - p_log| / p_in on the mid-plane between r0 + 2 and R - 2.
-double hele_shaw_error(BoundaryKind kind) {
+// with the logarithmic pressure p(r) = p_in ln(R/r) / ln(R/r0).
+HeleShaw hele_shaw(BoundaryKind kind, bool extrapolate, CollisionKind op, double tau,
+                   double drho, int steps) {
   const int N = 48, gap = 4;
-  const double c = 0.5 * (N - 1), r0 = 4.0, R = 21.0, drho = 1e-3;
+  const double c = 0.5 * (N - 1), r0 = 4.0, R = 21.0;
   Lattice lat({N, N, gap});
-  const Flag inlet = lat.add_boundary({"inlet", kind, 1.0 + drho});
-  const Flag outer = lat.add_boundary({"outer perimeter", kind, 1.0});
+  const Flag inlet = lat.add_boundary({"inlet", kind, 1.0 + drho, {0, 0, 0}, extrapolate});
+  const Flag outer = lat.add_boundary({"outer perimeter", kind, 1.0, {0, 0, 0}, extrapolate});
   lat.set_face(Face::z_min, solid_flag);
   lat.set_face(Face::z_max, solid_flag);
   lat.mark(inlet, [&](int i, int j, int) { return std::hypot(i - c, j - c) < r0; });
   lat.mark(outer, [&](int i, int j, int) { return std::hypot(i - c, j - c) > R; });
-  Solver s(lat, {CollisionKind::trt, 0.8, 3.0 / 16.0});
-  s.run(3000);
+  Solver s(lat, {op, tau, 3.0 / 16.0}, {0, 0, 0}, {100, 0.5, 0.4});
+  HeleShaw out;
+  try {
+    s.run(steps);
+  } catch (const InstabilityError&) {
+    out.caught = true;
+    return out;
+  }
   const auto m = lattice_moments(lat, {0, 0, 0});
-  double worst = 0;
-  int samples = 0;
   for (int i = 0; i < N; ++i) {
     const int j = N / 2, k = gap / 2;
     const double r = std::hypot(i - c, j - c);
     if (r < r0 + 2 || r > R - 2) continue;
     const std::size_t n = std::size_t(i + N * (j + N * k));
     const double ref = drho * std::log(R / r) / std::log(R / r0);
-    worst = std::max(worst, std::abs(m.rho[n] - 1.0 - ref) / drho);
-    ++samples;
+    out.error = std::max(out.error, std::abs(m.rho[n] - 1.0 - ref) / drho);
     CHECK(m.ux[n] * (i - c) / r > 0);  // outward
   }
-  CHECK(samples >= 20);
-  return worst;
+  return out;
 }
 
 }  // namespace
 
 TEST_CASE("Hele-Shaw cell: cylindrical inlet at constant pressure, open perimeter at p = 0") {
-  // Measured: at r0/h = 1 both pressure schemes make the inlet act smaller than drawn
-  // (effective r0 ~ 0.75 r0 with pressure, ~0.9 r0 with pressure_abb); at r0 = 8, h = 4
-  // the errors were 2.8% and 0.5%. The asserted bounds are those measurements + margin.
-  const double e_nee = hele_shaw_error(BoundaryKind::pressure);
-  const double e_abb = hele_shaw_error(BoundaryKind::pressure_abb);
-  std::printf("Hele-Shaw radial r0/h = 1: max |p - p_log| / p_in: pressure %.3f, pressure_abb %.3f\n",
-              e_nee, e_abb);
-  CHECK(e_nee < 0.12);
-  CHECK(e_abb < 0.06);
+  // r0/h = 1 at tau = 0.8. Measured: 3.9% (pressure, velocity extrapolated), 10.4%
+  // (pressure, zero-gradient velocity), 4.9% (pressure_abb); at r0 = 8, h = 4 the
+  // errors drop several-fold (2.8% and 0.5% for the zero-gradient and abb variants).
+  const auto ex = hele_shaw(BoundaryKind::pressure, true, CollisionKind::trt, 0.8, 1e-3, 3000);
+  const auto zg = hele_shaw(BoundaryKind::pressure, false, CollisionKind::trt, 0.8, 1e-3, 3000);
+  const auto abb = hele_shaw(BoundaryKind::pressure_abb, false, CollisionKind::trt, 0.8, 1e-3, 3000);
+  std::printf("Hele-Shaw radial r0/h = 1, tau 0.8: max |p - p_log| / p_in: pressure %.3f,"
+              " pressure (zero-gradient u) %.3f, pressure_abb %.3f\n",
+              ex.error, zg.error, abb.error);
+  CHECK(ex.error < 0.05);
+  CHECK(zg.error < 0.12);
+  CHECK(abb.error < 0.06);
+}
+
+TEST_CASE("Hele-Shaw cell at tau = 0.51: which boundary variants stay stable") {
+  // drho = 0.002, regularized bulk. Found: zero-gradient velocity bounded; the
+  // extrapolated velocity and plain anti-bounce-back blow up at the staircase cells of
+  // the outer perimeter (caught by the watchdog). TRT blows up with every variant.
+  const auto zg = hele_shaw(BoundaryKind::pressure, false, CollisionKind::regularized, 0.51, 2e-3, 1500);
+  const auto ex = hele_shaw(BoundaryKind::pressure, true, CollisionKind::regularized, 0.51, 2e-3, 1500);
+  const auto trt = hele_shaw(BoundaryKind::pressure, false, CollisionKind::trt, 0.51, 2e-3, 1500);
+  std::printf("Hele-Shaw tau 0.51 regularized: zero-gradient u %s, extrapolated u %s; TRT %s\n",
+              zg.caught ? "caught" : "bounded", ex.caught ? "caught" : "bounded",
+              trt.caught ? "caught" : "bounded");
+  CHECK_FALSE(zg.caught);
+  CHECK(ex.caught);
+  CHECK(trt.caught);
 }

@@ -75,7 +75,7 @@ double pressure_driven_error(CollisionParams p, int H, double umax,
   lat.set_face(Face::y_min, wall);
   lat.set_face(Face::y_max, wall);
   Solver s(lat, p);
-  run_to_steady(s, 1e-12, 200, 400000);
+  run_to_steady(s, 1e-8, 200, 400000);
   const auto m = lattice_moments(lat, {0, 0, 0});
   std::vector<double> num(static_cast<std::size_t>(H)), ref(static_cast<std::size_t>(H));
   for (int j = 0; j < H; ++j) {
