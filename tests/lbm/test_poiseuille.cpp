@@ -136,10 +136,11 @@ TEST_CASE("Poiseuille, pressure difference, BGK and TRT") {
   const CollisionParams trt{CollisionKind::trt, 0.9, 3.0 / 16.0};
   const double t8 = pressure_driven_error(trt, 8, 1e-3), t16 = pressure_driven_error(trt, 16, 1e-3);
   std::printf("Poiseuille pressure TRT 3/16 tau=0.9: H=8 %.3e, 16 %.3e\n", t8, t16);
-  // TRT 3/16 is exact in the bulk; what is left comes from the boundary (the regularized
-  // non-equilibrium drops the third-order part that TRT keeps) and O(u^2): ~2e-5.
-  CHECK(t8 < 5e-5);
-  CHECK(t16 < 5e-5);
+  // TRT 3/16 is exact in the bulk; what is left comes from the pressure boundary (its
+  // regularized non-equilibrium drops the part TRT keeps) and converges: 1.1e-4, 1.9e-5.
+  CHECK(t8 < 2e-4);
+  CHECK(t16 < 3e-5);
+  CHECK(std::log2(t8 / t16) > 1.8);
 }
 
 TEST_CASE("Poiseuille, pressure difference: plain anti-bounce-back has a viscous error") {
