@@ -109,6 +109,22 @@ StabilityReport assess_stability(const LbmUnits& u, const StabilityInput& in) {
     p << "tau = " << r.tau << " < 0.55 with BGK: weakly damped ghost modes";
     add(Severity::warning, p.str(), "use collision: trt or regularized");
   }
+  if (in.pressure_boundaries && r.tau < 0.55) {
+    // tests/lbm "Hele-Shaw cell at tau = 0.51": only the regularized bulk with
+    // zero-gradient boundary velocity stayed bounded.
+    if (in.extrapolated_velocity) {
+      p.str("");
+      p << "tau = " << r.tau << " < 0.55 with velocity-extrapolating pressure boundaries:"
+        << " they blew up at staircase cells in the low-tau Hele-Shaw test";
+      add(Severity::error, p.str(), "set extrapolate_velocity: false on the pressure boundaries");
+    }
+    if (in.collision != CollisionKind::regularized) {
+      p.str("");
+      p << "tau = " << r.tau << " < 0.55 with pressure boundaries and " << to_string(in.collision)
+        << ": unstable in the low-tau Hele-Shaw test";
+      add(Severity::error, p.str(), "use collision: regularized");
+    }
+  }
   if (r.tau > 2.0) {
     p.str("");
     p << "tau = " << r.tau << " > 2: bounce-back walls slip by a tau-dependent amount"

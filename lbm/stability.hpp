@@ -16,6 +16,8 @@ struct StabilityInput {
   CollisionKind collision = CollisionKind::trt;
   double max_pressure_difference = 0;  // Pa, largest imposed |p_a - p_b|
   double max_velocity = 0;             // m/s, expected largest speed; 0: Bernoulli bound
+  bool pressure_boundaries = false;    // the case has pressure (open) boundaries
+  bool extrapolated_velocity = false;  // ... with BoundaryCondition::extrapolate_velocity
 };
 
 enum class Severity {

@@ -104,6 +104,12 @@ TEST_CASE("stability report: the paper's 0.1 cP fluid") {
     CHECK(r.has(Severity::error));
     CHECK(r.text().find("reduce dt to about") != std::string::npos);
   }
+  {  // low tau with open boundaries: only regularized + zero-gradient velocity accepted
+    const LbmUnits u = LbmUnits::from_tau(1e-4, 0.51, 1e-6, 1000);
+    CHECK(assess_stability(u, {CollisionKind::trt, 0.1, 0.01, true, false}).has(Severity::error));
+    CHECK(assess_stability(u, {CollisionKind::regularized, 0.1, 0.01, true, true}).has(Severity::error));
+    CHECK_FALSE(assess_stability(u, {CollisionKind::regularized, 0.1, 0.01, true, false}).has(Severity::error));
+  }
   {  // a gentle case passes
     const LbmUnits u = LbmUnits::from_dt(1e-4, 1e-4, 1e-6, 1000);  // tau = 0.53
     const auto r = assess_stability(u, {CollisionKind::trt, 1.0, 0});
