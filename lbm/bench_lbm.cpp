@@ -75,9 +75,6 @@ LbmBenchResult bench_lbm(int threads, int n, int steps, int repeats) {
                                 tbb::global_control::max_allowed_parallelism));
   r.n = n;
   r.steps = steps;
-  r.triad_gbs_stream = triad_gbs(repeats + 2);
-  r.triad_gbs_actual = r.triad_gbs_stream * 32.0 / 24.0;
-  r.roofline_mlups = r.triad_gbs_actual * 1e9 / r.bytes_per_cell * 1e-6;
 
   Lattice lat({n, n, n});
   const double k = 2.0 * M_PI / n, u0 = 0.02;
@@ -87,13 +84,25 @@ LbmBenchResult bench_lbm(int threads, int n, int steps, int repeats) {
                                                      -u0 * std::cos(k * i) * std::sin(k * j), 0.0};
                       });
   const double tau = 0.6;
-  r.mlups_bgk = time_operator(lat, Bgk(tau), steps, repeats);
-  r.mlups_trt = time_operator(lat, Trt(tau, 3.0 / 16.0), steps, repeats);
-  r.mlups_regularized = time_operator(lat, Regularized(tau), steps, repeats);
+  const Bgk bgk(tau);
+  const Trt trt(tau, 3.0 / 16.0);
+  const Regularized reg(tau);
+  // Interleaved rounds, best of each: on a shared machine the load changes from second
+  // to second, and interleaving keeps the triad and the kernels under the same load.
+  for (int round = 0; round < repeats; ++round) {
+    r.triad_gbs_stream = std::max(r.triad_gbs_stream, triad_gbs(1));
+    r.mlups_bgk = std::max(r.mlups_bgk, time_operator(lat, bgk, steps, 1));
+    r.mlups_trt = std::max(r.mlups_trt, time_operator(lat, trt, steps, 1));
+    r.mlups_regularized = std::max(r.mlups_regularized, time_operator(lat, reg, steps, 1));
 #if defined(__AVX512F__)
-  r.mlups_bgk_streaming = time_operator(lat, Bgk(tau), steps, repeats, StreamingStores{});
-  r.mlups_trt_streaming = time_operator(lat, Trt(tau, 3.0 / 16.0), steps, repeats, StreamingStores{});
+    r.mlups_bgk_streaming =
+        std::max(r.mlups_bgk_streaming, time_operator(lat, bgk, steps, 1, StreamingStores{}));
+    r.mlups_trt_streaming =
+        std::max(r.mlups_trt_streaming, time_operator(lat, trt, steps, 1, StreamingStores{}));
 #endif
+  }
+  r.triad_gbs_actual = r.triad_gbs_stream * 32.0 / 24.0;
+  r.roofline_mlups = r.triad_gbs_actual * 1e9 / r.bytes_per_cell * 1e-6;
   r.fraction_bgk = r.mlups_bgk / r.roofline_mlups;
   r.fraction_trt = r.mlups_trt / r.roofline_mlups;
   return r;

@@ -28,8 +28,9 @@ struct LbmBenchResult {
 };
 
 // Runs at `threads` threads (0: the default). n = 128 is the reference box; `steps` timed
-// steps per operator after a warm-up (best of `repeats`). Takes about
-// 3 * repeats * steps * n^3 / (mlups * 1e6) s plus the triad (~1 s).
-LbmBenchResult bench_lbm(int threads, int n = 128, int steps = 10, int repeats = 3);
+// steps per operator after a one-step warm-up, in `repeats` interleaved rounds of
+// (triad, each kernel), best of each. About 6 * repeats * (steps + 1) * n^3 /
+// (mlups * 1e6) s plus ~0.1 s of triad per round: ~15 s at the defaults on one core.
+LbmBenchResult bench_lbm(int threads, int n = 128, int steps = 10, int repeats = 4);
 
 }  // namespace softsand::lbm
