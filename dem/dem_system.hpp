@@ -34,7 +34,7 @@ struct DemSettings {
   bool gravity = false;            // the paper's tests run without gravity
   Vec3 g = Vec3(0, 0, -9.81);      // m/s^2
   int watchdog_every = 20;         // steps between watchdog checks (0: off)
-  Real max_overlap_ratio = 0.1;    // watchdog: overlap / smaller radius
+  Real max_overlap_ratio = 0.25;   // watchdog: overlap / smaller radius (soft materials reach 10% at kPa loads)
   Real max_motion_ratio = 0.05;    // watchdog: |v| dt / radius
 };
 
