@@ -58,7 +58,7 @@ TEST_CASE("wall force and torque: a resting sphere on an inclined rectangle") {
   CHECK(s.wall(w).torque.y() == doctest::Approx(0.002 * weight).epsilon(1e-4));
 }
 
-TEST_CASE("cylinder walls keep particles inside / outside; octagon pistons face the centre") {
+TEST_CASE("cylinder walls keep particles inside and outside, octagon pistons face the centre") {
   DemSettings st;
   st.dt = 2e-6;
   DemSystem s(test::box_domain(0.02), test::paper_material(0.5, 0.5), st);
