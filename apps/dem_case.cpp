@@ -141,7 +141,7 @@ UntilSpec read_until(ConfigNode u) {
   } else {
     ConfigNode st = u.child("static", "quiescence: kinetic energy low and servo walls on target");
     s.ke_per_particle = st.quantity("kinetic_energy_per_grain", dim::energy, 1e-12, Range::positive(),
-                                    "mean kinetic energy per grain below which the packing is static");
+                                    "mean kinetic energy per grain (of grains in contact; free-flying grains are ignored) below which the packing is static");
     s.force_tolerance = st.number("force_tolerance", 0.02, Range::positive(),
                                   "servo walls must hold their target within this relative error");
     s.min_time = st.quantity("min_time", dim::time, 0.01, Range::non_negative(),

@@ -42,6 +42,60 @@ std::pair<double, double> radius_range(const DemCase& c) {
   return {0, 0};
 }
 
+// Every field of the DEM state, named once, for saving and loading checkpoints.
+template <class F>
+void visit_state(dem::DemState& s, F&& f) {
+  f("step", s.step);
+  f("time", s.time);
+  f("id", s.id);
+  f("type", s.type);
+  f("radius", s.radius);
+  f("mass", s.mass);
+  f("inertia", s.inertia);
+  f("x", s.x);
+  f("v", s.v);
+  f("omega", s.omega);
+  f("f", s.f);
+  f("torque", s.torque);
+  f("x_ref", s.x_ref);
+  f("contact_ids", s.contact_ids);
+  f("contact_shear", s.contact_shear);
+  f("contact_force", s.contact_force);
+  f("contact_torque_i", s.contact_torque_i);
+  f("contact_torque_j", s.contact_torque_j);
+  f("contact_dn", s.contact_dn);
+  f("wall_contact_ids", s.wall_contact_ids);
+  f("wall_contact_shear", s.wall_contact_shear);
+  f("wall_contact_force", s.wall_contact_force);
+  f("wall_contact_torque_p", s.wall_contact_torque_p);
+  f("wall_contact_torque_w", s.wall_contact_torque_w);
+  f("wall_contact_dn", s.wall_contact_dn);
+  f("wall_ids", s.wall_ids);
+  f("wall_origin", s.wall_origin);
+  f("wall_velocity", s.wall_velocity);
+  f("wall_moved", s.wall_moved);
+  f("wall_force", s.wall_force);
+  f("wall_torque", s.wall_torque);
+  f("lost_ids", s.lost_ids);
+  f("next_id", s.next_id);
+}
+
+void put_field(Checkpoint& ck, const std::string& k, const Index& v) { ck.put_scalar_int(k, v); }
+void put_field(Checkpoint& ck, const std::string& k, const Real& v) { ck.put_scalar(k, v); }
+void put_field(Checkpoint& ck, const std::string& k, const std::vector<Real>& v) { ck.put(k, v); }
+template <class I>
+void put_field(Checkpoint& ck, const std::string& k, const std::vector<I>& v) {
+  ck.put(k, std::vector<std::int64_t>(v.begin(), v.end()));
+}
+void get_field(const Checkpoint& ck, const std::string& k, Index& v) { v = ck.scalar_int(k); }
+void get_field(const Checkpoint& ck, const std::string& k, Real& v) { v = ck.scalar(k); }
+void get_field(const Checkpoint& ck, const std::string& k, std::vector<Real>& v) { v = ck.reals(k); }
+template <class I>
+void get_field(const Checkpoint& ck, const std::string& k, std::vector<I>& v) {
+  const auto& src = ck.ints(k);
+  v.assign(src.begin(), src.end());
+}
+
 }  // namespace
 
 DemScene::DemScene(DemCase c) : case_(std::move(c)), materials_(case_.materials) {}
@@ -139,6 +193,17 @@ double DemScene::group_load(const std::string& name) const {
 
 double DemScene::kinetic_energy() const { return dem::kinetic_energy(*sys_).total(); }
 
+double DemScene::kinetic_energy_in_contact() const {
+  // Grains without any contact (e.g. flung off when a sample is cut) keep their kinetic
+  // energy forever without gravity; they must not keep a packing from being static.
+  const std::vector<int> z = dem::coordination_numbers(*sys_, true);
+  const auto& P = sys_->particles();
+  double e = 0;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (z[i] > 0) e += 0.5 * P.mass[i] * P.v[i].squaredNorm() + 0.5 * P.inertia[i] * P.omega[i].squaredNorm();
+  return e;
+}
+
 bool DemScene::servos_on_target(double tolerance) const {
   for (const dem::Wall& w : sys_->walls()) {
     if (w.motion != dem::WallMotion::servo) continue;
@@ -234,31 +299,29 @@ nlohmann::json DemScene::measure() const {
   return m;
 }
 
-nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
+void DemScene::begin_stage(std::size_t k) {
   const StageSpec& s = case_.stages.at(k);
-  Log& log = Log::get();
-  nlohmann::json entry;
-  entry["name"] = s.name;
-  const auto wall_start = std::chrono::steady_clock::now();
-  apply_stage_settings(s, entry);
+  StageProgress& pr = progress_;
+  pr = StageProgress{};
+  pr.active = true;
+  pr.stage = static_cast<std::int64_t>(k);
+  pr.entry["name"] = s.name;
+  apply_stage_settings(s, pr.entry);
   sys_->setup();
-
+  pr.t0 = sys_->time();
+  pr.peak_time = pr.t0;
   // The strain wall: displacement along its normal over the reference height h0 (the gap
   // to the opposite plane wall, else the extent of the grains along the normal).
-  Index strain_id = -1;
-  double h0 = 0;
-  Vec3 strain_origin = Vec3::Zero(), strain_normal = Vec3::UnitZ();
   if (!s.strain_wall.empty()) {
     const auto ids = wall_group(s.strain_wall);
     if (ids.size() != 1) throw InputError("stage '" + s.name + "': strain_wall must name a single existing wall");
-    strain_id = ids[0];
-    const dem::Wall& w = sys_->wall(strain_id);
-    strain_origin = w.origin;
-    strain_normal = w.normal;
+    pr.strain_wall = ids[0];
+    const dem::Wall& w = sys_->wall(pr.strain_wall);
+    pr.strain_origin = w.origin;
     for (const dem::Wall& o : sys_->walls())
       if (o.id != w.id && o.shape == dem::WallShape::plane && o.normal.dot(w.normal) < -0.999)
-        h0 = std::fabs((o.origin - w.origin).dot(w.normal));
-    if (h0 <= 0) {
+        pr.h0 = std::fabs((o.origin - w.origin).dot(w.normal));
+    if (pr.h0 <= 0) {
       double lo = 1e300, hi = -1e300;
       const auto& P = sys_->particles();
       for (std::size_t i = 0; i < P.size(); ++i) {
@@ -266,13 +329,25 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
         lo = std::min(lo, t - P.radius[i]);
         hi = std::max(hi, t + P.radius[i]);
       }
-      h0 = hi - lo;
+      pr.h0 = hi - lo;
     }
-    entry["reference_height_m"] = h0;
-    entry["stress_area_m2"] = stress_area_;
+    pr.entry["reference_height_m"] = pr.h0;
+    pr.entry["stress_area_m2"] = stress_area_;
   } else if (s.until.kind == "strain") {
     throw InputError("stage '" + s.name + "': 'until: strain' needs strain_wall");
   }
+}
+
+nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
+  const StageSpec& s = case_.stages.at(k);
+  Log& log = Log::get();
+  const auto wall_start = std::chrono::steady_clock::now();
+  const bool resuming = progress_.active && progress_.stage == static_cast<std::int64_t>(k);
+  if (!resuming) begin_stage(k);
+  StageProgress& pr = progress_;
+  const Index strain_id = pr.strain_wall;
+  const double h0 = pr.h0;
+  const Vec3 strain_normal = strain_id >= 0 ? sys_->wall(strain_id).normal : Vec3::UnitZ();
 
   // Time series of the stage.
   std::vector<std::string> cols = {"time_s", "kinetic_energy_j"};
@@ -281,13 +356,12 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
     groups.push_back(name);
     cols.push_back("load_" + name + "_n");
   }
-  if (strain_id >= 0) {
-    cols.insert(cols.begin() + 1, {"strain", "axial_stress_pa", "top_force_n"});
-  }
+  if (strain_id >= 0) cols.insert(cols.begin() + 1, {"strain", "axial_stress_pa", "top_force_n"});
   const std::string csv_name = strain_id >= 0 ? "stress_strain.csv" : ("stage_" + s.name + ".csv");
   CsvSeries csv(ctx.dir / csv_name, cols);
+  for (const auto& row : pr.rows) csv.add(row);
 
-  const double t0 = sys_->time();
+  const double t0 = pr.t0;
   const double dt = dt_;
   const double t_end = s.until.kind == "time" ? t0 + s.until.time : t0 + s.until.max_time;
   double strain_speed = 0;
@@ -303,11 +377,11 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   const Index check_every = 50;
   const double ke_threshold = s.until.ke_per_particle * std::max<std::size_t>(1, sys_->particles().size());
 
-  double peak_stress = -1e300, strain_at_peak = 0, peak_time = t0;
   double strain = 0;
   std::string reason;
-  Index n = 0;
-  write_vtk(ctx, s.name + "_start");
+  Index& n = pr.steps;
+  const Index n_start = n;
+  if (!resuming) write_vtk(ctx, s.name + "_start");
   while (true) {
     // Servo ramps: target moves linearly to its final value.
     for (const auto& [id, r] : ramps_) {
@@ -318,18 +392,19 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
     ++n;
     const double t = sys_->time();
     // Moving along its own normal (into the sample) compresses.
-    if (strain_id >= 0) strain = (sys_->wall(strain_id).origin - strain_origin).dot(strain_normal) / h0;
+    if (strain_id >= 0) strain = (sys_->wall(strain_id).origin - pr.strain_origin).dot(strain_normal) / h0;
     if (n % record_every == 0) {
       std::vector<double> row = {t - t0};
       if (strain_id >= 0) {
         const double f = sys_->wall(strain_id).normal_load();
         const double stress = stress_area_ > 0 ? f / stress_area_ : 0.0;
         row.insert(row.end(), {strain, stress, f});
-        if (stress > peak_stress) peak_stress = stress, strain_at_peak = strain, peak_time = t;
+        if (stress > pr.peak_stress) pr.peak_stress = stress, pr.strain_at_peak = strain, pr.peak_time = t;
       }
       row.push_back(kinetic_energy());
       for (const std::string& g : groups) row.push_back(group_load(g));
       csv.add(row);
+      pr.rows.push_back(row);
       if (csv.rows() % 50 == 0) csv.flush();
     }
     if (vtk_every > 0 && n % vtk_every == 0) write_vtk(ctx, s.name);
@@ -339,7 +414,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
         throw Interrupted{};
       }
       log.progress(s.name, t - t0, expected_end > 0 ? expected_end - t0 : -1, n);
-      if (s.until.kind == "static" && t - t0 >= s.until.min_time && kinetic_energy() < ke_threshold &&
+      if (s.until.kind == "static" && t - t0 >= s.until.min_time && kinetic_energy_in_contact() < ke_threshold &&
           servos_on_target(s.until.force_tolerance)) {
         reason = "static";
         break;
@@ -365,23 +440,24 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   write_vtk(ctx, s.name + "_end");
 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  nlohmann::json entry = pr.entry;
   entry["end_reason"] = reason;
   entry["steps"] = n;
   entry["simulated_time_s"] = sys_->time() - t0;
   entry["wall_time_s"] = wall_s;
-  entry["steps_per_s"] = wall_s > 0 ? n / wall_s : 0.0;
+  entry["steps_per_s"] = wall_s > 0 ? (n - n_start) / wall_s : 0.0;
   entry["measurements"] = measure();
   if (strain_id >= 0) {
     entry["final_strain"] = strain;
-    entry["ucs_pa"] = std::max(0.0, peak_stress);
-    entry["strain_at_peak"] = strain_at_peak;
-    entry["peak_time_s"] = peak_time - t0;
+    entry["ucs_pa"] = std::max(0.0, pr.peak_stress);
+    entry["strain_at_peak"] = pr.strain_at_peak;
+    entry["peak_time_s"] = pr.peak_time - t0;
   }
-  const auto& lost = sys_->lost_particles();
-  entry["grains_lost_total"] = lost.size();
+  entry["grains_lost_total"] = sys_->lost_particles().size();
   log.info("stage " + s.name + ": " + reason + " after " + std::to_string(n) + " steps (" +
            fmt("%.4g", sys_->time() - t0) + " s simulated, " + fmt("%.1f", wall_s) + " s wall), " +
            std::to_string(sys_->particles().size()) + " grains");
+  progress_ = StageProgress{};
   return entry;
 }
 
@@ -482,39 +558,8 @@ std::string DemScene::check_report(int threads) const {
 }
 
 void DemScene::save(Checkpoint& ck) const {
-  const dem::DemState st = sys_->state();
-  ck.put_scalar_int("dem/step", st.step);
-  ck.put_scalar("dem/time", st.time);
-  ck.put("dem/id", std::vector<std::int64_t>(st.id.begin(), st.id.end()));
-  ck.put("dem/type", std::vector<std::int64_t>(st.type.begin(), st.type.end()));
-  ck.put("dem/radius", st.radius);
-  ck.put("dem/mass", st.mass);
-  ck.put("dem/inertia", st.inertia);
-  ck.put("dem/x", st.x);
-  ck.put("dem/v", st.v);
-  ck.put("dem/omega", st.omega);
-  ck.put("dem/f", st.f);
-  ck.put("dem/torque", st.torque);
-  ck.put("dem/x_ref", st.x_ref);
-  ck.put("dem/contact_ids", std::vector<std::int64_t>(st.contact_ids.begin(), st.contact_ids.end()));
-  ck.put("dem/contact_shear", st.contact_shear);
-  ck.put("dem/contact_force", st.contact_force);
-  ck.put("dem/contact_tor", st.contact_tor);
-  ck.put("dem/contact_dn", st.contact_dn);
-  ck.put("dem/wall_contact_ids", std::vector<std::int64_t>(st.wall_contact_ids.begin(), st.wall_contact_ids.end()));
-  ck.put("dem/wall_contact_shear", st.wall_contact_shear);
-  ck.put("dem/wall_contact_force", st.wall_contact_force);
-  ck.put("dem/wall_contact_torque_p", st.wall_contact_torque_p);
-  ck.put("dem/wall_contact_torque_w", st.wall_contact_torque_w);
-  ck.put("dem/wall_contact_dn", st.wall_contact_dn);
-  ck.put("dem/wall_ids", std::vector<std::int64_t>(st.wall_ids.begin(), st.wall_ids.end()));
-  ck.put("dem/wall_origin", st.wall_origin);
-  ck.put("dem/wall_velocity", st.wall_velocity);
-  ck.put("dem/wall_moved", st.wall_moved);
-  ck.put("dem/wall_force", st.wall_force);
-  ck.put("dem/wall_torque", st.wall_torque);
-  ck.put("dem/lost_ids", std::vector<std::int64_t>(st.lost_ids.begin(), st.lost_ids.end()));
-  ck.put_scalar_int("dem/next_id", st.next_id);
+  dem::DemState st = sys_->state();
+  visit_state(st, [&](const std::string& name, auto& field) { put_field(ck, "dem/" + name, field); });
   // Scene bookkeeping: which walls still exist (by name), their motion laws, cohesion.
   std::vector<std::int64_t> motion, alive;
   std::vector<double> servo;
@@ -538,11 +583,34 @@ void DemScene::save(Checkpoint& ck) const {
   ck.put_scalar("scene/dt", dt_);
   ck.put_scalar("scene/stress_area", stress_area_);
   ck.put_scalar_int("scene/vtk_count", vtk_count_);
+  // A stage in progress (checkpoint on SIGINT).
+  const StageProgress& pr = progress_;
+  ck.put_scalar_int("stage/active", pr.active ? 1 : 0);
+  if (pr.active) {
+    ck.put_scalar_int("stage/index", pr.stage);
+    ck.put_scalar_int("stage/steps", pr.steps);
+    ck.put_scalar_int("stage/strain_wall", pr.strain_wall);
+    ck.put("stage/values", std::vector<double>{pr.t0, pr.h0, pr.strain_origin.x(), pr.strain_origin.y(),
+                                              pr.strain_origin.z(), pr.peak_stress, pr.strain_at_peak, pr.peak_time});
+    std::vector<double> rows;
+    for (const auto& r : pr.rows) rows.insert(rows.end(), r.begin(), r.end());
+    ck.put("stage/rows", rows);
+    ck.put_scalar_int("stage/row_width", pr.rows.empty() ? 0 : static_cast<std::int64_t>(pr.rows[0].size()));
+    ck.put_text("stage/entry", pr.entry.dump());
+    std::vector<std::int64_t> ramp_ids;
+    std::vector<double> ramp_values;
+    for (const auto& [id, r] : ramps_) {
+      ramp_ids.push_back(id);
+      ramp_values.insert(ramp_values.end(), {r.from, r.to, r.t0, r.duration});
+    }
+    ck.put("stage/ramp_ids", ramp_ids);
+    ck.put("stage/ramp_values", ramp_values);
+  }
 }
 
 void DemScene::load(const Checkpoint& ck) {
   create_system();  // walls and settings from the case; particles come from the checkpoint
-  auto ints = [&](const std::string& k) { return ck.ints(k); };
+  auto ints = [&](const std::string& k) { return ck.ints(k); };  // copies, small
   // Walls: keep those the checkpoint has, in its order.
   std::map<std::string, std::vector<Index>> by_name;
   std::istringstream names(ck.text("scene/wall_names"));
@@ -579,41 +647,34 @@ void DemScene::load(const Checkpoint& ck) {
   vtk_count_ = static_cast<int>(ck.scalar_int("scene/vtk_count"));
 
   dem::DemState st;
-  st.step = ck.scalar_int("dem/step");
-  st.time = ck.scalar("dem/time");
-  auto to_index = [](const std::vector<std::int64_t>& v) { return std::vector<Index>(v.begin(), v.end()); };
-  st.id = to_index(ints("dem/id"));
-  const auto ty = ints("dem/type");
-  st.type.assign(ty.begin(), ty.end());
-  st.radius = ck.reals("dem/radius");
-  st.mass = ck.reals("dem/mass");
-  st.inertia = ck.reals("dem/inertia");
-  st.x = ck.reals("dem/x");
-  st.v = ck.reals("dem/v");
-  st.omega = ck.reals("dem/omega");
-  st.f = ck.reals("dem/f");
-  st.torque = ck.reals("dem/torque");
-  st.x_ref = ck.reals("dem/x_ref");
-  st.contact_ids = to_index(ints("dem/contact_ids"));
-  st.contact_shear = ck.reals("dem/contact_shear");
-  st.contact_force = ck.reals("dem/contact_force");
-  st.contact_tor = ck.reals("dem/contact_tor");
-  st.contact_dn = ck.reals("dem/contact_dn");
-  st.wall_contact_ids = to_index(ints("dem/wall_contact_ids"));
-  st.wall_contact_shear = ck.reals("dem/wall_contact_shear");
-  st.wall_contact_force = ck.reals("dem/wall_contact_force");
-  st.wall_contact_torque_p = ck.reals("dem/wall_contact_torque_p");
-  st.wall_contact_torque_w = ck.reals("dem/wall_contact_torque_w");
-  st.wall_contact_dn = ck.reals("dem/wall_contact_dn");
-  st.wall_ids = to_index(ints("dem/wall_ids"));
-  st.wall_origin = ck.reals("dem/wall_origin");
-  st.wall_velocity = ck.reals("dem/wall_velocity");
-  st.wall_moved = ck.reals("dem/wall_moved");
-  st.wall_force = ck.reals("dem/wall_force");
-  st.wall_torque = ck.reals("dem/wall_torque");
-  st.lost_ids = to_index(ints("dem/lost_ids"));
-  st.next_id = ck.scalar_int("dem/next_id");
+  visit_state(st, [&](const std::string& name, auto& field) { get_field(ck, "dem/" + name, field); });
   sys_->set_state(st);
+
+  progress_ = StageProgress{};
+  ramps_.clear();
+  if (ck.scalar_int("stage/active") == 1) {
+    StageProgress& pr = progress_;
+    pr.active = true;
+    pr.stage = ck.scalar_int("stage/index");
+    pr.steps = ck.scalar_int("stage/steps");
+    pr.strain_wall = ck.scalar_int("stage/strain_wall");
+    const auto& v = ck.reals("stage/values");
+    pr.t0 = v.at(0);
+    pr.h0 = v.at(1);
+    pr.strain_origin = Vec3(v.at(2), v.at(3), v.at(4));
+    pr.peak_stress = v.at(5);
+    pr.strain_at_peak = v.at(6);
+    pr.peak_time = v.at(7);
+    const auto& rows = ck.reals("stage/rows");
+    const auto width = static_cast<std::size_t>(ck.scalar_int("stage/row_width"));
+    for (std::size_t i = 0; width > 0 && i + width <= rows.size(); i += width)
+      pr.rows.emplace_back(rows.begin() + static_cast<std::ptrdiff_t>(i), rows.begin() + static_cast<std::ptrdiff_t>(i + width));
+    pr.entry = nlohmann::json::parse(ck.text("stage/entry"));
+    const auto ids = ck.ints("stage/ramp_ids");
+    const auto& rv = ck.reals("stage/ramp_values");
+    for (std::size_t i = 0; i < ids.size(); ++i)
+      ramps_[ids[i]] = Ramp{rv[4 * i], rv[4 * i + 1], rv[4 * i + 2], rv[4 * i + 3]};
+  }
 }
 
 }  // namespace softsand::app

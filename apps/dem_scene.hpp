@@ -48,6 +48,7 @@ class DemScene {
   std::vector<Index> wall_group(const std::string& name) const;
   double group_load(const std::string& name) const;  // summed compressive load, N
   double kinetic_energy() const;
+  double kinetic_energy_in_contact() const;  // grains touching a grain or a wall
   bool servos_on_target(double tolerance) const;
   nlohmann::json measure() const;
 
@@ -62,6 +63,23 @@ class DemScene {
   // Servo ramps of the current stage: wall id -> (start load, end load, start time, duration).
   struct Ramp { double from, to, t0, duration; };
   std::map<Index, Ramp> ramps_;
+
+  // Progress of the stage being run, kept here (not in locals) so that a checkpoint taken
+  // on SIGINT resumes the stage exactly where it stopped.
+  struct StageProgress {
+    bool active = false;
+    std::int64_t stage = -1;
+    std::int64_t steps = 0;
+    double t0 = 0;
+    Index strain_wall = -1;
+    double h0 = 0;
+    Vec3 strain_origin = Vec3::Zero();
+    double peak_stress = -1e300, strain_at_peak = 0, peak_time = 0;
+    std::vector<std::vector<double>> rows;  // CSV rows so far
+    nlohmann::json entry;                   // summary entry so far (settings applied, deletions)
+  };
+  StageProgress progress_;
+  void begin_stage(std::size_t k);
 };
 
 }  // namespace softsand::app

@@ -39,6 +39,11 @@ std::map<std::string, KeyDoc>& registry() {
 }
 
 std::string format_double(double v) {
+  if (v == std::floor(v) && std::fabs(v) < 1e15) {
+    char ibuf[32];
+    std::snprintf(ibuf, sizeof ibuf, "%.0f", v);
+    if (std::strtod(ibuf, nullptr) == v && !(v == 0 && std::signbit(v))) return ibuf;
+  }
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   // Prefer the shortest representation that reads back to the same double.
@@ -144,7 +149,29 @@ struct ConfigNode::Impl {
   void ask(std::string_view key, std::string kind, std::string def, std::string range, std::string_view doc_text) {
     asked.emplace_back(key);
     std::lock_guard lock(g_registry_mutex);
-    registry()[key_pattern(key)] = KeyDoc{std::move(kind), std::move(def), std::move(range), std::string(doc_text)};
+    KeyDoc& entry = registry()[key_pattern(key)];
+    // A key that is one of several alternatives (which_of) keeps that description.
+    if (entry.default_text.rfind("one of", 0) == 0 && def == "required") {
+      entry.kind = std::move(kind);
+      entry.range = std::move(range);
+      entry.doc = std::string(doc_text);
+      return;
+    }
+    entry = KeyDoc{std::move(kind), std::move(def), std::move(range), std::string(doc_text)};
+  }
+  // Message for a missing required key; points at a misspelt key when there is one.
+  [[noreturn]] void missing(const ConfigNode& self, std::string_view key, const std::string& what) const {
+    if (node.IsMap()) {
+      std::vector<std::string> unread;
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        const std::string k = it->first.Scalar();
+        if (std::find(asked.begin(), asked.end(), k) == asked.end()) unread.push_back(k);
+      }
+      if (auto near = nearest(std::string(key), unread); !near.empty())
+        self.fail(near, "unknown key; did you mean '" + std::string(key) + "'? (" + std::string(key) +
+                            " is required: " + what + ")");
+    }
+    self.fail(key, "missing required key (" + what + ")");
   }
   std::string location(std::string_view key) const {
     const std::string kp = key_path(key);
@@ -221,7 +248,7 @@ static double scalar_quantity(const ConfigNode& self, std::string_view key, cons
 double ConfigNode::quantity(std::string_view key, Dimension d, Range r, std::string_view doc) {
   impl_->ask(key, describe(d), "required", r.describe(), doc);
   YAML::Node v = impl_->get(key);
-  if (!v.IsDefined() || v.IsNull()) fail(key, "missing required key (a " + describe(d) + ")");
+  if (!v.IsDefined() || v.IsNull()) impl_->missing(*this, key, "a " + describe(d));
   const double x = checked(*this, key, scalar_quantity(*this, key, v, d), r);
   impl_->resolved[std::string(key)] = format_double(x);
   return x;
@@ -249,7 +276,7 @@ std::optional<double> ConfigNode::optional_quantity(std::string_view key, Dimens
 std::vector<double> ConfigNode::quantity_list(std::string_view key, Dimension d, Range r, std::string_view doc) {
   impl_->ask(key, "list of " + describe(d), "required", r.describe(), doc);
   YAML::Node v = impl_->get(key);
-  if (!v.IsDefined() || v.IsNull()) fail(key, "missing required key (a list of " + describe(d) + ")");
+  if (!v.IsDefined() || v.IsNull()) impl_->missing(*this, key, "a list of " + describe(d));
   std::vector<double> out;
   if (v.IsScalar()) {
     out.push_back(checked(*this, key, scalar_quantity(*this, key, v, d), r));
@@ -268,7 +295,7 @@ std::vector<double> ConfigNode::quantity_list(std::string_view key, Dimension d,
 std::vector<double> ConfigNode::quantity_vector(std::string_view key, std::size_t n, Dimension d,
                                                 std::string_view doc) {
   impl_->ask(key, std::to_string(n) + " x " + describe(d), "required", "any", doc);
-  if (!has(key)) fail(key, "missing required key (a list of " + std::to_string(n) + " values)");
+  if (!has(key)) impl_->missing(*this, key, "a list of " + std::to_string(n) + " values");
   return quantity_vector(key, n, d, {}, doc);
 }
 
@@ -314,7 +341,7 @@ static long long read_integer(const ConfigNode& self, std::string_view key, cons
 long long ConfigNode::integer(std::string_view key, Range r, std::string_view doc) {
   impl_->ask(key, "integer", "required", r.describe(), doc);
   YAML::Node v = impl_->get(key);
-  if (!v.IsDefined() || v.IsNull()) fail(key, "missing required key (an integer)");
+  if (!v.IsDefined() || v.IsNull()) impl_->missing(*this, key, "an integer");
   const long long x = read_integer(*this, key, v, r);
   impl_->resolved[std::string(key)] = x;
   return x;
@@ -342,7 +369,7 @@ bool ConfigNode::boolean(std::string_view key, bool def, std::string_view doc) {
 std::string ConfigNode::text(std::string_view key, std::string_view doc) {
   impl_->ask(key, "text", "required", "", doc);
   YAML::Node v = impl_->get(key);
-  if (!v.IsDefined() || v.IsNull()) fail(key, "missing required key (a text)");
+  if (!v.IsDefined() || v.IsNull()) impl_->missing(*this, key, "a text");
   if (!v.IsScalar()) fail(key, "expected a text, got " + node_kind(v));
   impl_->resolved[std::string(key)] = v.Scalar();
   return v.Scalar();
@@ -407,7 +434,7 @@ std::string ConfigNode::choice(std::string_view key, const std::vector<std::stri
 std::string ConfigNode::choice(std::string_view key, const std::vector<std::string>& options, std::string_view doc) {
   impl_->ask(key, "one of: " + join(options), "required", "", doc);
   YAML::Node v = impl_->get(key);
-  if (!v.IsDefined() || v.IsNull()) fail(key, "missing required key (one of: " + join(options) + ")");
+  if (!v.IsDefined() || v.IsNull()) impl_->missing(*this, key, "one of: " + join(options));
   if (!v.IsScalar()) fail(key, "expected one of: " + join(options) + "; got " + node_kind(v));
   const std::string x = checked_choice(*this, key, v.Scalar(), options);
   impl_->resolved[std::string(key)] = x;
@@ -426,7 +453,7 @@ static ConfigNode make_child(const std::shared_ptr<ConfigDocument>& doc, const s
 ConfigNode ConfigNode::child(std::string_view key, std::string_view doc) {
   impl_->ask(key, "section", "required", "", doc);
   YAML::Node v = impl_->get(key);
-  if (!v.IsDefined()) fail(key, "missing required section");
+  if (!v.IsDefined()) impl_->missing(*this, key, "a section");
   if (!v.IsMap() && !v.IsNull()) fail(key, "expected a mapping of keys, got " + node_kind(v));
   impl_->resolved[std::string(key)] = YAML::Node(YAML::NodeType::Map);
   ConfigNode c = make_child(impl_->doc, impl_->key_path(key), impl_->key_pattern(key), v,
@@ -448,7 +475,8 @@ std::optional<ConfigNode> ConfigNode::optional_child(std::string_view key, std::
 }
 
 std::vector<ConfigNode> ConfigNode::optional_list(std::string_view key, std::string_view doc) {
-  impl_->ask(key, "list of sections", "optional", "", doc);
+  if (std::find(impl_->asked.begin(), impl_->asked.end(), std::string(key)) == impl_->asked.end())
+    impl_->ask(key, "list of sections", "optional", "", doc);
   YAML::Node v = impl_->get(key);
   std::vector<ConfigNode> out;
   if (!v.IsDefined() || v.IsNull()) return out;
@@ -470,17 +498,18 @@ std::vector<ConfigNode> ConfigNode::optional_list(std::string_view key, std::str
 }
 
 std::vector<ConfigNode> ConfigNode::list(std::string_view key, std::string_view doc) {
-  if (!has(key)) {
-    impl_->ask(key, "list of sections", "required", "", doc);
-    fail(key, "missing required list");
-  }
+  impl_->ask(key, "list of sections", "required", "", doc);
+  if (!has(key)) impl_->missing(*this, key, "a list");
   auto out = optional_list(key, doc);
   if (out.empty()) fail(key, "the list is empty");
   return out;
 }
 
 std::string ConfigNode::which_of(const std::vector<std::string>& alternatives, std::string_view doc) {
-  (void)doc;
+  for (const auto& a : alternatives) {
+    impl_->ask(a, "", "one of " + join(alternatives), "", doc);
+    impl_->asked.pop_back();  // asked for real when the caller reads it
+  }
   std::vector<std::string> present;
   for (const auto& a : alternatives)
     if (impl_->get(a).IsDefined()) present.push_back(a);

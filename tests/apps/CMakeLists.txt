@@ -1,1 +1,5 @@
-# Tests of apps/ (added with the module).
+# End-to-end tests of the softsand executable.
+softsand_add_test_exe(test_apps test_cli.cpp)
+add_dependencies(test_apps softsand)
+target_compile_definitions(test_apps PRIVATE SOFTSAND_EXE="$<TARGET_FILE:softsand>"
+  SOFTSAND_SOURCE="${PROJECT_SOURCE_DIR}")
