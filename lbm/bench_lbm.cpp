@@ -1,11 +1,14 @@
 #include "lbm/bench_lbm.hpp"
 
+#include <sys/mman.h>
 #include <tbb/global_control.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
+#include <new>
 #include <sstream>
 
 #include "core/parallel.hpp"
@@ -22,21 +25,41 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// a = b + s c over 2^24 doubles per array (3 x 128 MiB, far beyond the caches), in
-// chunks of 64 Ki elements through the core parallel wrapper. Returns STREAM GB/s.
-double triad_gbs(int repeats) {
-  const std::size_t n = std::size_t(1) << 24, chunk = std::size_t(1) << 16;
-  std::unique_ptr<double[]> a(new double[n]), b(new double[n]), c(new double[n]);
-  parallel_for_chunks(n, [&](std::size_t lo, std::size_t hi) {
-    for (std::size_t i = lo; i < hi; ++i) {
-      a[i] = 0.0;
-      b[i] = 1.0;
-      c[i] = 2.0;
-    }
-  }, chunk);
+struct FreeDelete {
+  void operator()(double* p) const { std::free(p); }
+};
+
+// 2 MiB aligned, MADV_HUGEPAGE: the same page size as the lattice, so that the triad and
+// the kernel see the same TLB behaviour.
+std::unique_ptr<double[], FreeDelete> huge_array(std::size_t n) {
+  const std::size_t huge = std::size_t(2) << 20;
+  const std::size_t bytes = (n * sizeof(double) + huge - 1) / huge * huge;
+  auto* p = static_cast<double*>(std::aligned_alloc(huge, bytes));
+  if (!p) throw std::bad_alloc();
+  madvise(p, bytes, MADV_HUGEPAGE);
+  return std::unique_ptr<double[], FreeDelete>(p);
+}
+
+// a = b + s c over 2^25 doubles per array (3 x 256 MiB, far beyond the caches), in
+// chunks of 64 Ki elements through the core parallel wrapper. Returns STREAM GB/s (24 B
+// per element), best of `passes` after one warm-up pass.
+double triad_gbs(int passes) {
+  const std::size_t n = std::size_t(1) << 25, chunk = std::size_t(1) << 16;
+  static auto a = huge_array(n), b = huge_array(n), c = huge_array(n);
+  static bool filled = false;
+  if (!filled) {
+    parallel_for_chunks(n, [&](std::size_t lo, std::size_t hi) {
+      for (std::size_t i = lo; i < hi; ++i) {
+        a[i] = 0.0;
+        b[i] = 1.0;
+        c[i] = 2.0;
+      }
+    }, chunk);
+    filled = true;
+  }
   double best = 1e300;
   const double s = 3.0;
-  for (int r = 0; r < repeats + 1; ++r) {
+  for (int r = 0; r < passes + 1; ++r) {
     const auto t0 = Clock::now();
     double* pa = a.get();
     const double* pb = b.get();
@@ -90,7 +113,7 @@ LbmBenchResult bench_lbm(int threads, int n, int steps, int repeats) {
   // Interleaved rounds, best of each: on a shared machine the load changes from second
   // to second, and interleaving keeps the triad and the kernels under the same load.
   for (int round = 0; round < repeats; ++round) {
-    r.triad_gbs_stream = std::max(r.triad_gbs_stream, triad_gbs(1));
+    r.triad_gbs_stream = std::max(r.triad_gbs_stream, triad_gbs(2));
     r.mlups_bgk = std::max(r.mlups_bgk, time_operator(lat, bgk, steps, 1));
     r.mlups_trt = std::max(r.mlups_trt, time_operator(lat, trt, steps, 1));
     r.mlups_regularized = std::max(r.mlups_regularized, time_operator(lat, reg, steps, 1));
