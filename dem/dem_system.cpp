@@ -730,6 +730,32 @@ void DemSystem::watchdog() {
         }
       },
       1);
+  // Kinetic energy growth (fixed-order sum).
+  {
+    struct KeMax {
+      Real ke = 0, ratio = 0;
+      KeMax& operator+=(const KeMax& o) { ke += o.ke; ratio = std::max(ratio, o.ratio); return *this; }
+    };
+    const KeMax km = deterministic_sum<KeMax>(n, [&](std::size_t i) {
+      return KeMax{0.5 * store_.mass[i] * store_.v[i].squaredNorm() + 0.5 * store_.inertia[i] * store_.omega[i].squaredNorm(),
+                   store_.v[i].norm() * dt / store_.radius[i]};
+    });
+    if (last_ke_ > 0 && km.ke > settings_.ke_growth_factor * last_ke_ && km.ratio > 0.005)
+      ++ke_growth_run_;
+    else
+      ke_growth_run_ = 0;
+    last_ke_ = km.ke;
+    if (settings_.ke_growth_checks > 0 && ke_growth_run_ >= settings_.ke_growth_checks) {
+      std::ostringstream m;
+      m << "dem watchdog: step " << step_ << " (t = " << time_ << " s): the kinetic energy grew by more than a factor "
+        << settings_.ke_growth_factor << " at each of the last " << ke_growth_run_ << " checks (every "
+        << settings_.watchdog_every << " steps; now " << km.ke << " J, fastest particle " << 100 * km.ratio
+        << "% of its radius per step). Likely cause: the time step dt = " << dt
+        << " s is above the stability limit of the damped multi-contact system. Remedy: reduce dt "
+           "(recommend_time_step() / `softsand check`).";
+      throw InstabilityError(m.str());
+    }
+  }
   for (std::size_t blk = 0; blk < nb; ++blk) {
     if (first[blk] == static_cast<std::int64_t>(n)) continue;
     const std::size_t i = static_cast<std::size_t>(first[blk]);

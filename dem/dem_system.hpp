@@ -36,6 +36,11 @@ struct DemSettings {
   int watchdog_every = 20;         // steps between watchdog checks (0: off)
   Real max_overlap_ratio = 0.25;   // watchdog: overlap / smaller radius (soft materials reach 10% at kPa loads)
   Real max_motion_ratio = 0.05;    // watchdog: |v| dt / radius
+  // watchdog: kinetic energy growing by more than this factor at each of ke_growth_checks
+  // consecutive checks while the fastest particle moves more than 0.5% of its radius per step
+  // (exponential growth: a blow-up in progress; free fall or loading grow far slower)
+  Real ke_growth_factor = 10.0;
+  int ke_growth_checks = 5;
 };
 
 // Neighbour pairs (half list) with their contact state. Pairs owned by particle i (the one
@@ -129,6 +134,11 @@ class DemSystem {
   void set_time_step(Real dt);
   void set_gravity(bool on, const Vec3& g = Vec3(0, 0, -9.81));
   void set_skin(Real skin);
+  // Watchdog limits (see DemSettings): overlap / smaller radius and |v| dt / radius.
+  void set_watchdog_limits(Real max_overlap_ratio, Real max_motion_ratio) {
+    settings_.max_overlap_ratio = max_overlap_ratio;
+    settings_.max_motion_ratio = max_motion_ratio;
+  }
   const Domain& domain() const { return domain_; }
 
   // --- running ---
@@ -200,6 +210,8 @@ class DemSystem {
   Index next_wall_id_ = 0;
   Index rebuilds_ = 0;
   Real max_disp2_ = 0;
+  Real last_ke_ = -1;
+  int ke_growth_run_ = 0;
   bool rebuild_requested_ = true;
   bool forces_valid_ = false;
 };

@@ -99,8 +99,13 @@ TEST_CASE("bad input: a time step far above the stability limit stops the run (w
   ParticleStore& p = s.particles_mut();
   for (std::size_t i = 0; i < p.size(); ++i) p.set_radius(i, p.radius[i] / 0.85 * 1.12);
   const TimeStepReport r = recommend_time_step(s);
+  DemSystem s2 = s;
   s.set_time_step(3 * r.limit);
   CHECK_THROWS_WITH_AS(s.run(5000), doctest::Contains("particle id"), InstabilityError);
+  // The same with the motion and overlap limits out of the way: the energy-growth test fires.
+  s2.set_time_step(2.0 * r.limit);
+  s2.set_watchdog_limits(1e9, 1e9);
+  CHECK_THROWS_WITH_AS(s2.run(20000), doctest::Contains("kinetic energy grew"), InstabilityError);
 }
 
 TEST_CASE("insertion: reproducible, non-overlapping, inside the region, paper size distribution") {
