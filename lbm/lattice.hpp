@@ -26,7 +26,8 @@
 //   its own fluid neighbour m (s plus one axis step e of c_i: m = x for a face-normal
 //   link, the tangentially shifted cell for a diagonal one), the density
 //   rho_s = 2 rho_w - rho(m) (rho_w at the midpoint between s and m) and the velocity
-//   u_s = 2 u(m) - u(m + e) extrapolated along e (u(m) if m + e is not fluid):
+//   u_s: u(m) with its component along e extrapolated, 2 u_e(m) - u_e(m + e) (zero
+//   gradient if m + e is not fluid or extrapolate_velocity is off):
 //   f_i(x) = f*_i(m) + f_i^eq(rho_s, u_s) - f_i^eq(rho(m), u(m)).
 //   Exact for fully developed channel flow; the velocity extrapolation carries the
 //   normal strain of diverging flows (a radial inlet) that a zero gradient would lose.

@@ -50,14 +50,15 @@ void apply_boundaries(Lattice& lat, const Force& force) {
       },
       1024);
   const LinkList& press = lat.pressure_links();
+  const Index px = lat.px();
   parallel_for(
       press.size(),
       [&](std::size_t l) {
         const int i = press.dir[l];
         const BoundaryCondition& bc = lat.boundary(press.bc[l]);
         // pressure: the ghost takes the state of its own fluid neighbour m (press.next)
-        // with the density set to 2 rho_w - rho(m) and the velocity extrapolated from m
-        // and the next cell m2 along the same axis; pressure_abb: from the cell x.
+        // with the density set to 2 rho_w - rho(m) and the normal velocity extrapolated
+        // from m and the next cell m2 along the same axis; pressure_abb: from the cell x.
         const bool abb = bc.kind == BoundaryKind::pressure_abb;
         const Index m = abb ? press.cell[l] : press.next[l];
         double cell[Q];
@@ -79,9 +80,12 @@ void apply_boundaries(Lattice& lat, const Force& force) {
           for (int q = 0; q < Q; ++q) c2[q] = f[q][m2];
           force.at(m2, Fx, Fy, Fz);
           moments(c2, -Fx, -Fy, -Fz, r2, ux2, uy2, uz2);
-          vx = 2.0 * ux - ux2;
-          vy = 2.0 * uy - uy2;
-          vz = 2.0 * uz - uz2;
+          // Only the component along the step e = m2 - m (the normal strain of a
+          // diverging flow); tangential components keep a zero gradient.
+          const Index e = m2 - m;
+          if (e == 1 || e == -1) vx = 2.0 * ux - ux2;
+          else if (e == px || e == -px) vy = 2.0 * uy - uy2;
+          else vz = 2.0 * uz - uz2;
         }
         // Non-equilibrium of m, regularized: only its second-order Hermite part
         // 9/2 w_i (c_i c_i - I/3) : Pi^neq is carried over (ghost modes are not fed back

@@ -268,7 +268,7 @@ HeleShaw hele_shaw(BoundaryKind kind, bool extrapolate, CollisionKind op, double
 }  // namespace
 
 TEST_CASE("Hele-Shaw cell: cylindrical inlet at constant pressure, open perimeter at p = 0") {
-  // r0/h = 1 at tau = 0.8. Measured: 3.9% (pressure, velocity extrapolated), 10.4%
+  // r0/h = 1 at tau = 0.8. Measured: 3.6% (pressure, normal velocity extrapolated), 10.4%
   // (pressure, zero-gradient velocity), 4.9% (pressure_abb); at r0 = 8, h = 4 the
   // errors drop several-fold (2.8% and 0.5% for the zero-gradient and abb variants).
   const auto ex = hele_shaw(BoundaryKind::pressure, true, CollisionKind::trt, 0.8, 1e-3, 3000);

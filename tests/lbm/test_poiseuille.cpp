@@ -137,7 +137,7 @@ TEST_CASE("Poiseuille, pressure difference, BGK and TRT") {
   const double t8 = pressure_driven_error(trt, 8, 1e-3), t16 = pressure_driven_error(trt, 16, 1e-3);
   std::printf("Poiseuille pressure TRT 3/16 tau=0.9: H=8 %.3e, 16 %.3e\n", t8, t16);
   // TRT 3/16 is exact in the bulk; what is left comes from the pressure boundary (its
-  // regularized non-equilibrium drops the part TRT keeps) and converges: 1.1e-4, 1.9e-5.
+  // regularized non-equilibrium drops the part TRT keeps) and converges: 7.4e-5, 9.3e-6.
   CHECK(t8 < 2e-4);
   CHECK(t16 < 3e-5);
   CHECK(std::log2(t8 / t16) > 1.8);
