@@ -126,8 +126,11 @@ LbmBenchResult bench_lbm(int threads, int n, int steps, int repeats) {
   }
   r.triad_gbs_actual = r.triad_gbs_stream * 32.0 / 24.0;
   r.roofline_mlups = r.triad_gbs_actual * 1e9 / r.bytes_per_cell * 1e-6;
+  r.roofline_mlups_streaming = r.triad_gbs_actual * 1e9 / 304.0 * 1e-6;
   r.fraction_bgk = r.mlups_bgk / r.roofline_mlups;
   r.fraction_trt = r.mlups_trt / r.roofline_mlups;
+  r.fraction_bgk_streaming = r.mlups_bgk_streaming / r.roofline_mlups_streaming;
+  r.fraction_trt_streaming = r.mlups_trt_streaming / r.roofline_mlups_streaming;
   return r;
 }
 
@@ -142,8 +145,9 @@ std::string LbmBenchResult::text() const {
     << "  BGK " << mlups_bgk << " MLUPS (" << 100 * fraction_bgk << "% of roofline), TRT "
     << mlups_trt << " MLUPS (" << 100 * fraction_trt << "%), regularized " << mlups_regularized
     << " MLUPS\n"
-    << "  with non-temporal stores (304 B per update, roofline " << triad_gbs_actual * 1e3 / 304.0
-    << " MLUPS): BGK " << mlups_bgk_streaming << ", TRT " << mlups_trt_streaming << " MLUPS\n"
+    << "  with non-temporal stores (304 B per update, roofline " << roofline_mlups_streaming
+    << " MLUPS): BGK " << mlups_bgk_streaming << " (" << 100 * fraction_bgk_streaming
+    << "%), TRT " << mlups_trt_streaming << " MLUPS (" << 100 * fraction_trt_streaming << "%)\n"
     << "  (shared machine: timings are noisy; best of repeats)\n";
   return s.str();
 }

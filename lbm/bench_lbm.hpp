@@ -17,13 +17,17 @@ struct LbmBenchResult {
   int threads = 1;
   int n = 128;
   int steps = 0;
+  // Ordinary stores (456 B per update with the write-allocate).
   double mlups_bgk = 0, mlups_trt = 0, mlups_regularized = 0;
-  double mlups_bgk_streaming = 0, mlups_trt_streaming = 0;  // non-temporal stores (AVX-512)
+  // Non-temporal stores (304 B per update): the Solver's default kernel on AVX-512 builds.
+  double mlups_bgk_streaming = 0, mlups_trt_streaming = 0;
   double triad_gbs_stream = 0;  // STREAM convention: 24 B per element
   double triad_gbs_actual = 0;  // with the write-allocate: 32 B per element
   double bytes_per_cell = 456;
-  double roofline_mlups = 0;    // triad_gbs_actual / bytes_per_cell
-  double fraction_bgk = 0, fraction_trt = 0;  // mlups / roofline_mlups
+  double roofline_mlups = 0;            // triad_gbs_actual / 456 B (ordinary stores)
+  double roofline_mlups_streaming = 0;  // triad_gbs_actual / 304 B (non-temporal stores)
+  double fraction_bgk = 0, fraction_trt = 0;  // ordinary mlups / roofline_mlups
+  double fraction_bgk_streaming = 0, fraction_trt_streaming = 0;  // vs roofline_streaming
   std::string text() const;
 };
 
