@@ -105,8 +105,7 @@ DemBenchScene build_dem_bench_scene(const DemBenchOptions& opt) {
   ins.size.max *= s0;
   ins.seed = opt.seed;
   insert_particles(sys, ins);
-  // Target radius of each particle by id (insertion drew diameter k for the k-th draw;
-  // recompute from the id order: ids were given largest first, so map by sorted size).
+  // Target (true) radius of each particle by id: its inserted radius / s0.
   std::vector<Real> target(n);
   {
     const ParticleStore& p = sys.particles();

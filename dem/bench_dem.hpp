@@ -5,8 +5,11 @@
 // Scene: N spheres of the paper's material and size distribution (Y = 1e7 Pa, nu = 0.15,
 // rho = 2650 kg/m^3, mu = 0.7, e = 0.055; truncated normal [0.9, 1.8] mm, mean 1.363 mm,
 // sd 0.3 mm) in a periodic cube at packing fraction 0.600. Built by random insertion at
-// radii scaled to a solid fraction of 0.28, radius growth to the true sizes (friction on,
-// no cohesion), then relaxation with SJKR cohesion Ch = 3e5 Pa. dt = 4e-6 s, skin 0.2 mm.
+// radii scaled to a solid fraction of 0.28, frictionless radius growth to the true sizes (no
+// cohesion; 0.600 is below frictionless jamming, so growth needs no pressure), then relaxation
+// with mu = 0.7 and SJKR cohesion Ch = 3e5 Pa, which pulls neighbours into contact. Measured
+// for 20,000 spheres: phi = 0.600, z = 4.67 (4.67 without rattlers), Sigma = 0.93 kPa
+// (Sigma/3 = 0.31 kPa), built in ~90 s on a loaded 2-core machine. dt = 4e-6 s, skin 0.2 mm.
 // Timed: warm-up steps (untimed) then timed steps. The scene can be written as a LIGGGHTS
 // data file so that LIGGGHTS runs exactly the same packing (read_data).
 #include "core/types.hpp"
