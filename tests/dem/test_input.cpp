@@ -178,3 +178,51 @@ TEST_CASE("particle files: CSV and LIGGGHTS data round trips") {
   std::remove(c.c_str());
   std::remove(l.c_str());
 }
+
+TEST_CASE("regions: octagonal prism and cylinder geometry") {
+  const Region oct = Region::octagonal_prism(Vec3::Zero(), 2, 0.01, -0.005, 0.005);
+  CHECK(oct.volume() == doctest::Approx(8 * 1e-4 * std::tan(std::numbers::pi / 8) * 0.01));
+  CHECK(oct.signed_distance(Vec3::Zero()) == doctest::Approx(0.005));      // limited by the ends
+  CHECK(oct.signed_distance(Vec3(0.009, 0, 0)) == doctest::Approx(0.001));  // face at x = 0.01
+  CHECK_FALSE(oct.contains(Vec3(0.0101, 0, 0)));
+  // Towards a vertex (22.5 deg) the prism reaches the circumradius 0.01/cos(22.5 deg) = 0.01082.
+  const Vec3 vdir(std::cos(std::numbers::pi / 8), std::sin(std::numbers::pi / 8), 0);
+  CHECK(oct.contains(0.0105 * vdir));
+  CHECK_FALSE(oct.contains(0.0110 * vdir));
+  const Region cyl = Region::cylinder(Vec3(0.001, 0, 0), 0, 0.002, 0, 0.01);  // axis x
+  CHECK(cyl.contains(Vec3(0.005, 0.0019, 0)));
+  CHECK_FALSE(cyl.contains(Vec3(0.005, 0.0021, 0)));
+  CHECK_FALSE(cyl.contains(Vec3(-0.0001, 0, 0)));
+}
+
+TEST_CASE("measurements: Eq. (4) stress, coordination with rattlers, kinetic energy") {
+  DemSettings st;
+  st.dt = 1e-7;
+  DemSystem s(test::box_domain(0.005), test::paper_material(0.5, 0.5), st);
+  const double R = 0.5e-3, gap = 2 * R - 1e-5;  // overlap 10 um
+  s.add_particle(0, 0, Vec3(-gap / 2, 0, 0), R);
+  s.add_particle(1, 0, Vec3(gap / 2, 0, 0), R);
+  s.add_particle(2, 0, Vec3(0, 0.003, 0), R, Vec3(0.1, 0, 0));  // a rattler
+  s.setup();
+  const double ys = test::paper_material(0.5, 0.5).pp(0, 0).y_eff;
+  const double F = 4.0 / 3.0 * ys * std::sqrt(R / 2) * std::pow(1e-5, 1.5);
+  const auto S = particle_stress(s);
+  const double V = 4.0 / 3.0 * std::numbers::pi * R * R * R;
+  REQUIRE(S.size() == 3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (s.particles().id[i] == 2) {
+      CHECK(S[i].norm() == 0.0);
+    } else {
+      CHECK(S[i](0, 0) == doctest::Approx(gap * F / (2 * V)).epsilon(1e-9));  // compressive > 0
+      CHECK(std::abs(S[i](1, 1)) < 1e-12 * S[i](0, 0));
+    }
+  }
+  CHECK(mean_stress_trace(s) == doctest::Approx(2.0 / 3.0 * gap * F / (2 * V)).epsilon(1e-9));
+  const CoordinationStats cs = mean_coordination(s);
+  CHECK(cs.mean_all == doctest::Approx(2.0 / 3.0));
+  CHECK(cs.rattlers == 3);  // fewer than 2 contacts each
+  CHECK(cs.contacts == 1);
+  const double m = s.particles().mass[0];
+  CHECK(kinetic_energy(s).translational == doctest::Approx(0.5 * m * 0.01));
+  CHECK_FALSE(is_static(s, {1e-9, 0}));
+}
