@@ -110,27 +110,27 @@ TEST_CASE("restitution with damping vs LIGGGHTS 3.8 (same scene, same dt)") {
     MESSAGE("LIGGGHTS reference " << ref.path() << " not found: skipped");
     return;
   }
-  // The cheap scene at dt = 1e-7 s: identical integrator, so agreement far below the O(dt^2) error.
+  // Identical law and integrator: agreement to rounding (measured ~1e-16 relative).
   {
     const ImpactResult r = pair_impact(0.5, 1e-7, 4500);
-    CHECK(r.restitution == doctest::Approx(*ref.value("pp_normal_e0.5_dt1e-7", "restitution")).epsilon(1e-9));
-    CHECK(r.contact_time == doctest::Approx(*ref.value("pp_normal_e0.5_dt1e-7", "contact_time")).epsilon(1e-6));
-    CHECK(r.max_overlap == doctest::Approx(*ref.value("pp_normal_e0.5_dt1e-7", "max_overlap")).epsilon(1e-9));
+    CHECK(r.restitution == doctest::Approx(*ref.value("pp_normal_e0.5_dt1e-7", "restitution")).epsilon(1e-12));
+    CHECK(r.contact_time == doctest::Approx(*ref.value("pp_normal_e0.5_dt1e-7", "contact_time")).epsilon(1e-9));
+    CHECK(r.max_overlap == doctest::Approx(*ref.value("pp_normal_e0.5_dt1e-7", "max_overlap")).epsilon(1e-12));
   }
   // The paper's restitution, pair and wall, at LIGGGHTS' dt = 1e-8 s.
   {
     const ImpactResult r = pair_impact(0.055, 1e-8, 45000);
-    CHECK(r.restitution == doctest::Approx(*ref.value("pp_normal_e0.055", "restitution")).epsilon(1e-8));
-    CHECK(r.max_overlap == doctest::Approx(*ref.value("pp_normal_e0.055", "max_overlap")).epsilon(1e-8));
-    CHECK(r.contact_time == doctest::Approx(*ref.value("pp_normal_e0.055", "contact_time")).epsilon(1e-6));
+    CHECK(r.restitution == doctest::Approx(*ref.value("pp_normal_e0.055", "restitution")).epsilon(1e-12));
+    CHECK(r.max_overlap == doctest::Approx(*ref.value("pp_normal_e0.055", "max_overlap")).epsilon(1e-12));
+    CHECK(r.contact_time == doctest::Approx(*ref.value("pp_normal_e0.055", "contact_time")).epsilon(1e-9));
   }
   for (double e : {0.055, 0.5, 0.9}) {
     const std::string scene = "pw_normal_e" + std::string(e == 0.055 ? "0.055" : e == 0.5 ? "0.5" : "0.9");
     CAPTURE(scene);
     const ImpactResult r = wall_impact(e, 0.7, 0.0, 1e-8, 55000);
-    CHECK(r.restitution == doctest::Approx(*ref.value(scene, "restitution")).epsilon(1e-8));
-    CHECK(r.max_overlap == doctest::Approx(*ref.value(scene, "max_overlap")).epsilon(1e-8));
-    CHECK(r.contact_time == doctest::Approx(*ref.value(scene, "contact_time")).epsilon(1e-6));
+    CHECK(r.restitution == doctest::Approx(*ref.value(scene, "restitution")).epsilon(1e-12));
+    CHECK(r.max_overlap == doctest::Approx(*ref.value(scene, "max_overlap")).epsilon(1e-12));
+    CHECK(r.contact_time == doctest::Approx(*ref.value(scene, "contact_time")).epsilon(1e-9));
   }
 }
 
@@ -154,9 +154,9 @@ TEST_CASE("oblique wall impact with friction vs LIGGGHTS (10-80 deg, e = 0.5, mu
     const std::string scene = "pw_oblique_" + std::to_string(th) + "deg";
     CAPTURE(scene);
     const ImpactResult r = wall_impact(0.5, 0.3, th, 1e-8, 50000);
-    CHECK(r.v_after.x() == doctest::Approx(*ref.value(scene, "vt_after")).epsilon(1e-7));
-    CHECK(r.v_after.z() == doctest::Approx(*ref.value(scene, "vn_after")).epsilon(1e-7));
-    CHECK(r.omega_after.y() == doctest::Approx(*ref.value(scene, "omega_y_after")).epsilon(1e-7));
+    CHECK(r.v_after.x() == doctest::Approx(*ref.value(scene, "vt_after")).epsilon(1e-12));
+    CHECK(r.v_after.z() == doctest::Approx(*ref.value(scene, "vn_after")).epsilon(1e-12));
+    CHECK(r.omega_after.y() == doctest::Approx(*ref.value(scene, "omega_y_after")).epsilon(1e-12));
   }
 }
 
@@ -207,7 +207,7 @@ TEST_CASE("cohesive pair at rest settles where Hertz force = Ch A") {
   CHECK(std::abs(p.v[0].x()) < 1e-8);
   const Reference& ref = Reference::get();
   if (ref.available()) {
-    CHECK(delta == doctest::Approx(*ref.value("cohesive_pair_Ch3e5", "equilibrium_overlap")).epsilon(1e-6));
+    CHECK(delta == doctest::Approx(*ref.value("cohesive_pair_Ch3e5", "equilibrium_overlap")).epsilon(1e-9));
   }
 }
 
@@ -225,7 +225,7 @@ TEST_CASE("cohesive sphere on a cohesive wall settles where Hertz force = Ch pi 
   CHECK(hertz == doctest::Approx(ch * std::numbers::pi * (kR * kR - z * z)).epsilon(1e-6));
   const Reference& ref = Reference::get();
   if (ref.available()) {
-    CHECK(delta == doctest::Approx(*ref.value("pw_cohesive_Ch3e5", "equilibrium_overlap")).epsilon(1e-6));
+    CHECK(delta == doctest::Approx(*ref.value("pw_cohesive_Ch3e5", "equilibrium_overlap")).epsilon(1e-9));
   }
 }
 
