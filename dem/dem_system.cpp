@@ -578,7 +578,6 @@ void DemSystem::gather(bool kick) {
   const bool ext = !store_.ext_f.empty();
   ParticleStore& P = store_;
   parallel_for_chunks(n, [=, &P, &L, &W](std::size_t b, std::size_t e) {
-    ParticleStore& store_ = P;  // shadows the member: keeps pointers local
     for (std::size_t i = b; i < e; ++i) {
       Vec3 F = Vec3::Zero(), Tq = Vec3::Zero();
       const PairList::Out* out = L.out.data();
@@ -601,16 +600,16 @@ void DemSystem::gather(bool kick) {
           }
         }
       }
-      if (grav) F += store_.mass[i] * g;
+      if (grav) F += P.mass[i] * g;
       if (ext) {
-        F += store_.ext_f[i];
-        Tq += store_.ext_torque[i];
+        F += P.ext_f[i];
+        Tq += P.ext_torque[i];
       }
-      store_.f[i] = F;
-      store_.torque[i] = Tq;
+      P.f[i] = F;
+      P.torque[i] = Tq;
       if (kick) {  // second half kick of velocity Verlet, fused into this pass
-        store_.v[i] += (hdt / store_.mass[i]) * F;
-        store_.omega[i] += (hdt / store_.inertia[i]) * Tq;
+        P.v[i] += (hdt / P.mass[i]) * F;
+        P.omega[i] += (hdt / P.inertia[i]) * Tq;
       }
     }
   });
