@@ -1,3 +1,9 @@
 # Resolved LBM-DEM coupling with partially saturated cells (issue: coupling).
-add_library(softsand_coupling INTERFACE)
-target_link_libraries(softsand_coupling INTERFACE softsand_dem softsand_lbm)
+add_library(softsand_coupling STATIC
+  solid_fraction.cpp
+  particle_map.cpp
+  subcycling.cpp
+  coupled_system.cpp
+  verify_coupled.cpp
+)
+target_link_libraries(softsand_coupling PUBLIC softsand_dem softsand_lbm PRIVATE softsand_flags)

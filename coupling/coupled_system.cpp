@@ -1,0 +1,296 @@
+#include "coupling/coupled_system.hpp"
+
+#include <chrono>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "dem/time_step.hpp"
+#include "lbm/stream_collide.hpp"
+
+namespace softsand::coupling {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::variant<lbm::Bgk, lbm::Trt, lbm::Regularized> base_op(const lbm::CollisionParams& p) {
+  switch (p.kind) {
+    case lbm::CollisionKind::bgk: return lbm::Bgk(p.tau);
+    case lbm::CollisionKind::trt: return lbm::Trt(p.tau, p.trt_lambda);
+    case lbm::CollisionKind::regularized: return lbm::Regularized(p.tau);
+  }
+  throw InputError("coupling: unknown collision operator");
+}
+
+CouplingOptions checked(CouplingOptions o) {
+  if (o.dem_substeps < 0) throw InputError("coupling: dem_substeps must be >= 0 (0: choose)");
+  return o;
+}
+
+std::vector<double> flat(const std::vector<Vec3>& v) {
+  std::vector<double> out;
+  out.reserve(3 * v.size());
+  for (const Vec3& x : v) out.insert(out.end(), {x.x(), x.y(), x.z()});
+  return out;
+}
+std::vector<Vec3> unflat(const std::vector<double>& v) {
+  std::vector<Vec3> out(v.size() / 3);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+  return out;
+}
+
+}  // namespace
+
+CoupledSystem::CoupledSystem(dem::DemSystem dem, lbm::LatticeSize size, const lbm::LbmUnits& units,
+                             lbm::CollisionParams collision, CouplingOptions options)
+    : dem_(std::move(dem)),
+      lat_(std::make_unique<lbm::Lattice>(size)),
+      units_(units),
+      collision_(collision),
+      opt_(checked(options)),
+      solver_(std::make_unique<lbm::Solver>(*lat_, collision)),  // validates tau and Lambda
+      map_(*lat_, MapOptions{opt_.origin, units.dx(), opt_.samples, opt_.weighting}) {
+  if (std::abs(units.tau() - collision.tau) > 1e-9 * collision.tau) {
+    std::ostringstream m;
+    m << "coupling: the collision tau " << collision.tau << " differs from the units' tau " << units.tau()
+      << " (nu, dx, dt)";
+    throw InputError(m.str());
+  }
+  for (int a = 0; a < 3; ++a)
+    force_lattice_[std::size_t(a)] = units.force_density_to_lattice(opt_.body_force[std::size_t(a)]);
+  solver_->set_body_force(force_lattice_);
+  SubcyclingInput in;
+  in.dt_lbm = units.dt();
+  in.dx = units.dx();
+  in.substeps = opt_.dem_substeps;
+  const auto& p = dem_.particles();
+  if (!p.empty()) {
+    double rmin = p.radius[0], rsum = 0;
+    for (double r : p.radius) {
+      rmin = std::min(rmin, r);
+      rsum += r;
+    }
+    const dem::TimeStepReport ts = dem::recommend_time_step(dem_);
+    in.dt_dem_recommended = ts.recommended;
+    in.dt_dem_limit = ts.limit;
+    in.min_diameter = 2 * rmin;
+    in.mean_diameter = 2 * rsum / double(p.size());
+  } else {
+    in.dt_dem_recommended = units.dt();
+    in.mean_diameter = units.dx() * 6;  // no particles: nothing to resolve
+  }
+  sub_ = plan_subcycling(in);
+  dem_.set_time_step(sub_.dt_dem);
+  dem_.particles_mut().enable_external_forces();
+}
+
+void CoupledSystem::lbm_step() {
+  const PsmTables tables = map_.tables();
+  const bool forced = force_lattice_[0] != 0 || force_lattice_[1] != 0 || force_lattice_[2] != 0;
+  std::visit(
+      [&](const auto& base) {
+        using Base = std::decay_t<decltype(base)>;
+        const Psm<Base> op{base, tables};
+        const auto run = [&](auto stores) {
+          if (forced)
+            lbm::step(*lat_, op, lbm::UniformForce{force_lattice_[0], force_lattice_[1], force_lattice_[2]}, stores);
+          else
+            lbm::step(*lat_, op, lbm::NoForce{}, stores);
+        };
+#if defined(__AVX512F__)
+        run(lbm::StreamingStores{});
+#else
+        run(lbm::OrdinaryStores{});
+#endif
+      },
+      base_op(collision_));
+  solver_->set_steps_done(solver_->steps_done() + 1);
+}
+
+void CoupledSystem::step() {
+  auto t0 = Clock::now();
+  map_.update(dem_.particles(), collision_.tau);       // 1. solid fractions where moved
+  map_.set_solid_velocities(dem_.particles(), units_.dt());  // 2. v + omega x r
+  times_.solid_fraction += seconds_since(t0);
+
+  t0 = Clock::now();
+  lbm_step();                                          // 3. LBM with PSM
+  times_.lbm += seconds_since(t0);
+
+  t0 = Clock::now();                                   // 4. forces to the DEM
+  const double scale = units_.rho() * std::pow(units_.dx(), 4) / (units_.dt() * units_.dt());
+  map_.sum_forces(scale, force_, torque_);
+  dem::ParticleStore& p = dem_.particles_mut();
+  p.enable_external_forces();
+  p.ext_f = force_;
+  p.ext_torque = torque_;
+  times_.forces += seconds_since(t0);
+
+  t0 = Clock::now();                                   // 5. DEM sub-steps, forces held
+  if (!opt_.freeze_particles) dem_.run(sub_.substeps);
+  times_.dem += seconds_since(t0);
+  ++steps_;
+}
+
+void CoupledSystem::run(Index steps, Index check_every) {
+  for (Index s = 0; s < steps; ++s) {
+    step();
+    if ((check_every > 0 && steps_ % check_every == 0) || s + 1 == steps) solver_->check();
+  }
+}
+
+Vec3 CoupledSystem::fluid_reaction() const {
+  const auto g = map_.fluid_momentum_gain();
+  const double scale = units_.rho() * std::pow(units_.dx(), 4) / (units_.dt() * units_.dt());
+  return Vec3(g[0], g[1], g[2]) * scale;
+}
+
+std::vector<std::array<double, 3>> CoupledSystem::velocity() const {
+  const auto& s = lat_->size();
+  std::vector<std::array<double, 3>> out(std::size_t(s.cells()));
+  const double vs = units_.lattice_speed();
+  parallel_for(std::size_t(s.nz) * std::size_t(s.ny), [&](std::size_t kj) {
+    const int k = int(kj / std::size_t(s.ny)), j = int(kj % std::size_t(s.ny));
+    for (int i = 0; i < s.nx; ++i) {
+      const Index n = lat_->index(i, j, k);
+      double c[lbm::Q];
+      for (int q = 0; q < lbm::Q; ++q) c[q] = lat_->f(q)[n];
+      double rho, ux, uy, uz;
+      lbm::moments(c, -force_lattice_[0], -force_lattice_[1], -force_lattice_[2], rho, ux, uy, uz);
+      out[kj * std::size_t(s.nx) + std::size_t(i)] = {ux * vs, uy * vs, uz * vs};
+    }
+  });
+  return out;
+}
+
+std::vector<double> CoupledSystem::pressure() const {
+  const auto& s = lat_->size();
+  std::vector<double> out;
+  out.reserve(std::size_t(s.cells()));
+  for (int k = 0; k < s.nz; ++k)
+    for (int j = 0; j < s.ny; ++j)
+      for (int i = 0; i < s.nx; ++i) {
+        const Index n = lat_->index(i, j, k);
+        double rho = 0;
+        for (int q = 0; q < lbm::Q; ++q) rho += lat_->f(q)[n];
+        out.push_back(units_.density_to_pressure(rho));
+      }
+  return out;
+}
+
+void CoupledSystem::save(Checkpoint& cp) const {
+  cp.put("coupling.populations", lat_->save_populations());
+  cp.put("coupling.solid_fraction", map_.cell_solid_fraction());
+  cp.put_scalar_int("coupling.steps", steps_);
+  cp.put_scalar_int("coupling.lbm_steps", solver_->steps_done());
+  cp.put("coupling.mapped_positions", flat(map_.mapped_positions()));
+  const auto& p = dem_.particles();
+  cp.put("coupling.ext_f", flat(p.ext_f));
+  cp.put("coupling.ext_torque", flat(p.ext_torque));
+  cp.put("coupling.hydro_force", flat(force_));
+  cp.put("coupling.hydro_torque", flat(torque_));
+  put_dem_state(cp, "dem.", dem_.state());
+}
+
+void CoupledSystem::restore(const Checkpoint& cp) {
+  lat_->load_populations(cp.reals("coupling.populations"));
+  steps_ = cp.scalar_int("coupling.steps");
+  solver_->set_steps_done(cp.scalar_int("coupling.lbm_steps"));
+  dem_.set_state(get_dem_state(cp, "dem."));
+  dem::ParticleStore& p = dem_.particles_mut();
+  p.enable_external_forces();
+  const auto ef = unflat(cp.reals("coupling.ext_f")), et = unflat(cp.reals("coupling.ext_torque"));
+  if (ef.size() != p.size() || et.size() != p.size())
+    throw InputError("coupling checkpoint: external forces do not match the particles");
+  p.ext_f = ef;
+  p.ext_torque = et;
+  force_ = unflat(cp.reals("coupling.hydro_force"));
+  torque_ = unflat(cp.reals("coupling.hydro_torque"));
+  map_.restore(p, unflat(cp.reals("coupling.mapped_positions")), collision_.tau);
+}
+
+std::string CoupledSystem::report() const {
+  std::ostringstream t;
+  t.precision(5);
+  t << sub_.text;
+  t << "coupling: PSM (Noble-Torczynski) around " << lbm::to_string(collision_.kind) << ", tau = " << collision_.tau
+    << ", weighting " << to_string(opt_.weighting) << ", solid fraction sampled " << opt_.samples << "^3 per cut cell\n";
+  t << "coupling: lattice " << lat_->size().nx << " x " << lat_->size().ny << " x " << lat_->size().nz
+    << ", dx = " << units_.dx() << " m; no lubrication correction (gaps below one cell under-resolved)\n";
+  return t.str();
+}
+
+// --- DemState <-> checkpoint
+
+namespace {
+template <class F>
+void visit_dem_state(dem::DemState& s, F&& f) {
+  f("id", s.id);
+  f("type", s.type);
+  f("radius", s.radius);
+  f("mass", s.mass);
+  f("inertia", s.inertia);
+  f("x", s.x);
+  f("v", s.v);
+  f("omega", s.omega);
+  f("f", s.f);
+  f("torque", s.torque);
+  f("x_ref", s.x_ref);
+  f("contact_ids", s.contact_ids);
+  f("contact_shear", s.contact_shear);
+  f("contact_force", s.contact_force);
+  f("contact_torque_i", s.contact_torque_i);
+  f("contact_torque_j", s.contact_torque_j);
+  f("contact_dn", s.contact_dn);
+  f("wall_contact_ids", s.wall_contact_ids);
+  f("wall_contact_shear", s.wall_contact_shear);
+  f("wall_contact_force", s.wall_contact_force);
+  f("wall_contact_torque_p", s.wall_contact_torque_p);
+  f("wall_contact_torque_w", s.wall_contact_torque_w);
+  f("wall_contact_dn", s.wall_contact_dn);
+  f("wall_ids", s.wall_ids);
+  f("wall_origin", s.wall_origin);
+  f("wall_velocity", s.wall_velocity);
+  f("wall_moved", s.wall_moved);
+  f("wall_force", s.wall_force);
+  f("wall_torque", s.wall_torque);
+  f("lost_ids", s.lost_ids);
+}
+}  // namespace
+
+void put_dem_state(Checkpoint& cp, const std::string& prefix, const dem::DemState& s0) {
+  dem::DemState s = s0;
+  cp.put_scalar_int(prefix + "step", s.step);
+  cp.put_scalar(prefix + "time", s.time);
+  cp.put_scalar_int(prefix + "next_id", s.next_id);
+  visit_dem_state(s, [&](const char* name, auto& v) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    if constexpr (std::is_floating_point_v<T>) cp.put(prefix + name, std::vector<double>(v.begin(), v.end()));
+    else cp.put(prefix + name, std::vector<std::int64_t>(v.begin(), v.end()));
+  });
+}
+
+dem::DemState get_dem_state(const Checkpoint& cp, const std::string& prefix) {
+  dem::DemState s;
+  s.step = cp.scalar_int(prefix + "step");
+  s.time = cp.scalar(prefix + "time");
+  s.next_id = cp.scalar_int(prefix + "next_id");
+  visit_dem_state(s, [&](const char* name, auto& v) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    if constexpr (std::is_floating_point_v<T>) {
+      const auto& a = cp.reals(prefix + name);
+      v.assign(a.begin(), a.end());
+    } else {
+      const auto& a = cp.ints(prefix + name);
+      v.clear();
+      for (auto x : a) v.push_back(T(x));
+    }
+  });
+  return s;
+}
+
+}  // namespace softsand::coupling

@@ -1,0 +1,206 @@
+#include "coupling/particle_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+#include <Eigen/Geometry>
+
+#include "core/parallel.hpp"
+
+namespace softsand::coupling {
+
+ParticleMap::ParticleMap(const lbm::Lattice& lattice, MapOptions options) : lat_(lattice), opt_(options) {
+  if (!(opt_.dx > 0) || !std::isfinite(opt_.dx)) throw InputError("coupling: lattice spacing dx must be > 0");
+  if (opt_.samples < 1 || opt_.samples > 32)
+    throw InputError("coupling: solid-fraction samples per axis must be in [1, 32]");
+  const auto& s = lattice.size();
+  grid_.n = {s.nx, s.ny, s.nz};
+  for (int a = 0; a < 3; ++a) grid_.periodic[a] = lattice.periodic(a);
+  start_.assign(std::size_t(lattice.padded_cells()) + 1, 0);
+}
+
+void ParticleMap::map_particle(std::size_t, const Vec3& x, double radius, std::vector<CellCover>& out) const {
+  out.clear();
+  const Vec3 p = (x - opt_.origin) / opt_.dx;
+  sphere_cover({p.x(), p.y(), p.z()}, radius / opt_.dx, grid_, opt_.samples, out);
+  std::erase_if(out, [&](const CellCover& c) {
+    return lat_.flag(c.ijk[0], c.ijk[1], c.ijk[2]) != lbm::fluid_flag;
+  });
+}
+
+Index ParticleMap::update(const dem::ParticleStore& p, double tau) {
+  const std::size_t n = p.size();
+  bool periodic_changed = false;
+  for (int a = 0; a < 3; ++a)
+    if (grid_.periodic[a] != lat_.periodic(a)) {
+      grid_.periodic[a] = lat_.periodic(a);
+      periodic_changed = true;
+    }
+  if (ids_ != p.id || periodic_changed) {  // new, reordered or deleted particles: map all again  // new, reordered or deleted particles: map all again
+    ids_ = p.id;
+    x_mapped_.assign(n, Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+    r_mapped_.assign(n, 0.0);
+    covers_.assign(n, {});
+  }
+  std::vector<char> changed(n, 0);
+  parallel_for(
+      n,
+      [&](std::size_t i) {
+        if (!(p.x[i] == x_mapped_[i]) || p.radius[i] != r_mapped_[i]) {
+          map_particle(i, p.x[i], p.radius[i], covers_[i]);
+          x_mapped_[i] = p.x[i];
+          r_mapped_[i] = p.radius[i];
+          changed[i] = 1;
+        }
+      },
+      16);
+  Index count = 0;
+  for (char c : changed) count += c;
+  if (count > 0 || tau != tau_ || p_start_.size() != n + 1) rebuild_tables(tau);
+  return count;
+}
+
+void ParticleMap::restore(const dem::ParticleStore& p, const std::vector<Vec3>& mapped, double tau) {
+  if (mapped.size() != p.size()) throw InputError("coupling checkpoint: mapped positions do not match the particles");
+  for (int a = 0; a < 3; ++a) grid_.periodic[a] = lat_.periodic(a);
+  ids_ = p.id;
+  x_mapped_ = mapped;
+  r_mapped_ = p.radius;
+  covers_.assign(p.size(), {});
+  parallel_for(p.size(), [&](std::size_t i) { map_particle(i, x_mapped_[i], r_mapped_[i], covers_[i]); }, 16);
+  rebuild_tables(tau);
+}
+
+void ParticleMap::rebuild_tables(double tau) {
+  tau_ = tau;
+  const std::size_t n = covers_.size();
+  // particle-major flat arrays
+  p_start_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) p_start_[i + 1] = p_start_[i] + std::int32_t(covers_[i].size());
+  const std::size_t m = std::size_t(p_start_[n]);
+  p_cell_.resize(m);
+  p_eps_.resize(m);
+  p_rx_.resize(m);
+  p_ry_.resize(m);
+  p_rz_.resize(m);
+  p_pos_.resize(m);
+  parallel_for(
+      n,
+      [&](std::size_t i) {
+        std::size_t k = std::size_t(p_start_[i]);
+        for (const CellCover& c : covers_[i]) {
+          p_cell_[k] = lat_.index(c.ijk[0], c.ijk[1], c.ijk[2]);
+          p_eps_[k] = c.eps;
+          p_rx_[k] = c.rx;
+          p_ry_[k] = c.ry;
+          p_rz_[k] = c.rz;
+          ++k;
+        }
+      },
+      64);
+  // cell-major: counting sort, entries of a cell in particle order
+  const std::size_t cells = std::size_t(lat_.padded_cells());
+  std::fill(start_.begin(), start_.end(), 0);
+  std::vector<double> eps_sum(cells, 0.0);
+  for (std::size_t k = 0; k < m; ++k) {
+    ++start_[std::size_t(p_cell_[k]) + 1];
+    eps_sum[std::size_t(p_cell_[k])] += p_eps_[k];
+  }
+  for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+  std::vector<std::int32_t> cursor(start_.begin(), start_.end() - 1);
+  c_particle_.resize(m);
+  c_b_.resize(m);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::int32_t k = p_start_[i]; k < p_start_[i + 1]; ++k) {
+      const std::size_t cell = std::size_t(p_cell_[std::size_t(k)]);
+      const std::int32_t pos = cursor[cell]++;
+      p_pos_[std::size_t(k)] = pos;
+      c_particle_[std::size_t(pos)] = std::int32_t(i);
+      const double sum = eps_sum[cell];
+      const double b = psm_weight(std::min(1.0, sum), tau, opt_.weighting);
+      c_b_[std::size_t(pos)] = b * p_eps_[std::size_t(k)] / sum;
+    }
+  c_usx_.assign(m, 0.0);
+  c_usy_.assign(m, 0.0);
+  c_usz_.assign(m, 0.0);
+  c_fx_.assign(m, 0.0);
+  c_fy_.assign(m, 0.0);
+  c_fz_.assign(m, 0.0);
+}
+
+void ParticleMap::set_solid_velocities(const dem::ParticleStore& p, double dt) {
+  const double s = dt / opt_.dx;
+  parallel_for(
+      covers_.size(),
+      [&](std::size_t i) {
+        const Vec3 v = p.v[i] * s, w = p.omega[i] * dt;
+        for (std::int32_t k = p_start_[i]; k < p_start_[i + 1]; ++k) {
+          const std::size_t e = std::size_t(k);
+          const Vec3 r(p_rx_[e], p_ry_[e], p_rz_[e]);
+          const Vec3 u = v + w.cross(r);
+          const std::size_t pos = std::size_t(p_pos_[e]);
+          c_usx_[pos] = u.x();
+          c_usy_[pos] = u.y();
+          c_usz_[pos] = u.z();
+        }
+      },
+      16);
+}
+
+void ParticleMap::sum_forces(double force_scale, std::vector<Vec3>& force, std::vector<Vec3>& torque) const {
+  const std::size_t n = covers_.size();
+  force.assign(n, Vec3::Zero());
+  torque.assign(n, Vec3::Zero());
+  parallel_for(
+      n,
+      [&](std::size_t i) {
+        Vec3 F = Vec3::Zero(), T = Vec3::Zero();
+        for (std::int32_t k = p_start_[i]; k < p_start_[i + 1]; ++k) {
+          const std::size_t e = std::size_t(k), pos = std::size_t(p_pos_[e]);
+          const Vec3 f(c_fx_[pos], c_fy_[pos], c_fz_[pos]);
+          F += f;
+          T += Vec3(p_rx_[e], p_ry_[e], p_rz_[e]).cross(f);
+        }
+        force[i] = F * force_scale;
+        torque[i] = T * (force_scale * opt_.dx);
+      },
+      16);
+}
+
+PsmTables ParticleMap::tables() {
+  return {start_.data(), c_b_.data(),  c_usx_.data(), c_usy_.data(), c_usz_.data(),
+          c_fx_.data(),  c_fy_.data(), c_fz_.data()};
+}
+
+std::vector<double> ParticleMap::cell_solid_fraction() const {
+  const auto& s = lat_.size();
+  std::vector<double> pad(std::size_t(lat_.padded_cells()), 0.0);
+  for (std::size_t k = 0; k < p_cell_.size(); ++k) pad[std::size_t(p_cell_[k])] += p_eps_[k];
+  std::vector<double> out;
+  out.reserve(std::size_t(s.cells()));
+  for (int k = 0; k < s.nz; ++k)
+    for (int j = 0; j < s.ny; ++j)
+      for (int i = 0; i < s.nx; ++i) out.push_back(std::min(1.0, pad[std::size_t(lat_.index(i, j, k))]));
+  return out;
+}
+
+std::vector<double> ParticleMap::particle_volumes() const {
+  std::vector<double> v(covers_.size(), 0.0);
+  for (std::size_t i = 0; i < covers_.size(); ++i)
+    for (const CellCover& c : covers_[i]) v[i] += c.eps;
+  return v;
+}
+
+std::array<double, 3> ParticleMap::fluid_momentum_gain() const {
+  std::array<double, 3> g{0, 0, 0};
+  for (std::size_t k = 0; k < c_fx_.size(); ++k) {
+    g[0] -= c_fx_[k];
+    g[1] -= c_fy_[k];
+    g[2] -= c_fz_[k];
+  }
+  return g;
+}
+
+}  // namespace softsand::coupling

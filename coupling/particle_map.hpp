@@ -1,0 +1,91 @@
+#pragma once
+// Which lattice cells each particle covers, with its own solid fraction there, and the
+// cell-major tables the PSM kernel reads (psm_collision.hpp).
+//
+// Two views of the same (cell, particle) entries:
+//  * particle-major (entries of particle i are [p_start[i], p_start[i+1]), in cell order):
+//    rebuilt per particle, only for particles whose position changed since they were last
+//    mapped (bitwise comparison with the mapped position), all of them after the DEM
+//    reordered or deleted particles;
+//  * cell-major (entries of padded cell n are [start[n], start[n+1]), in particle order):
+//    a counting sort of the particle-major list, rebuilt when any particle was remapped.
+// Cells that are not fluid in the lattice (walls, inlets, plates) get no entry: the fluid
+// there is not simulated. Overlapping (cemented) grains: eps = min(1, sum_s eps_s) and each
+// particle keeps the share B_s = B(eps, tau) eps_s / sum_s eps_s for its force.
+//
+// Forces: each entry's force slot is written by the kernel of its cell; a particle sums its
+// own entries in particle-major order (fixed), so the totals are the same bits for any
+// thread count. Torque about the centre: sum of r x F with r the cell-centre offset.
+#include <cstdint>
+#include <vector>
+
+#include "core/types.hpp"
+#include "coupling/psm_collision.hpp"
+#include "coupling/solid_fraction.hpp"
+#include "dem/particle_store.hpp"
+#include "lbm/lattice.hpp"
+
+namespace softsand::coupling {
+
+struct MapOptions {
+  Vec3 origin = Vec3::Zero();  // SI position of the lattice corner (cell (0,0,0) starts here)
+  double dx = 1;               // m
+  int samples = 6;             // sub-grid points per axis in cut cells
+  Weighting weighting = Weighting::noble_torczynski;
+};
+
+class ParticleMap {
+ public:
+  ParticleMap(const lbm::Lattice& lattice, MapOptions options);
+
+  // Remaps moved particles and rebuilds the cell-major tables if anything changed.
+  // tau: the relaxation time for B. Returns the number of particles remapped.
+  Index update(const dem::ParticleStore& p, double tau);
+  // Forgets the mapped positions: the next update remaps everything.
+  void invalidate() { ids_.clear(); }
+  // Solid velocity v + omega x r (lattice units) at each entry's cell centre.
+  // dt, dx: LBM time step and cell size (SI).
+  void set_solid_velocities(const dem::ParticleStore& p, double dt);
+  // Hydrodynamic force and torque on each particle (SI) from the last kernel pass;
+  // force_scale = rho dx^4 / dt^2 (N per lattice force unit).
+  void sum_forces(double force_scale, std::vector<Vec3>& force, std::vector<Vec3>& torque) const;
+
+  PsmTables tables();
+  const MapOptions& options() const { return opt_; }
+  std::size_t entries() const { return p_cell_.size(); }
+  // Capped solid fraction of every interior cell, layout x fastest then y then z.
+  std::vector<double> cell_solid_fraction() const;
+  // Per-particle sum of its own eps (cell units^3): its discretised volume.
+  std::vector<double> particle_volumes() const;
+  // Positions (SI) at which particles were last mapped (checkpoint), and their restore:
+  // the entries are recomputed from them, so a restart reproduces the tables bitwise.
+  const std::vector<Vec3>& mapped_positions() const { return x_mapped_; }
+  void restore(const dem::ParticleStore& p, const std::vector<Vec3>& mapped, double tau);
+  // Sum over entries of the momentum the fluid received from the particles in the last
+  // kernel pass (lattice units; minus the sum of the forces).
+  std::array<double, 3> fluid_momentum_gain() const;
+
+ private:
+  void map_particle(std::size_t i, const Vec3& x, double radius, std::vector<CellCover>& out) const;
+  void rebuild_tables(double tau);
+
+  const lbm::Lattice& lat_;
+  MapOptions opt_;
+  GridShape grid_;
+  // particle-major
+  std::vector<Index> ids_;          // ids at the last update (order check)
+  std::vector<Vec3> x_mapped_;
+  std::vector<double> r_mapped_;
+  std::vector<std::vector<CellCover>> covers_;  // per particle
+  std::vector<std::int32_t> p_start_;
+  std::vector<Index> p_cell_;       // padded cell index
+  std::vector<double> p_eps_, p_rx_, p_ry_, p_rz_;
+  std::vector<std::int32_t> p_pos_;  // cell-major slot of each particle-major entry
+  // cell-major
+  std::vector<std::int32_t> start_;
+  std::vector<std::int32_t> c_particle_;
+  std::vector<double> c_b_, c_usx_, c_usy_, c_usz_, c_fx_, c_fy_, c_fz_;
+  double tau_ = -1;
+};
+
+}  // namespace softsand::coupling

@@ -1,0 +1,10 @@
+# Tests of coupling/: solid fraction, PSM kernel, momentum balance, drag, restart.
+softsand_add_test_exe(test_coupling
+  test_solid_fraction.cpp
+  test_psm.cpp
+)
+target_link_libraries(test_coupling PRIVATE softsand_coupling)
+
+# Not a test: the verify-level studies by hand until `softsand verify` exists.
+add_executable(verify_coupled_run verify_coupled_run.cpp)
+target_link_libraries(verify_coupled_run PRIVATE softsand_coupling softsand_flags)

@@ -1,0 +1,42 @@
+// Not a test: runs the coupling's verify-level studies by hand until `softsand verify`
+// wires them. Usage: verify_coupled_run drag [d...] | drag1 d c [bgk|trt|regularized] [tau]
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "coupling/verify_coupled.hpp"
+
+using namespace softsand;
+using namespace softsand::coupling;
+
+namespace {
+lbm::CollisionKind kind_of(const std::string& s) {
+  if (s == "bgk") return lbm::CollisionKind::bgk;
+  if (s == "regularized") return lbm::CollisionKind::regularized;
+  return lbm::CollisionKind::trt;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string what = argc > 1 ? argv[1] : "drag";
+  if (what == "drag1" && argc >= 4) {
+    DragCase c;
+    c.cells_per_diameter = std::atof(argv[2]);
+    c.solid_fraction = std::atof(argv[3]);
+    if (argc > 4) c.collision = kind_of(argv[4]);
+    if (argc > 5) c.tau = std::atof(argv[5]);
+    const DragResult r = drag_simple_cubic(c);
+    std::printf("L %d a %.3f K %.4f K_ref %.4f error %.2f%% Re %.2e steps %d %.2f s %s\n", r.period, r.radius, r.K,
+                r.K_ref, 100 * r.error, r.reynolds, r.steps, r.seconds, r.converged ? "" : "NOT CONVERGED");
+    return 0;
+  }
+  if (what == "drag") {
+    std::vector<double> d;
+    for (int i = 2; i < argc; ++i) d.push_back(std::atof(argv[i]));
+    if (d.empty()) d = {6, 8, 12, 16};
+    std::fputs(drag_study(d).text.c_str(), stdout);
+    return 0;
+  }
+  std::fprintf(stderr, "unknown study %s\n", what.c_str());
+  return 2;
+}
