@@ -122,7 +122,7 @@ DemBenchScene build_dem_bench_scene(const DemBenchOptions& opt) {
     if (opt.verbose && c % 80 == 0) {
       const CoordinationStats cs = mean_coordination(sys);
       Real dmax = 0;
-      for (Real d : sys.pairs().dn) dmax = std::max(dmax, d);
+      for (const PairList::Rec& r : sys.pairs().rec) dmax = std::max(dmax, r.dn);
       std::printf("growth %lld/%lld: z = %.3f, max overlap %.3g m, Sigma/3 = %.4g Pa, KE = %.3g J\n",
                   static_cast<long long>(c), static_cast<long long>(nchunks), cs.mean_all, dmax,
                   mean_stress_trace(sys) / 3, kinetic_energy(sys).total());

@@ -45,7 +45,7 @@ std::size_t cap_bytes(const V& v) {
 }  // namespace
 
 std::size_t PairList::bytes() const {
-  return cap_bytes(start) + cap_bytes(j) + cap_bytes(shift) + cap_bytes(shear) + cap_bytes(out) + cap_bytes(dn) + cap_bytes(rev_start) + cap_bytes(rev);
+  return cap_bytes(start) + cap_bytes(j) + cap_bytes(shift) + cap_bytes(shear) + cap_bytes(rec) + cap_bytes(rev_start) + cap_bytes(rev);
 }
 std::size_t WallContactList::bytes() const {
   return cap_bytes(wall_start) + cap_bytes(particle) + cap_bytes(shear) + cap_bytes(force) + cap_bytes(torque_p) +
@@ -278,16 +278,14 @@ void DemSystem::build_lists(const std::vector<Vec3>& pos, const std::vector<Vec3
   sized(L.j);
   sized(L.shift);
   sized(L.shear);
-  sized(L.out);
-  sized(L.dn);
+  sized(L.rec);
   parallel_for(n, [&](std::size_t i) {
     std::size_t p = static_cast<std::size_t>(L.start[i]);
     for_each_partner(i, [&](std::size_t j, std::uint8_t code) {
       L.j[p] = static_cast<std::int32_t>(j);
       L.shift[p] = code;
       L.shear[p].setZero();
-      L.out[p] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-      L.dn[p] = 0;
+      L.rec[p] = {Vec3::Zero(), Vec3::Zero(), 0.0};
       ++p;
     });
   });
@@ -337,7 +335,7 @@ void DemSystem::collect_history() {
     for (std::size_t i = 0; i < store_.size(); ++i) {
       for (std::int32_t p = pairs_.start[i]; p < pairs_.start[i + 1]; ++p) {
         const std::size_t q = static_cast<std::size_t>(p);
-        if (pairs_.dn[q] <= 0 && pairs_.shear[q].squaredNorm() == 0) continue;
+        if (pairs_.rec[q].dn <= 0 && pairs_.shear[q].squaredNorm() == 0) continue;
         const Index a = store_.id[i], b = store_.id[static_cast<std::size_t>(pairs_.j[q])];
         HistEntry h{pair_key(a, b), a < b ? pairs_.shear[q] : Vec3(-pairs_.shear[q])};
         hist_pp_.push_back(h);
@@ -370,7 +368,7 @@ void DemSystem::transfer_history() {
         const Index b = store_.id[static_cast<std::size_t>(pairs_.j[q])];
         if (const HistEntry* h = find(hist_pp_, pair_key(a, b))) {
           pairs_.shear[q] = a < b ? h->shear : Vec3(-h->shear);
-          pairs_.dn[q] = -1;  // "has history": the pair pass clears it if not touching
+          pairs_.rec[q].dn = -1;  // "has history": the pair pass clears it if not touching
         }
       }
     });
@@ -456,8 +454,7 @@ void DemSystem::pair_pass(bool update_history) {
   const std::int32_t* J = L.j.data();
   const std::uint8_t* S = L.shift.data();
   Vec3* shear = L.shear.data();
-  PairList::Out* out = L.out.data();
-  Real* dn = L.dn.data();
+  PairList::Rec* rec = L.rec.data();
   const Vec3* shifts = shifts_.data();
   // Capture by value: the loop then keeps the array pointers in registers.
   parallel_for_chunks(n, [=](std::size_t b, std::size_t e) {
@@ -473,10 +470,9 @@ void DemSystem::pair_pass(bool update_history) {
         const Real radsum = ri + rj;
         const Real r2 = d.squaredNorm();
         if (r2 >= radsum * radsum) {
-          if (dn[p] != 0) {  // contact just ended (or history handed over): clear it
-            dn[p] = 0;
+          if (rec[p].dn != 0) {  // contact just ended (or history handed over): clear it
+            rec[p] = {Vec3::Zero(), Vec3::Zero(), 0.0};
             shear[p].setZero();
-            out[p] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
           }
           continue;
         }
@@ -503,9 +499,7 @@ void DemSystem::pair_pass(bool update_history) {
         const ContactForce cf = HertzHistory::force(c, k, shear[p], dt, update_history);
         Real fn = cf.fn;
         if constexpr (Coh::enabled) fn += Coh::pair(c.cohesion, r, rinv, ri, rj);
-        const Vec3 tor = en.cross(cf.ft);
-        out[p] = {fn * en + cf.ft, -cri * tor, -crj * tor};
-        dn[p] = deltan;
+        rec[p] = {fn * en + cf.ft, en.cross(cf.ft), deltan};
       }
     }
   });
@@ -580,16 +574,17 @@ void DemSystem::gather(bool kick) {
   parallel_for_chunks(n, [=, &P, &L, &W](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       Vec3 F = Vec3::Zero(), Tq = Vec3::Zero();
-      const PairList::Out* out = L.out.data();
+      const PairList::Rec* rec = L.rec.data();
+      const Real ri = P.radius[i];
       for (std::int32_t pp = L.start[i]; pp < L.start[i + 1]; ++pp) {
-        const PairList::Out& o = out[static_cast<std::size_t>(pp)];
+        const PairList::Rec& o = rec[static_cast<std::size_t>(pp)];
         F += o.f;
-        Tq += o.ti;
+        Tq -= (ri - 0.5 * o.dn) * o.tor;
       }
       for (std::int32_t k = L.rev_start[i]; k < L.rev_start[i + 1]; ++k) {
-        const PairList::Out& o = out[static_cast<std::size_t>(L.rev[static_cast<std::size_t>(k)])];
+        const PairList::Rec& o = rec[static_cast<std::size_t>(L.rev[static_cast<std::size_t>(k)])];
         F -= o.f;
-        Tq += o.tj;
+        Tq -= (ri - 0.5 * o.dn) * o.tor;
       }
       if constexpr (Walls) {
         for (std::int32_t k = W.p_start[i]; k < W.p_start[i + 1]; ++k) {
@@ -715,7 +710,7 @@ void DemSystem::watchdog() {
           else {
             for (std::int32_t p = pairs_.start[i]; p < pairs_.start[i + 1] && !reason; ++p) {
               const std::size_t q = static_cast<std::size_t>(p);
-              if (pairs_.dn[q] > ovr * std::min(ri, store_.radius[static_cast<std::size_t>(pairs_.j[q])])) reason = 3;
+              if (pairs_.rec[q].dn > ovr * std::min(ri, store_.radius[static_cast<std::size_t>(pairs_.j[q])])) reason = 3;
             }
             for (std::int32_t k = wcl_.p_start.empty() ? 0 : wcl_.p_start[i];
                  !wcl_.p_start.empty() && k < wcl_.p_start[i + 1] && !reason; ++k)
@@ -808,14 +803,13 @@ DemState DemSystem::state() const {
     for (std::size_t i = 0; i < store_.size(); ++i)
       for (std::int32_t p = pairs_.start[i]; p < pairs_.start[i + 1]; ++p) {
         const std::size_t q = static_cast<std::size_t>(p);
-        if (pairs_.dn[q] <= 0 && pairs_.shear[q].squaredNorm() == 0) continue;
+        if (pairs_.rec[q].dn <= 0 && pairs_.shear[q].squaredNorm() == 0) continue;
         s.contact_ids.push_back(store_.id[i]);
         s.contact_ids.push_back(store_.id[static_cast<std::size_t>(pairs_.j[q])]);
         put3(s.contact_shear, pairs_.shear[q]);
-        put3(s.contact_force, pairs_.out[q].f);
-        put3(s.contact_torque_i, pairs_.out[q].ti);
-        put3(s.contact_torque_j, pairs_.out[q].tj);
-        s.contact_dn.push_back(pairs_.dn[q]);
+        put3(s.contact_force, pairs_.rec[q].f);
+        put3(s.contact_tor, pairs_.rec[q].tor);
+        s.contact_dn.push_back(pairs_.rec[q].dn);
       }
   }
   for (std::size_t w = 0; w + 1 < wcl_.wall_start.size() && w < walls_.size(); ++w)
@@ -857,8 +851,7 @@ void DemSystem::set_state(const DemState& s) {
   const std::size_t nc = s.contact_ids.size() / 2;
   need(s.contact_shear.size(), 3 * nc, "contact_shear");
   need(s.contact_force.size(), 3 * nc, "contact_force");
-  need(s.contact_torque_i.size(), 3 * nc, "contact_torque_i");
-  need(s.contact_torque_j.size(), 3 * nc, "contact_torque_j");
+  need(s.contact_tor.size(), 3 * nc, "contact_tor");
   need(s.contact_dn.size(), nc, "contact_dn");
   const std::size_t nwc = s.wall_contact_ids.size() / 2;
   need(s.wall_contact_shear.size(), 3 * nwc, "wall_contact_shear");
@@ -917,9 +910,7 @@ void DemSystem::set_state(const DemState& s) {
       const bool same = s.contact_ids[2 * k] == a;
       const Real sg = same ? 1.0 : -1.0;
       pairs_.shear[q] = sg * get3(s.contact_shear, k);
-      const Vec3 ti = get3(s.contact_torque_i, k), tj = get3(s.contact_torque_j, k);
-      pairs_.out[q] = {sg * get3(s.contact_force, k), same ? ti : tj, same ? tj : ti};
-      pairs_.dn[q] = s.contact_dn[k];
+      pairs_.rec[q] = {sg * get3(s.contact_force, k), get3(s.contact_tor, k), s.contact_dn[k]};
     }
   }
   std::vector<Full> widx(nwc);

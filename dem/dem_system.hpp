@@ -49,12 +49,13 @@ struct PairList {
   std::vector<std::int32_t> start;     // n + 1
   std::vector<std::int32_t> j;         // partner index
   std::vector<std::uint8_t> shift;     // periodic image code, index into DemSystem shift table
-  // Force on the owner and torques on owner and partner (N, N m); all zero when not touching,
-  // so pass 2 sums without branches.
-  struct Out { Vec3 f, ti, tj; };
+  // Contact state of a pair in one cache line: force on the owner f (N), tor = en x Ft (N;
+  // torque on either sphere = -(R - dn/2) tor) and the overlap dn (m; > 0 touching, 0 not,
+  // -1 history handed over at a rebuild). All zero when not touching, so pass 2 sums
+  // without branches.
+  struct alignas(64) Rec { Vec3 f; Vec3 tor; Real dn; };
   std::vector<Vec3> shear;             // tangential history xi, m (as seen from the owner)
-  std::vector<Out> out;
-  std::vector<Real> dn;                // overlap, m (> 0 touching; 0 not; -1 history handed over)
+  std::vector<Rec> rec;
   std::vector<std::int32_t> rev_start; // n + 1
   std::vector<std::int32_t> rev;       // pair indices where the particle is the partner
   std::size_t size() const { return j.size(); }
@@ -90,9 +91,9 @@ struct DemState {
   std::vector<std::int32_t> type;
   std::vector<Real> radius, mass, inertia;
   std::vector<Real> x, v, omega, f, torque, x_ref;
-  // Touching (or history-carrying) pairs: ids (owner, partner) and 3+3+3+3+1 values each.
+  // Touching (or history-carrying) pairs: ids (owner, partner) and 3+3+3+1 values each.
   std::vector<Index> contact_ids;  // 2 per contact
-  std::vector<Real> contact_shear, contact_force, contact_torque_i, contact_torque_j, contact_dn;
+  std::vector<Real> contact_shear, contact_force, contact_tor, contact_dn;
   std::vector<Index> wall_contact_ids;  // (particle id, wall id) per contact
   std::vector<Real> wall_contact_shear, wall_contact_force, wall_contact_torque_p, wall_contact_torque_w,
       wall_contact_dn;

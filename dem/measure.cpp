@@ -39,11 +39,11 @@ Real hertz_elastic_energy(const DemSystem& s) {
     Real e = 0;
     for (std::int32_t k = L.start[i]; k < L.start[i + 1]; ++k) {
       const std::size_t q = static_cast<std::size_t>(k);
-      if (L.dn[q] <= 0) continue;
+      if (L.rec[q].dn <= 0) continue;
       const std::size_t j = static_cast<std::size_t>(L.j[q]);
       const Real reff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
       const Real ye = mt.pp(static_cast<std::size_t>(p.type[i]), static_cast<std::size_t>(p.type[j])).y_eff;
-      e += (8.0 / 15.0) * ye * std::sqrt(reff) * std::pow(L.dn[q], 2.5);
+      e += (8.0 / 15.0) * ye * std::sqrt(reff) * std::pow(L.rec[q].dn, 2.5);
     }
     return e;
   });
@@ -67,9 +67,9 @@ std::vector<int> coordination_numbers(const DemSystem& s, bool include_walls) {
   if (L.start.size() != n + 1) return z;
   parallel_for(n, [&](std::size_t i) {
     int c = 0;
-    for (std::int32_t k = L.start[i]; k < L.start[i + 1]; ++k) c += L.dn[static_cast<std::size_t>(k)] > 0;
+    for (std::int32_t k = L.start[i]; k < L.start[i + 1]; ++k) c += L.rec[static_cast<std::size_t>(k)].dn > 0;
     for (std::int32_t k = L.rev_start[i]; k < L.rev_start[i + 1]; ++k)
-      c += L.dn[static_cast<std::size_t>(L.rev[static_cast<std::size_t>(k)])] > 0;
+      c += L.rec[static_cast<std::size_t>(L.rev[static_cast<std::size_t>(k)])].dn > 0;
     if (include_walls && W.p_start.size() == n + 1)
       for (std::int32_t k = W.p_start[i]; k < W.p_start[i + 1]; ++k)
         c += W.dn[static_cast<std::size_t>(W.p_list[static_cast<std::size_t>(k)])] > 0;
@@ -93,7 +93,7 @@ CoordinationStats mean_coordination(const DemSystem& s, int rattler_threshold, b
   st.mean_all = static_cast<Real>(sum) / static_cast<Real>(z.size());
   st.mean_non_rattlers = n_nr ? static_cast<Real>(sum_nr) / static_cast<Real>(n_nr) : 0.0;
   st.rattlers = static_cast<Index>(z.size()) - n_nr;
-  for (Real d : s.pairs().dn) st.contacts += d > 0;
+  for (const PairList::Rec& r : s.pairs().rec) st.contacts += r.dn > 0;
   return st;
 }
 
@@ -110,9 +110,9 @@ std::vector<Mat3> particle_stress(const DemSystem& s) {
   parallel_for(n, [&](std::size_t i) {
     Mat3 acc = Mat3::Zero();
     auto add = [&](std::size_t o, std::size_t q) {
-      if (L.dn[q] <= 0) return;
+      if (L.rec[q].dn <= 0) return;
       const Vec3 d = s.pair_vector(o, q);  // from the partner (image) to the owner
-      const Vec3& F = L.out[q].f;          // on the owner
+      const Vec3& F = L.rec[q].f;          // on the owner
       if (F.dot(d) <= 0) return;           // net attractive: not counted
       acc -= d * F.transpose();            // r^ic f^ic is -d F for both sides
     };

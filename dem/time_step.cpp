@@ -101,9 +101,9 @@ TimeStepReport recommend_time_step(const DemSystem& system, const TimeStepOption
   const PairList& L = system.pairs();
   Real dsum = 0;
   std::size_t nc = 0;
-  for (std::size_t k = 0; k < L.dn.size(); ++k)
-    if (L.dn[k] > 0) {
-      dsum += L.dn[k];
+  for (const PairList::Rec& r : L.rec)
+    if (r.dn > 0) {
+      dsum += r.dn;
       ++nc;
     }
   if (nc > 0) {
