@@ -5,5 +5,6 @@ add_library(softsand_coupling STATIC
   subcycling.cpp
   coupled_system.cpp
   verify_coupled.cpp
+  bench_coupled.cpp
 )
 target_link_libraries(softsand_coupling PUBLIC softsand_dem softsand_lbm PRIVATE softsand_flags)

@@ -74,7 +74,10 @@ CoupledSystem::CoupledSystem(dem::DemSystem dem, lbm::LatticeSize size, const lb
       rmin = std::min(rmin, r);
       rsum += r;
     }
-    const dem::TimeStepReport ts = dem::recommend_time_step(dem_);
+    // The material-based estimate (the system-based one refuses equal radii whose mean
+    // rounds below the minimum: dem bug reported); rmean >= rmin by construction here.
+    const double rmean = std::max(rmin, rsum / double(p.size()));
+    const dem::TimeStepReport ts = dem::recommend_time_step(dem_.materials(), rmin, rmean);
     in.dt_dem_recommended = ts.recommended;
     in.dt_dem_limit = ts.limit;
     in.min_diameter = 2 * rmin;
@@ -227,6 +230,8 @@ std::string CoupledSystem::report() const {
 // --- DemState <-> checkpoint
 
 namespace {
+// Mirrors dem::DemState field by field (a visitor in dem/ would keep apps/ and coupling/
+// in step with it).
 template <class F>
 void visit_dem_state(dem::DemState& s, F&& f) {
   f("id", s.id);
@@ -243,8 +248,7 @@ void visit_dem_state(dem::DemState& s, F&& f) {
   f("contact_ids", s.contact_ids);
   f("contact_shear", s.contact_shear);
   f("contact_force", s.contact_force);
-  f("contact_torque_i", s.contact_torque_i);
-  f("contact_torque_j", s.contact_torque_j);
+  f("contact_tor", s.contact_tor);
   f("contact_dn", s.contact_dn);
   f("wall_contact_ids", s.wall_contact_ids);
   f("wall_contact_shear", s.wall_contact_shear);

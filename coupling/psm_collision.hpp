@@ -62,33 +62,46 @@ struct Psm {
   }
 
  private:
+  // Adds B_s Omega^s of entry k to c.f (pre-collision f0, fluid equilibrium feq) and
+  // stores minus the momentum it hands to the fluid as the entry's force.
+  [[gnu::always_inline]] void solid_part(lbm::Cell& c, const double (&f0)[lbm::Q], const double (&feq)[lbm::Q],
+                                          std::int32_t k) const {
+    using namespace softsand::lbm;
+    double feqs[Q];
+    equilibrium(c.rho, t.usx[k], t.usy[k], t.usz[k], feqs);
+    const double bs = t.b[k];
+    double px = 0, py = 0, pz = 0;
+    static_for<Q>([&](auto I) {
+      constexpr int i = I;
+      constexpr int o = opposite(i);
+      const double om = bs * ((f0[o] - feq[o]) - (f0[i] - feqs[i]));
+      c.f[i] += om;
+      if constexpr (cx[i] > 0) px += om;
+      if constexpr (cx[i] < 0) px -= om;
+      if constexpr (cy[i] > 0) py += om;
+      if constexpr (cy[i] < 0) py -= om;
+      if constexpr (cz[i] > 0) pz += om;
+      if constexpr (cz[i] < 0) pz -= om;
+    });
+    t.fx[k] = -px;
+    t.fy[k] = -py;
+    t.fz[k] = -pz;
+  }
+
   template <bool Forced>
   [[gnu::noinline]] void partial(lbm::Cell& c, std::int32_t b, std::int32_t e) const {
     using namespace softsand::lbm;
     double f0[Q], feq[Q];
-    for (int i = 0; i < Q; ++i) f0[i] = c.f[i];
+    static_for<Q>([&](auto I) { f0[I] = c.f[I]; });
     equilibrium(c.rho, c.ux, c.uy, c.uz, feq);
-    base.template collide<Forced>(c);  // c.f = Op(f)
     double btot = 0;
     for (std::int32_t k = b; k < e; ++k) btot += t.b[k];
-    for (int i = 0; i < Q; ++i) c.f[i] = f0[i] + (1.0 - btot) * (c.f[i] - f0[i]);
-    for (std::int32_t k = b; k < e; ++k) {
-      double feqs[Q];
-      equilibrium(c.rho, t.usx[k], t.usy[k], t.usz[k], feqs);
-      const double bs = t.b[k];
-      double px = 0, py = 0, pz = 0;
-      for (int i = 0; i < Q; ++i) {
-        const int o = opposite(i);
-        const double om = bs * ((f0[o] - feq[o]) - (f0[i] - feqs[i]));
-        c.f[i] += om;
-        px += cx[i] * om;
-        py += cy[i] * om;
-        pz += cz[i] * om;
-      }
-      t.fx[k] = -px;
-      t.fy[k] = -py;
-      t.fz[k] = -pz;
+    if (btot < 1.0) {  // fully covered cells (B = 1) skip the fluid collision: its weight is 0
+      base.template collide<Forced>(c);  // c.f = Op(f)
+      const double wf = 1.0 - btot;
+      static_for<Q>([&](auto I) { c.f[I] = f0[I] + wf * (c.f[I] - f0[I]); });
     }
+    for (std::int32_t k = b; k < e; ++k) solid_part(c, f0, feq, k);
   }
 };
 

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "coupling/bench_coupled.hpp"
 #include "coupling/verify_coupled.hpp"
 
 using namespace softsand;
@@ -35,6 +36,13 @@ int main(int argc, char** argv) {
     for (int i = 2; i < argc; ++i) d.push_back(std::atof(argv[i]));
     if (d.empty()) d = {6, 8, 12, 16};
     std::fputs(drag_study(d).text.c_str(), stdout);
+    return 0;
+  }
+  if (what == "bench" || what == "bench_mobile") {
+    BenchCoupledOptions o;
+    o.mobile = what == "bench_mobile";
+    if (argc > 2) o.steps = std::atoi(argv[2]);
+    std::fputs(bench_coupled(o).text.c_str(), stdout);
     return 0;
   }
   std::fprintf(stderr, "unknown study %s\n", what.c_str());

@@ -1,0 +1,151 @@
+#include "coupling/bench_coupled.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <tbb/info.h>
+
+#include "coupling/coupled_system.hpp"
+#include "lbm/solver.hpp"
+
+namespace softsand::coupling {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Jittered FCC of n_cells^3 unit cells (4 spheres each) of diameter d (cells) at solid
+// fraction phi; jitter keeps every gap open. Returns centres in cells.
+std::vector<Vec3> jittered_fcc(int n_cells, double d, double phi, std::uint32_t seed, double& box) {
+  const double s = d * std::cbrt(0.74048 / phi);  // nearest-neighbour distance
+  const double a = s * std::sqrt(2.0);
+  box = a * n_cells;
+  const double jit = 0.5 * (s - d) / std::sqrt(3.0) * 0.99;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-jit, jit);
+  const Vec3 basis[4] = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
+  std::vector<Vec3> out;
+  for (int k = 0; k < n_cells; ++k)
+    for (int j = 0; j < n_cells; ++j)
+      for (int i = 0; i < n_cells; ++i)
+        for (const Vec3& b : basis)
+          out.push_back((Vec3(i, j, k) + b + Vec3::Constant(0.25)) * a + Vec3(u(rng), u(rng), u(rng)));
+  return out;
+}
+}  // namespace
+
+BenchCoupledResult bench_coupled(const BenchCoupledOptions& opt) {
+  BenchCoupledResult r;
+  r.threads = tbb::info::default_concurrency();
+  const int n_cells = int(std::ceil(std::cbrt(opt.particles / 4.0)));
+  double box = 0;
+  std::vector<Vec3> centres = jittered_fcc(n_cells, opt.cells_per_diameter, opt.solid_fraction, 12345, box);
+  const int L = int(std::lround(box));
+  // keep exactly `particles` (drop every k-th: deterministic, spread out)
+  if (int(centres.size()) > opt.particles) {
+    std::vector<Vec3> kept;
+    const double stride = double(centres.size()) / double(centres.size() - std::size_t(opt.particles));
+    std::size_t next_drop = 0, dropped = 0;
+    for (std::size_t i = 0; i < centres.size(); ++i) {
+      if (i == next_drop && dropped < centres.size() - std::size_t(opt.particles)) {
+        ++dropped;
+        next_drop = std::size_t(std::lround(dropped * stride));
+        continue;
+      }
+      kept.push_back(centres[i] * (double(L) / box));
+    }
+    centres.swap(kept);
+  }
+  const double dx = 1e-4, nu = 1e-6, rho = 1000, tau = 0.8;
+  const lbm::LbmUnits units = lbm::LbmUnits::from_tau(dx, tau, nu, rho);
+  lbm::CollisionParams cp;
+  cp.kind = lbm::CollisionKind::trt;
+  cp.tau = tau;
+  auto setup_faces = [](lbm::Lattice& lat) {
+    lbm::BoundaryCondition in, out;
+    in.name = "inlet";
+    in.kind = out.kind = lbm::BoundaryKind::pressure;
+    in.rho = 1.0001;
+    out.name = "outlet";
+    out.rho = 0.9999;
+    lat.set_face(lbm::Face::x_min, lat.add_boundary(in));
+    lat.set_face(lbm::Face::x_max, lat.add_boundary(out));
+    lat.set_equilibrium(1.0, {0, 0, 0});
+    lat.finalize();
+  };
+
+  dem::Domain dom;
+  dom.hi = Vec3::Constant(L * dx);
+  dom.periodic = {true, true, true};
+  dem::DemSettings ds;
+  ds.skin = 0.1 * dx;
+  dem::DemSystem dem(dom, dem::MaterialTable{}, ds);
+  const double radius = 0.5 * opt.cells_per_diameter * dx;
+  for (const Vec3& c : centres) dem.add_particle(-1, 0, c * dx, radius);
+  r.particles = int(centres.size());
+  CouplingOptions co;
+  co.freeze_particles = !opt.mobile;
+  CoupledSystem sys(std::move(dem), {L, L, L}, units, cp, co);
+  setup_faces(sys.lattice());
+  r.nx = r.ny = r.nz = L;
+
+  lbm::Lattice pure_lat({L, L, L});
+  setup_faces(pure_lat);
+  lbm::Solver pure(pure_lat, cp);
+
+  auto t0 = Clock::now();
+  sys.step();  // first mapping of every particle
+  r.t_initial_map = sys.times().solid_fraction;
+  (void)t0;
+  pure.step();
+  const auto eps = sys.solid_fraction();
+  r.covered_cells_fraction =
+      double(std::count_if(eps.begin(), eps.end(), [](double e) { return e > 0; })) / double(eps.size());
+  r.entries_per_particle = double(sys.map().entries()) / r.particles;
+
+  double best_c = std::numeric_limits<double>::infinity(), best_p = best_c;
+  StepTimes best_parts;
+  for (int round = 0; round < opt.rounds; ++round) {
+    sys.reset_times();
+    t0 = Clock::now();
+    for (int s = 0; s < opt.steps; ++s) sys.step();
+    const double tc = since(t0) / opt.steps;
+    if (tc < best_c) {
+      best_c = tc;
+      best_parts = sys.times();
+    }
+    t0 = Clock::now();
+    for (int s = 0; s < opt.steps; ++s) pure.step();
+    best_p = std::min(best_p, since(t0) / opt.steps);
+  }
+  sys.check_fluid();
+  r.t_solid_fraction = best_parts.solid_fraction / opt.steps;
+  r.t_lbm = best_parts.lbm / opt.steps;
+  r.t_forces = best_parts.forces / opt.steps;
+  r.t_dem = best_parts.dem / opt.steps;
+  r.t_coupled = best_c;
+  r.t_pure_lbm = best_p;
+  r.coupling_overhead = best_c / best_p - 1;
+  const double cells = double(L) * L * L;
+  r.mlups_coupled_2t = cells / best_c * 1e-6;
+  r.mlups_pure = cells / best_p * 1e-6;
+  std::ostringstream t;
+  t.precision(4);
+  t << "bench coupled: " << r.particles << " spheres (jittered FCC, phi " << opt.solid_fraction << "), "
+    << opt.cells_per_diameter << " cells per diameter, lattice " << L << "^3, " << r.threads << " thread(s), "
+    << (opt.mobile ? "mobile" : "fixed") << " particles, TRT tau " << tau << ", pressure-driven along x\n";
+  t << "  cells covered " << 100 * r.covered_cells_fraction << "%, " << r.entries_per_particle
+    << " (cell, particle) entries per particle, first mapping " << r.t_initial_map << " s\n";
+  t << "  per coupled step (ms): solid fraction " << 1e3 * r.t_solid_fraction << ", LBM+PSM " << 1e3 * r.t_lbm
+    << ", forces " << 1e3 * r.t_forces << ", DEM " << 1e3 * r.t_dem << ", total " << 1e3 * r.t_coupled << "\n";
+  t << "  pure LBM step " << 1e3 * r.t_pure_lbm << " ms; coupling overhead " << 100 * r.coupling_overhead
+    << "% (target < 30%); MLUPS coupled " << r.mlups_coupled_2t << ", pure " << r.mlups_pure
+    << " (fastest of " << opt.rounds << " rounds of " << opt.steps << " steps; shared machine, noisy)\n";
+  r.text = t.str();
+  return r;
+}
+
+}  // namespace softsand::coupling
