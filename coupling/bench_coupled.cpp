@@ -9,6 +9,7 @@
 #include <tbb/info.h>
 
 #include "coupling/coupled_system.hpp"
+#include "coupling/packing.hpp"
 #include "lbm/solver.hpp"
 
 namespace softsand::coupling {
@@ -17,24 +18,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// Jittered FCC of n_cells^3 unit cells (4 spheres each) of diameter d (cells) at solid
-// fraction phi; jitter keeps every gap open. Returns centres in cells.
-std::vector<Vec3> jittered_fcc(int n_cells, double d, double phi, std::uint32_t seed, double& box) {
-  const double s = d * std::cbrt(0.74048 / phi);  // nearest-neighbour distance
-  const double a = s * std::sqrt(2.0);
-  box = a * n_cells;
-  const double jit = 0.5 * (s - d) / std::sqrt(3.0) * 0.99;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-jit, jit);
-  const Vec3 basis[4] = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
-  std::vector<Vec3> out;
-  for (int k = 0; k < n_cells; ++k)
-    for (int j = 0; j < n_cells; ++j)
-      for (int i = 0; i < n_cells; ++i)
-        for (const Vec3& b : basis)
-          out.push_back((Vec3(i, j, k) + b + Vec3::Constant(0.25)) * a + Vec3(u(rng), u(rng), u(rng)));
-  return out;
-}
 }  // namespace
 
 BenchCoupledResult bench_coupled(const BenchCoupledOptions& opt) {

@@ -119,3 +119,122 @@ DragStudy drag_study(std::vector<double> cpd, std::vector<double> cs, lbm::Colli
 }
 
 }  // namespace softsand::coupling
+
+#include "lbm/stability.hpp"
+
+namespace softsand::coupling {
+
+StiffCaseReport stiff_case(const StiffCaseInput& in) {
+  StiffCaseReport r;
+  const double nu = in.viscosity / in.density;
+  r.dx = in.diameter / in.cells_per_diameter;
+  r.velocity = std::sqrt(2 * in.pressure / in.density);
+  r.lattice_speed = r.velocity / (in.mach * std::sqrt(lbm::cs2));
+  r.dt = r.dx / r.lattice_speed;
+  const lbm::LbmUnits units = lbm::LbmUnits::from_dt(r.dx, r.dt, nu, in.density);
+  r.tau = units.tau();
+  lbm::StabilityInput si;
+  si.collision = in.collision;
+  si.max_pressure_difference = in.pressure;
+  si.pressure_boundaries = true;
+  si.extrapolated_velocity = false;
+  const lbm::StabilityReport st = lbm::assess_stability(units, si);
+  r.mach = st.mach;
+  r.cell_reynolds = st.cell_reynolds;
+  r.delta_rho_over_rho = st.delta_rho_over_rho;
+  r.b_half = psm_weight(0.5, r.tau, Weighting::noble_torczynski);
+  r.refused = st.has(lbm::Severity::error) || st.has(lbm::Severity::fatal);
+  const double re_max = lbm::max_cell_reynolds(in.collision, r.tau);
+  r.dx_for_stability = re_max * nu / r.velocity;
+  r.viscosity_for_stability = r.velocity * r.dx / re_max * in.density;
+  std::ostringstream t;
+  t.precision(4);
+  t << "stiff case: rho " << in.density << " kg/m^3, mu " << in.viscosity << " Pa s, d " << in.diameter << " m at "
+    << in.cells_per_diameter << " cells per diameter (dx " << r.dx << " m), inlet " << in.pressure << " Pa\n";
+  t << "  acoustic scaling at Mach " << in.mach << " of the Bernoulli speed " << r.velocity << " m/s: dt " << r.dt
+    << " s, tau - 1/2 = " << r.tau - 0.5 << ", delta rho/rho " << r.delta_rho_over_rho << ", cell Reynolds "
+    << r.cell_reynolds << "\n";
+  t << "  PSM: B(eps = 0.5) = " << r.b_half
+    << ": partially covered cells act as fluid, grains shrink to their fully covered cells\n";
+  t << "  verdict: " << (r.refused ? "REFUSED" : "accepted") << " with " << lbm::to_string(in.collision) << "\n";
+  for (const auto& issue : st.issues)
+    t << "  " << (issue.severity == lbm::Severity::warning ? "warning" : "error") << ": " << issue.problem
+      << "; " << issue.advice << "\n";
+  t << "  needed for stability (Re_cell <= " << re_max << "): dx <= " << r.dx_for_stability << " m ("
+    << in.diameter / r.dx_for_stability << " cells per diameter), or viscosity >= " << r.viscosity_for_stability
+    << " Pa s at this dx; accuracy (Re_cell ~ 10) needs dx <= " << 10 * nu / r.velocity << " m or mu >= "
+    << r.velocity * r.dx / 10 * in.density << " Pa s\n";
+  r.text = t.str();
+  return r;
+}
+
+}  // namespace softsand::coupling
+
+#include "coupling/packing.hpp"
+
+namespace softsand::coupling {
+
+PermeabilityResult packing_permeability(const PermeabilityInput& in) {
+  const auto t0 = Clock::now();
+  PermeabilityResult r;
+  double box = 0;
+  const double d = in.cells_per_diameter;
+  std::vector<Vec3> c = jittered_fcc(in.fcc_cells, d, 1 - in.porosity, 4242, box);
+  const int L = int(std::lround(box));
+  const double s = double(L) / box;
+  r.spheres = int(c.size());
+  r.period = L;
+  r.porosity = 1 - double(c.size()) * pi / 6 * d * d * d / (double(L) * L * L);
+
+  const double dx = 1e-4, nu = 1e-6, rho = 1000;
+  const lbm::LbmUnits units = lbm::LbmUnits::from_tau(dx, in.tau, nu, rho);
+  const double n = r.porosity;
+  r.k_kc = d * d * n * n * n / (180 * (1 - n) * (1 - n)) * dx * dx;
+  // force for a superficial lattice speed ~ 1e-4 at the KC permeability
+  const double g_lat = 1e-4 * units.nu_lattice() / (r.k_kc / (dx * dx));
+  const double g_si = g_lat * rho * dx / (units.dt() * units.dt());
+
+  dem::Domain dom;
+  dom.hi = Vec3::Constant(L * dx);
+  dom.periodic = {true, true, true};
+  dem::DemSettings ds;
+  ds.skin = 0.1 * dx;
+  dem::DemSystem dem(dom, dem::MaterialTable{}, ds);
+  for (const Vec3& x : c) dem.add_particle(-1, 0, x * s * dx, 0.5 * d * dx);
+  CouplingOptions opt;
+  opt.freeze_particles = true;
+  opt.body_force = {g_si, 0, 0};
+  lbm::CollisionParams cp;
+  cp.kind = in.collision;
+  cp.tau = in.tau;
+  CoupledSystem sys(std::move(dem), {L, L, L}, units, cp, opt);
+  sys.lattice().set_equilibrium(1.0, {0, 0, 0});
+  double prev = 0;
+  const int chunk = 200;
+  for (r.steps = 0; r.steps < in.max_steps;) {
+    sys.run(chunk, chunk);
+    r.steps += chunk;
+    double F = 0;
+    for (const Vec3& f : sys.hydro_force()) F += f.x();
+    if (prev != 0 && std::abs(F - prev) <= 1e-5 * std::abs(F)) {
+      r.converged = true;
+      break;
+    }
+    prev = F;
+  }
+  double F = 0;
+  for (const Vec3& f : sys.hydro_force()) F += f.x();
+  const auto u = sys.velocity();
+  const auto eps = sys.solid_fraction();
+  double flux = 0;
+  for (std::size_t q = 0; q < u.size(); ++q) flux += (1 - eps[q]) * u[q][0];
+  const double U = flux / double(u.size());
+  const double V = std::pow(L * dx, 3);
+  const double G = F / (n * V);
+  r.k = rho * nu * U / G;
+  r.ratio = r.k / r.k_kc;
+  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace softsand::coupling

@@ -54,3 +54,62 @@ DragStudy drag_study(std::vector<double> cells_per_diameter = {6, 8, 12, 16},
                      lbm::CollisionKind collision = lbm::CollisionKind::trt);
 
 }  // namespace softsand::coupling
+
+namespace softsand::coupling {
+
+// The stiff, extreme case of issue 7: the paper's fluid (water density, 0.1 cP) at 6 cells
+// per mean grain diameter with a Hele-Shaw injection pressure of a few kPa, in acoustic
+// scaling: dt is chosen so that the Bernoulli speed sqrt(2 dp / rho) sits at a target Mach
+// number, which puts tau within ~1e-4 of 1/2. The verdict comes from the LBM stability
+// report (lbm/stability.hpp) plus the PSM's own limit: the Noble-Torczynski B(eps, tau)
+// goes to 0 in every partially covered cell as tau -> 1/2 (B(0.5) = tau - 1/2 for
+// tau - 1/2 << 1), so the grains shrink to their fully covered cells.
+struct StiffCaseInput {
+  double density = 1000;            // kg/m^3
+  double viscosity = 1e-4;          // Pa s (0.1 cP, as the paper states)
+  double diameter = 1.15e-3;        // m, mean grain diameter (issue 7's reading of the paper)
+  double cells_per_diameter = 6;
+  double pressure = 3000;           // Pa, inlet gauge pressure
+  double mach = 0.1;                // target Mach number of the Bernoulli speed
+  lbm::CollisionKind collision = lbm::CollisionKind::regularized;
+};
+
+struct StiffCaseReport {
+  double dx = 0, dt = 0, tau = 0, lattice_speed = 0;
+  double velocity = 0, mach = 0, cell_reynolds = 0, delta_rho_over_rho = 0;
+  double b_half = 0;                // B(eps = 0.5, tau)
+  bool refused = false;
+  double dx_for_stability = 0;      // m: largest dx with Re_cell under the operator's bound
+  double viscosity_for_stability = 0;  // Pa s: smallest viscosity that passes at this dx
+  std::string text;
+};
+
+StiffCaseReport stiff_case(const StiffCaseInput& in = {});
+
+}  // namespace softsand::coupling
+
+namespace softsand::coupling {
+
+// Permeability of a fixed pack against Kozeny-Carman k_KC = d^2 n^3 / (180 (1 - n)^2),
+// n the porosity. The pack is a jittered FCC (packing.hpp) in a periodic cube driven by a
+// body force (equivalent mean pressure gradient G = sum F / V_fluid); k = mu U / G with U
+// the superficial velocity. Not a random pack: the Carman constant 180 is for random beds.
+struct PermeabilityInput {
+  double porosity = 0.4;
+  double cells_per_diameter = 8;
+  int fcc_cells = 2;      // 4 n^3 spheres
+  double tau = 1.0;
+  lbm::CollisionKind collision = lbm::CollisionKind::trt;
+  int max_steps = 20000;
+};
+struct PermeabilityResult {
+  int spheres = 0, period = 0;
+  double porosity = 0;     // actual (sphere volumes / box)
+  double k = 0, k_kc = 0, ratio = 0;  // m^2; ratio = k / k_KC
+  int steps = 0;
+  double seconds = 0;
+  bool converged = false;
+};
+PermeabilityResult packing_permeability(const PermeabilityInput& in = {});
+
+}  // namespace softsand::coupling

@@ -38,6 +38,24 @@ int main(int argc, char** argv) {
     std::fputs(drag_study(d).text.c_str(), stdout);
     return 0;
   }
+  if (what == "permeability") {
+    PermeabilityInput in;
+    if (argc > 2) in.cells_per_diameter = std::atof(argv[2]);
+    if (argc > 3) in.fcc_cells = std::atoi(argv[3]);
+    const PermeabilityResult r = packing_permeability(in);
+    std::printf("permeability: %d spheres, L %d, porosity %.3f, k %.4e m^2, k_KC %.4e m^2, k/k_KC %.3f, %d steps, "
+                "%.1f s%s\n", r.spheres, r.period, r.porosity, r.k, r.k_kc, r.ratio, r.steps, r.seconds,
+                r.converged ? "" : " NOT CONVERGED");
+    return 0;
+  }
+  if (what == "stiff") {
+    StiffCaseInput in;
+    if (argc > 2) in.pressure = std::atof(argv[2]);
+    std::fputs(stiff_case(in).text.c_str(), stdout);
+    in.collision = lbm::CollisionKind::trt;
+    std::fputs(stiff_case(in).text.c_str(), stdout);
+    return 0;
+  }
   if (what == "bench" || what == "bench_mobile") {
     BenchCoupledOptions o;
     o.mobile = what == "bench_mobile";
