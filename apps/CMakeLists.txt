@@ -13,6 +13,8 @@ add_library(softsand_app STATIC
   dem_scene.cpp
   runner.cpp
   bench.cpp
+  plot.cpp
+  sweep.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
 )
 add_dependencies(softsand_app softsand_version)

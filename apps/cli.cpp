@@ -10,6 +10,7 @@ std::string help_text(const std::string& topic) {
   if (topic == "run")
     return R"(usage: softsand run CASE.yaml [--out DIR] [--overwrite] [--threads N]
                     [--set path.to.key=value ...] [--restart CHECKPOINT.h5]
+                    [--until-stage NAME]
 
 Runs every stage of the case. The run folder (default runs/<case name>, or the first free
 runs/<case name>-N) receives: case.resolved.yaml (every default filled in, with version,
@@ -17,6 +18,16 @@ commit, threads and seed), log.txt, summary.json, CSV time series per stage, VTK
 (.pvd) for ParaView and an HDF5 checkpoint after each stage. An existing non-empty --out is
 refused unless --overwrite is given. --restart continues from a checkpoint of the same case
 (written by a stage or on SIGINT/SIGTERM); the run continues with the stage it stopped in.
+--until-stage NAME stops after stage NAME (its checkpoint can start several continuations).
+)";
+  if (topic == "sweep")
+    return R"(usage: softsand sweep SWEEP.yaml [--out DIR] [--overwrite] [--threads N]
+
+Runs a case over lists of lateral piston forces and cohesions (the paper's UCS against
+Ch*Phi_c study). The leading `shared_stages` stages run once per force and every cohesion
+continues from their checkpoint. Writes sweep.csv (F_lat, Ch, phi, z_c, Phi_c, Sigma, UCS,
+strain at peak, status), sweep.json with the fitted power law UCS = a (Ch Phi_c)^b, and the
+plots ucs_vs_ch.png and ucs_vs_ch_phic.png. Each run keeps its own folder.
 )";
   if (topic == "check")
     return R"(usage: softsand check CASE.yaml [--set path.to.key=value ...]
@@ -48,6 +59,7 @@ usage: softsand <command> [options]
 commands:
   run CASE.yaml      run a case (see softsand run --help)
   check CASE.yaml    validate a case and print what a run would do
+  sweep SWEEP.yaml   run a case over lateral forces and cohesions; UCS against Ch*Phi_c
   bench dem|lbm      timed benchmarks against peers and physical limits
   keys CASE.yaml...  print the case-file key reference
   --version          program version and git commit
@@ -78,7 +90,7 @@ Options parse_command_line(int argc, char** argv) {
     o.command = "version";
     return o;
   }
-  if (first != "run" && first != "check" && first != "bench" && first != "keys")
+  if (first != "run" && first != "check" && first != "bench" && first != "keys" && first != "sweep")
     throw InputError("unknown command '" + first + "'; try softsand --help");
   o.command = first;
   ++i;
@@ -94,6 +106,8 @@ Options parse_command_line(int argc, char** argv) {
       return o;
     } else if (a == "--out") {
       o.out_dir = value(a);
+    } else if (a == "--until-stage") {
+      o.until_stage = value(a);
     } else if (a == "--restart") {
       o.restart = value(a);
     } else if (a == "--set") {
@@ -118,7 +132,7 @@ Options parse_command_line(int argc, char** argv) {
       o.positional.push_back(a);
     }
   }
-  if (o.command == "run" || o.command == "check") {
+  if (o.command == "run" || o.command == "check" || o.command == "sweep") {
     if (o.positional.size() != 1)
       throw InputError("softsand " + o.command + " needs exactly one case file; see softsand " + o.command + " --help");
     o.case_file = o.positional[0];

@@ -7,10 +7,11 @@
 namespace softsand::app {
 
 struct Options {
-  std::string command;  // run, check, bench, keys, help, version
+  std::string command;  // run, check, bench, sweep, keys, help, version
   std::string case_file;
   std::string out_dir;  // empty: runs/<case name>, first free suffix
   std::string restart;
+  std::string until_stage;             // stop after this stage (empty: run all)
   std::vector<std::string> overrides;  // --set path=value
   int threads = 0;                     // 0: all cores
   bool overwrite = false;

@@ -141,7 +141,7 @@ UntilSpec read_until(ConfigNode u) {
   } else {
     ConfigNode st = u.child("static", "quiescence: kinetic energy low and servo walls on target");
     s.ke_per_particle = st.quantity("kinetic_energy_per_grain", dim::energy, 1e-12, Range::positive(),
-                                    "mean kinetic energy per grain (of grains in contact; free-flying grains are ignored) below which the packing is static");
+                                    "mean kinetic energy per grain below which the packing is static (energy of grains in contact with a grain or wall; free-flying grains are counted in the summary, not here)");
     s.force_tolerance = st.number("force_tolerance", 0.02, Range::positive(),
                                   "servo walls must hold their target within this relative error");
     s.min_time = st.quantity("min_time", dim::time, 0.01, Range::non_negative(),
@@ -240,6 +240,10 @@ DemCase load_dem_case(ConfigNode root) {
   c.time.gravity = t.boolean("gravity", false, "gravity along -z (the paper runs without)");
   c.time.impact_speed = t.quantity("impact_speed", dim::velocity, 0.5, Range::positive(),
                                    "largest expected impact speed (for the Hertz contact time)");
+  c.time.expected_overlap =
+      t.number("expected_overlap", 0.0, Range::closed(0.0, 0.5),
+               "typical overlap / mean radius assumed by the automatic time step (0: from the largest cohesion "
+               "of the stages; deeper overlaps mean stiffer contacts and a smaller stable step)");
   c.time.max_overlap_ratio =
       t.number("max_overlap_ratio", 0.4, Range::open(0.0, 1.0),
                "watchdog: an overlap above this fraction of the smaller radius stops the run (soft grains "

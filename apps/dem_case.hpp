@@ -97,6 +97,7 @@ struct TimeSpec {
   double skin = 2e-4;
   bool gravity = false;
   double impact_speed = 0.5;  // largest expected relative speed, for the Hertz time
+  double expected_overlap = 0;     // typical overlap / mean radius for the time step (0: auto)
   double max_overlap_ratio = 0.4;  // watchdog: overlap / smaller radius that means a blow-up
 };
 

@@ -61,8 +61,7 @@ void visit_state(dem::DemState& s, F&& f) {
   f("contact_ids", s.contact_ids);
   f("contact_shear", s.contact_shear);
   f("contact_force", s.contact_force);
-  f("contact_torque_i", s.contact_torque_i);
-  f("contact_torque_j", s.contact_torque_j);
+  f("contact_tor", s.contact_tor);
   f("contact_dn", s.contact_dn);
   f("wall_contact_ids", s.wall_contact_ids);
   f("wall_contact_shear", s.wall_contact_shear);
@@ -136,6 +135,27 @@ void DemScene::create_system() {
   }
 }
 
+double DemScene::expected_overlap_ratio() const {
+  // The contact stiffness grows with sqrt(overlap), and cohesion pulls contacts to a deep
+  // equilibrium overlap: for two equal spheres Hertz (4/3) Y* sqrt(R*) delta^(3/2) equals
+  // Ch A with A ~ 2 pi R* delta at delta / R* = (3 pi Ch / (2 Y*))^2 (0.076 for the paper's
+  // Y = 1e7 Pa and Ch = 3e5 Pa). A time step sized for 1% overlaps blows up there (seen:
+  // ucs_small at Ch = 3e5 Pa and 0.104 t_R), so the estimate uses the largest cohesion any
+  // stage sets, with a margin of 1.5 for confinement, relative to the mean radius
+  // (R* = R/2 for equal spheres).
+  if (case_.time.expected_overlap > 0) return case_.time.expected_overlap;
+  double ch = 0;
+  for (const StageSpec& st : case_.stages)
+    if (st.cohesion_pp) ch = std::max(ch, *st.cohesion_pp);
+  double ratio = 0.01;
+  for (const dem::Material& m : case_.materials) {
+    const double y_eff = m.young / (2.0 * (1.0 - m.poisson * m.poisson));
+    const double d_over_rstar = std::pow(3.0 * std::numbers::pi * ch / (2.0 * y_eff), 2);
+    ratio = std::max(ratio, 1.5 * 0.5 * d_over_rstar);
+  }
+  return std::min(ratio, 0.3);
+}
+
 void DemScene::build() {
   create_system();
   if (case_.particles.insert) {
@@ -165,6 +185,7 @@ void DemScene::build() {
   dem::TimeStepOptions opt;
   opt.impact_speed = case_.time.impact_speed;
   opt.safety = 0.7 * case_.time.safety;
+  opt.overlap_ratio = expected_overlap_ratio();
   dem::TimeStepReport rep = dem::recommend_time_step(materials_, r_min, r_mean, opt);
   std::string warning;
   if (case_.time.mode == "fixed") {
@@ -193,15 +214,21 @@ double DemScene::group_load(const std::string& name) const {
 
 double DemScene::kinetic_energy() const { return dem::kinetic_energy(*sys_).total(); }
 
-double DemScene::kinetic_energy_in_contact() const {
+DemScene::Quiescence DemScene::quiescence(double grain_threshold) const {
   // Grains without any contact (e.g. flung off when a sample is cut) keep their kinetic
-  // energy forever without gravity; they must not keep a packing from being static.
+  // energy forever without gravity: they must not keep a packing from being static. The
+  // energy of grains in contact measures the packing; the free movers are counted and
+  // reported. (A loose pack being compacted is not mistaken for static: its servo walls are
+  // not on target yet.)
   const std::vector<int> z = dem::coordination_numbers(*sys_, true);
   const auto& P = sys_->particles();
-  double e = 0;
-  for (std::size_t i = 0; i < P.size(); ++i)
-    if (z[i] > 0) e += 0.5 * P.mass[i] * P.v[i].squaredNorm() + 0.5 * P.inertia[i] * P.omega[i].squaredNorm();
-  return e;
+  Quiescence q;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const double e = 0.5 * P.mass[i] * P.v[i].squaredNorm() + 0.5 * P.inertia[i] * P.omega[i].squaredNorm();
+    if (z[i] > 0) q.energy_in_contact += e;
+    else if (e > grain_threshold) ++q.free_moving;
+  }
+  return q;
 }
 
 bool DemScene::servos_on_target(double tolerance) const {
@@ -399,7 +426,11 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
         const double f = sys_->wall(strain_id).normal_load();
         const double stress = stress_area_ > 0 ? f / stress_area_ : 0.0;
         row.insert(row.end(), {strain, stress, f});
-        if (stress > pr.peak_stress) pr.peak_stress = stress, pr.strain_at_peak = strain, pr.peak_time = t;
+        if (stress > pr.peak_stress) {
+          pr.peak_stress = stress, pr.strain_at_peak = strain, pr.peak_time = t;
+          // The sample at the peak so far (overwritten while the stress rises).
+          if (!ctx.dry) write_vtp(ctx.dir / "particles_peak.vtp", particle_polydata());
+        }
       }
       row.push_back(kinetic_energy());
       for (const std::string& g : groups) row.push_back(group_load(g));
@@ -414,8 +445,10 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
         throw Interrupted{};
       }
       log.progress(s.name, t - t0, expected_end > 0 ? expected_end - t0 : -1, n);
-      if (s.until.kind == "static" && t - t0 >= s.until.min_time && kinetic_energy_in_contact() < ke_threshold &&
-          servos_on_target(s.until.force_tolerance)) {
+      const bool may_stop = s.until.kind == "static" && t - t0 >= s.until.min_time;
+      const Quiescence q = may_stop ? quiescence(s.until.ke_per_particle) : Quiescence{};
+      if (may_stop && q.energy_in_contact < ke_threshold && servos_on_target(s.until.force_tolerance)) {
+        pr.entry["free_moving_grains_at_end"] = q.free_moving;
         reason = "static";
         break;
       }
@@ -440,7 +473,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   write_vtk(ctx, s.name + "_end");
 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  nlohmann::json entry = pr.entry;
+  nlohmann::json entry = pr.entry;  // copied after the loop: holds what the loop added
   entry["end_reason"] = reason;
   entry["steps"] = n;
   entry["simulated_time_s"] = sys_->time() - t0;
@@ -461,8 +494,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   return entry;
 }
 
-void DemScene::write_vtk(RunContext& ctx, const std::string& tag) {
-  if (ctx.dry) return;
+PolyData DemScene::particle_polydata() const {
   const dem::ParticleFields f = dem::particle_fields(*sys_, true);
   PolyData p;
   const std::size_t n = f.id.size();
@@ -486,6 +518,12 @@ void DemScene::write_vtk(RunContext& ctx, const std::string& tag) {
   }
   p.point_data = {radius, vel, omg, force, stress};
   p.point_ints = {id, type, coord};
+  return p;
+}
+
+void DemScene::write_vtk(RunContext& ctx, const std::string& tag) {
+  if (ctx.dry) return;
+  const PolyData p = particle_polydata();
   const std::string file = "particles_" + std::to_string(vtk_count_) + ".vtp";
   write_vtp(ctx.dir / file, p);
   ctx.pvd("particles").add(sys_->time(), file);

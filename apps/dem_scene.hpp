@@ -36,19 +36,25 @@ class DemScene {
 
   // Writes particles and walls to the VTK series at the current time.
   void write_vtk(RunContext& ctx, const std::string& tag);
+  PolyData particle_polydata() const;
 
   dem::DemSystem& system() { return *sys_; }
   double dt() const { return dt_; }
   std::string dt_report() const { return dt_report_; }
 
  private:
-  void create_system();  // the DemSystem with the case's walls, no grains
+  void create_system();
+  double expected_overlap_ratio() const;  // typical overlap / mean radius, for the time step  // the DemSystem with the case's walls, no grains
   void apply_stage_settings(const StageSpec& s, nlohmann::json& entry);
   void apply_cohesion(std::optional<double> pp, std::optional<double> pw);
   std::vector<Index> wall_group(const std::string& name) const;
   double group_load(const std::string& name) const;  // summed compressive load, N
   double kinetic_energy() const;
-  double kinetic_energy_in_contact() const;  // grains touching a grain or a wall
+  struct Quiescence {
+    double energy_in_contact = 0;  // J, grains touching a grain or a wall
+    std::size_t free_moving = 0;   // grains with no contact and more than the per-grain threshold
+  };
+  Quiescence quiescence(double grain_threshold) const;
   bool servos_on_target(double tolerance) const;
   nlohmann::json measure() const;
 

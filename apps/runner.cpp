@@ -2,6 +2,7 @@
 
 #include "apps/dem_case.hpp"
 #include "apps/dem_scene.hpp"
+#include "apps/plot.hpp"
 #include "apps/version.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
@@ -10,7 +11,10 @@
 #include "core/log.hpp"
 #include "core/signals.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <fstream>
+#include <sstream>
 #include <cstdio>
 #include <filesystem>
 
@@ -44,6 +48,44 @@ fs::path choose_run_dir(const Options& o, const std::string& name) {
     fs::path p = fs::path("runs") / (name + "-" + std::to_string(k));
     if (!fs::exists(p)) return p;
   }
+}
+
+// Reads a CSV written by CsvSeries: the header and the rows.
+std::pair<std::vector<std::string>, std::vector<std::vector<double>>> read_csv(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<std::string> cols;
+  std::vector<std::vector<double>> rows;
+  if (std::getline(in, line)) {
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
+  }
+  while (std::getline(in, line)) {
+    std::vector<double> r;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) r.push_back(std::strtod(c.c_str(), nullptr));
+    rows.push_back(r);
+  }
+  return {cols, rows};
+}
+
+void plot_stress_strain(const fs::path& dir, const std::string& title) {
+  const fs::path csv = dir / "stress_strain.csv";
+  if (!fs::exists(csv)) return;
+  auto [cols, rows] = read_csv(csv);
+  auto col = [&](const std::string& n) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), n) - cols.begin());
+  };
+  const std::size_t is = col("strain"), ia = col("axial_stress_pa");
+  if (is >= cols.size() || ia >= cols.size()) return;
+  PlotSeries s{"axial stress on the top plate", {}, {}, "lines"};
+  for (const auto& r : rows) {
+    s.x.push_back(100.0 * r[is]);
+    s.y.push_back(1e-3 * r[ia]);
+  }
+  PlotSpec spec{"Unconfined compression: " + title, "axial strain (%)", "axial stress (kPa)", false, false, {s}};
+  std::string why;
+  if (!write_png_plot(dir / "stress_strain.png", spec, &why)) Log::get().warn(why);
 }
 
 }  // namespace
@@ -138,9 +180,16 @@ int run_case(const Options& o, int threads) {
     log.end_progress();
   };
 
+  std::size_t last_stage = scene.stage_count();
+  if (!o.until_stage.empty()) {
+    last_stage = 0;
+    while (last_stage < c.dem.stages.size() && c.dem.stages[last_stage].name != o.until_stage) ++last_stage;
+    if (last_stage == c.dem.stages.size()) throw InputError("--until-stage " + o.until_stage + ": the case has no such stage");
+    ++last_stage;
+  }
   std::size_t k = first_stage;
   try {
-    for (; k < scene.stage_count(); ++k) {
+    for (; k < last_stage; ++k) {
       nlohmann::json entry = scene.run_stage(k, ctx);
       summary["stages"].push_back(entry);
       if (c.dem.stages[k].checkpoint) {
@@ -168,7 +217,8 @@ int run_case(const Options& o, int threads) {
     log.close_file();
     throw;
   }
-  finish("completed", "");
+  finish(last_stage == scene.stage_count() ? "completed" : "stopped_after_stage", "");
+  plot_stress_strain(dir, c.dem.name);
   log.info("run completed in " + std::to_string(summary["wall_time_s"].get<double>()) + " s; results in " +
            dir.string());
   log.close_file();

@@ -25,6 +25,10 @@ stages:
     walls:
       - {wall: top, servo: {force: 0.4 N, max_speed: 0.01 m/s}}
     until: {static: {kinetic_energy_per_grain: 1e-11 J}, max_time: 2 s}
+  - name: unload
+    walls:
+      - {wall: pistons, servo: {force: 0 N, max_speed: 0.01 m/s, ramp_time: 0.02 s}}
+    until: {time: 0.04 s}
   - name: core
     remove_walls: [pistons]
     keep_inside: {cylinder: {radius: 5 mm, from: -1 mm, to: 9 mm}}

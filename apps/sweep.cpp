@@ -1,0 +1,243 @@
+#include "apps/sweep.hpp"
+
+#include "apps/plot.hpp"
+#include "apps/dem_case.hpp"
+#include "apps/runner.hpp"
+#include "core/config.hpp"
+#include "core/error.hpp"
+#include "core/fileio.hpp"
+#include "core/json_output.hpp"
+#include "core/log.hpp"
+#include "core/table.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace softsand::app {
+
+namespace fs = std::filesystem;
+
+PowerLaw fit_power_law(const std::vector<double>& x, const std::vector<double>& y) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
+    if (!(x[i] > 0) || !(y[i] > 0)) continue;
+    const double lx = std::log(x[i]), ly = std::log(y[i]);
+    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
+    ++n;
+  }
+  PowerLaw p;
+  p.points = n;
+  if (n < 2) return p;
+  const double d = n * sxx - sx * sx;
+  if (d == 0) return p;
+  p.exponent = (n * sxy - sx * sy) / d;
+  p.prefactor = std::exp((sy - p.exponent * sx) / n);
+  return p;
+}
+
+namespace {
+
+struct SweepSpec {
+  std::string name, case_file;
+  std::string force_key, cohesion_key;
+  std::vector<double> forces, cohesions;
+  long long shared_stages = 1;
+  std::string measure_stage, result_stage;
+};
+
+SweepSpec load_sweep(const std::string& file) {
+  CaseFile cf = CaseFile::load(file);
+  ConfigNode r = cf.root();
+  SweepSpec s;
+  s.name = r.text("name", "sweep", "name of the sweep (output folder)");
+  const std::string rel = r.text("case", "the case file that is swept (relative to this file)");
+  s.case_file = (fs::path(file).parent_path() / rel).string();
+  ConfigNode f = r.child("lateral_force", "the piston force values");
+  s.force_key = f.text("key", "key path of the piston force in the case (as for --set)");
+  s.forces = f.quantity_list("values", dim::force, Range::non_negative(), "piston forces");
+  f.finish();
+  ConfigNode c = r.child("cohesion", "the cohesion values");
+  s.cohesion_key = c.text("key", "key path of the cementation stage's cohesion (as for --set)");
+  s.cohesions = c.quantity_list("values", dim::pressure, Range::non_negative(), "cohesion energy densities Ch");
+  c.finish();
+  s.shared_stages = r.integer("shared_stages", 1, Range::at_least(0),
+                              "leading stages run once per force and shared by all cohesions");
+  s.measure_stage = r.text("measure_stage", "stage whose final measurements give phi, z_c, Phi_c and Sigma");
+  s.result_stage = r.text("result_stage", "stage whose peak axial stress is the UCS");
+  r.finish();
+  return s;
+}
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+const nlohmann::json* find_stage(const nlohmann::json& summary, const std::string& name) {
+  if (!summary.contains("stages")) return nullptr;
+  for (const auto& st : summary["stages"])
+    if (st.value("name", "") == name) return &st;
+  return nullptr;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) return {};
+  try {
+    return nlohmann::json::parse(in);
+  } catch (...) {
+    return {};
+  }
+}
+
+// Runs one case invocation, turning its errors into a status so the sweep goes on.
+std::string run_one(Options o, int threads) {
+  try {
+    run_case(o, threads);
+    return "ok";
+  } catch (const InstabilityError& e) {
+    Log::get().warn(std::string("run became unstable: ") + e.what());
+    return "unstable";
+  } catch (const InputError& e) {
+    Log::get().warn(std::string("run failed: ") + e.what());
+    return "failed";
+  }
+}
+
+}  // namespace
+
+int run_sweep(const Options& o, int threads) {
+  const SweepSpec s = load_sweep(o.case_file);
+  const fs::path dir = o.out_dir.empty() ? fs::path("runs") / s.name : fs::path(o.out_dir);
+  prepare_run_directory(dir, o.overwrite);
+  // Stage names of the swept case (the continuations start from the last shared stage).
+  CaseFile base = CaseFile::load(s.case_file, o.overrides);
+  const DemCase dc = load_dem_case(base.root());
+  if (s.shared_stages > static_cast<long long>(dc.stages.size()))
+    throw InputError(o.case_file + ": shared_stages exceeds the number of stages of " + s.case_file);
+  const std::string shared_name = s.shared_stages > 0 ? dc.stages[s.shared_stages - 1].name : "";
+  Log& log = Log::get();
+
+  CsvSeries table(dir / "sweep.csv", {"lateral_force_n", "cohesion_pa", "phi", "z_c", "Phi_c", "sigma_pa", "ucs_pa",
+                                      "strain_at_peak", "ok"});
+  nlohmann::json runs = nlohmann::json::array();
+  std::vector<std::vector<double>> ch_by_force(s.forces.size()), ucs_by_force(s.forces.size()),
+      chphi_by_force(s.forces.size());
+  std::vector<double> all_chphi, all_ucs;
+  for (std::size_t fi = 0; fi < s.forces.size(); ++fi) {
+    const std::string fset = s.force_key + "=" + fmt(s.forces[fi]);
+    std::string prep_checkpoint;
+    if (s.shared_stages > 0) {
+      Options p = o;
+      p.command = "run";
+      p.case_file = s.case_file;
+      p.overrides.push_back(fset);
+      p.out_dir = (dir / ("prep_F" + std::to_string(fi))).string();
+      p.overwrite = false;
+      p.until_stage = shared_name;
+      log.info("sweep: preparation with " + fset);
+      if (run_one(p, threads) != "ok") {
+        log.warn("sweep: preparation failed for " + fset + "; its runs are skipped");
+        continue;
+      }
+      prep_checkpoint = (fs::path(p.out_dir) / ("checkpoint_" + shared_name + ".h5")).string();
+    }
+    for (std::size_t ci = 0; ci < s.cohesions.size(); ++ci) {
+      Options r = o;
+      r.command = "run";
+      r.case_file = s.case_file;
+      r.overrides.push_back(fset);
+      r.overrides.push_back(s.cohesion_key + "=" + fmt(s.cohesions[ci]));
+      r.out_dir = (dir / ("run_F" + std::to_string(fi) + "_Ch" + std::to_string(ci))).string();
+      r.overwrite = false;
+      r.restart = prep_checkpoint;
+      r.until_stage.clear();
+      log.info("sweep: " + fset + ", " + r.overrides.back());
+      const std::string status = run_one(r, threads);
+      const nlohmann::json summary = read_json(fs::path(r.out_dir) / "summary.json");
+      const nlohmann::json* m = find_stage(summary, s.measure_stage);
+      const nlohmann::json* u = find_stage(summary, s.result_stage);
+      nlohmann::json row{{"lateral_force_n", s.forces[fi]}, {"cohesion_pa", s.cohesions[ci]}, {"status", status},
+                         {"folder", r.out_dir}};
+      double phi = 0, zc = 0, phic = 0, sigma = 0, ucs = 0, eps = 0;
+      if (m && m->contains("measurements")) {
+        const auto& mm = (*m)["measurements"];
+        phi = mm.value("phi", 0.0), zc = mm.value("z_c", 0.0), phic = mm.value("Phi_c", 0.0);
+        sigma = mm.value("sigma_pa", 0.0);
+      }
+      if (u) ucs = u->value("ucs_pa", 0.0), eps = u->value("strain_at_peak", 0.0);
+      const bool ok = status == "ok" && u != nullptr;
+      row.update({{"phi", phi}, {"z_c", zc}, {"Phi_c", phic}, {"sigma_pa", sigma}, {"ucs_pa", ucs},
+                  {"strain_at_peak", eps}});
+      runs.push_back(row);
+      table.add({s.forces[fi], s.cohesions[ci], phi, zc, phic, sigma, ucs, eps, ok ? 1.0 : 0.0});
+      table.flush();
+      if (ok) {
+        ch_by_force[fi].push_back(s.cohesions[ci]);
+        ucs_by_force[fi].push_back(ucs);
+        chphi_by_force[fi].push_back(s.cohesions[ci] * phic);
+        all_chphi.push_back(s.cohesions[ci] * phic);
+        all_ucs.push_back(ucs);
+      }
+    }
+  }
+
+  const PowerLaw fit = fit_power_law(all_chphi, all_ucs);
+  // The paper's form: UCS = 0.01 (Ch Phi_c)^3 with both in MPa.
+  double a3 = 0;
+  int n3 = 0;
+  for (std::size_t i = 0; i < all_ucs.size(); ++i)
+    if (all_ucs[i] > 0 && all_chphi[i] > 0) a3 += std::log((all_ucs[i] * 1e-6) / std::pow(all_chphi[i] * 1e-6, 3)), ++n3;
+  nlohmann::json out;
+  out["sweep"] = s.name;
+  out["case"] = s.case_file;
+  out["runs"] = runs;
+  out["power_law"] = {{"form", "ucs_pa = prefactor * (Ch_pa * Phi_c)^exponent"},
+                      {"prefactor", fit.prefactor},
+                      {"exponent", fit.exponent},
+                      {"points", fit.points}};
+  if (n3 > 0) out["paper_form_prefactor_mpa"] = std::exp(a3 / n3);  // UCS[MPa] = k (Ch Phi_c [MPa])^3
+  out["paper"] = "UCS = 0.01 (Ch Phi_c)^3 in MPa (Gago et al., Fig. strength against Ch Phi_c)";
+  write_json_atomic(dir / "sweep.json", out);
+
+  PlotSpec p1{"UCS against cohesion", "cohesion energy density Ch (kPa)", "UCS (kPa)", false, false, {}};
+  PlotSpec p2{"UCS against Ch * Phi_c", "Ch * Phi_c (kPa)", "UCS (kPa)", true, true, {}};
+  for (std::size_t fi = 0; fi < s.forces.size(); ++fi) {
+    PlotSeries a{"F_lat = " + fmt(s.forces[fi]) + " N", {}, {}, "linespoints"};
+    PlotSeries b = a;
+    b.style = "points";
+    for (std::size_t k = 0; k < ch_by_force[fi].size(); ++k) {
+      a.x.push_back(1e-3 * ch_by_force[fi][k]);
+      a.y.push_back(1e-3 * ucs_by_force[fi][k]);
+      b.x.push_back(1e-3 * chphi_by_force[fi][k]);
+      b.y.push_back(1e-3 * ucs_by_force[fi][k]);
+    }
+    p1.series.push_back(a);
+    p2.series.push_back(b);
+  }
+  if (fit.points >= 2) {
+    PlotSeries line{"fit: UCS = " + fmt(fit.prefactor) + " (Ch Phi_c)^" + fmt(fit.exponent) + " (Pa)", {}, {}, "lines"};
+    double lo = 1e300, hi = 0;
+    for (std::size_t i = 0; i < all_chphi.size(); ++i)
+      if (all_chphi[i] > 0 && all_ucs[i] > 0) lo = std::min(lo, all_chphi[i]), hi = std::max(hi, all_chphi[i]);
+    for (int k = 0; k <= 20; ++k) {
+      const double x = lo * std::pow(hi / lo, k / 20.0);
+      line.x.push_back(1e-3 * x);
+      line.y.push_back(1e-3 * fit.prefactor * std::pow(x, fit.exponent));
+    }
+    p2.series.push_back(line);
+  }
+  std::string why;
+  if (!write_png_plot(dir / "ucs_vs_ch.png", p1, &why)) log.warn(why);
+  if (!write_png_plot(dir / "ucs_vs_ch_phic.png", p2, &why)) log.warn(why);
+  log.info("sweep finished: " + std::to_string(all_ucs.size()) + " runs with a UCS; fit exponent " +
+           fmt(fit.exponent) + "; results in " + dir.string());
+  return 0;
+}
+
+}  // namespace softsand::app

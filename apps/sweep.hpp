@@ -1,0 +1,16 @@
+#pragma once
+// `softsand sweep`: the paper's strength study, UCS over lateral forces and cohesions.
+#include "apps/cli.hpp"
+
+#include <vector>
+
+namespace softsand::app {
+int run_sweep(const Options& o, int threads);
+
+// Least-squares fit of log y = log a + b log x over the points with x, y > 0.
+struct PowerLaw {
+  double prefactor = 0, exponent = 0;
+  int points = 0;
+};
+PowerLaw fit_power_law(const std::vector<double>& x, const std::vector<double>& y);
+}  // namespace softsand::app
