@@ -35,7 +35,7 @@ std::array<double, 3> fluid_momentum(const lbm::Lattice& lat) {
 }
 }  // namespace
 
-TEST_CASE("PSM without particles is the plain operator, bit for bit") {
+TEST_CASE("PSM without particles is the plain operator to round-off") {
   for (auto kind : {lbm::CollisionKind::bgk, lbm::CollisionKind::trt, lbm::CollisionKind::regularized}) {
     CouplingOptions opt;
     opt.body_force = {3e-2, 0, 1e-2};
@@ -125,7 +125,7 @@ TEST_CASE("coupled forces are the same bits for 1 and 2 threads") {
   CHECK(a.second == b.second);
 }
 
-TEST_CASE("drag on a simple cubic array, c = 0.125, 8 and 12 cells per diameter, against Zick & Homsy") {
+TEST_CASE("drag on a simple cubic array - c = 0.125 - 8 and 12 cells per diameter - against Zick & Homsy") {
   // PSM (Noble-Torczynski, TRT, tau = 1) under-predicts the drag at coarse resolution and
   // converges about second order (measured: -13.6% at d = 8, -6.9% at 12, -3.6% at 16 cells
   // per diameter; verify_coupled_run drag). The bounds below are those figures plus margin.

@@ -40,7 +40,7 @@ TEST_CASE("sphere volume summed over cells is within 1% at 6 cells per diameter"
   }
 }
 
-TEST_CASE("cells fully inside get eps = 1, fractions in (0, 1], periodic wrap keeps the volume") {
+TEST_CASE("cells fully inside get eps = 1 - fractions in (0 1) - periodic wrap keeps the volume") {
   GridShape g;
   g.n = {10, 10, 10};
   std::vector<CellCover> out;
@@ -78,7 +78,7 @@ TEST_CASE("Noble-Torczynski weighting") {
   CHECK(psm_weight(0.5, 0.5001, Weighting::noble_torczynski) < 1e-3);
 }
 
-TEST_CASE("sub-cycling: N chosen from the two time steps, warning below 6 cells per diameter") {
+TEST_CASE("sub-cycling: N chosen from the two time steps - warning below 6 cells per diameter") {
   SubcyclingInput in;
   in.dt_lbm = 1e-5;
   in.dt_dem_recommended = 3e-6;

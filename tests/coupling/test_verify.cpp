@@ -7,7 +7,7 @@
 
 using namespace softsand::coupling;
 
-TEST_CASE("stiff case: the paper's 0.1 cP fluid at 6 cells per diameter and 3 kPa is refused, with the reason") {
+TEST_CASE("stiff case: the paper's 0.1 cP fluid at 6 cells per diameter and 3 kPa is refused - with the reason") {
   const StiffCaseReport r = stiff_case({});
   std::fputs(r.text.c_str(), stdout);
   CHECK(r.tau - 0.5 < 1e-4);  // acoustic scaling at Mach 0.1
@@ -24,7 +24,7 @@ TEST_CASE("stiff case: the paper's 0.1 cP fluid at 6 cells per diameter and 3 kP
   CHECK(ok.cell_reynolds < 1500);
 }
 
-TEST_CASE("permeability of a fixed jittered FCC pack (porosity 0.38) against Kozeny-Carman, 8 cells per diameter") {
+TEST_CASE("permeability of a fixed jittered FCC pack (porosity 0.38) against Kozeny-Carman - 8 cells per diameter") {
   // Measured: k / k_KC = 2.13 at 8, 1.46 at 12, 1.13 at 16 cells per diameter (the PSM
   // drag deficit at coarse resolution, plus an ordered pack). A regression bound.
   const PermeabilityResult r = packing_permeability({});
