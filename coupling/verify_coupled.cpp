@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/error.hpp"
 #include "coupling/coupled_system.hpp"
 
 namespace softsand::coupling {
@@ -233,6 +234,64 @@ PermeabilityResult packing_permeability(const PermeabilityInput& in) {
   const double G = F / (n * V);
   r.k = rho * nu * U / G;
   r.ratio = r.k / r.k_kc;
+  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace softsand::coupling
+
+namespace softsand::coupling {
+
+SettlingResult settling_ten_cate(const SettlingInput& in) {
+  const auto t0 = Clock::now();
+  struct Fluid { double rho, mu, u; };
+  constexpr Fluid fluids[4] = {{970, 0.373, 0.038}, {965, 0.212, 0.060}, {962, 0.113, 0.091}, {960, 0.058, 0.128}};
+  if (in.fluid < 1 || in.fluid > 4) throw InputError("ten Cate fluid must be 1..4");
+  const Fluid f = fluids[in.fluid - 1];
+  SettlingResult r;
+  r.u_reference = f.u;
+  const double d = 0.015, rho_s = 1120;
+  const double dx = d / in.cells_per_diameter;
+  const int nx = int(std::lround(0.100 / dx)), nz = int(std::lround(0.160 / dx));
+  const double u_lat = in.mach * std::sqrt(lbm::cs2);
+  r.dt = u_lat * dx / f.u;
+  const lbm::LbmUnits units = lbm::LbmUnits::from_dt(dx, r.dt, f.mu / f.rho, f.rho);
+  r.tau = units.tau();
+
+  dem::Domain dom;
+  dom.hi = Vec3(nx * dx, nx * dx, nz * dx);
+  dem::DemSettings ds;
+  ds.gravity = true;
+  ds.g = Vec3(0, 0, -9.81 * (1 - f.rho / rho_s));
+  ds.skin = 0.1 * dx;
+  dem::Material m;
+  m.density = rho_s;
+  dem::DemSystem dem(dom, dem::MaterialTable({m}), ds);
+  dem.add_particle(-1, 0, Vec3(0.5 * nx * dx, 0.5 * nx * dx, 0.120), 0.5 * d);
+  lbm::CollisionParams cp;
+  cp.kind = in.collision;
+  cp.tau = r.tau;
+  CoupledSystem sys(std::move(dem), {nx, nx, nz}, units, cp, {});
+  for (lbm::Face face : {lbm::Face::x_min, lbm::Face::x_max, lbm::Face::y_min, lbm::Face::y_max, lbm::Face::z_min,
+                         lbm::Face::z_max})
+    sys.lattice().set_face(face, lbm::solid_flag);
+  sys.lattice().set_equilibrium(1.0, {0, 0, 0});
+  sys.lattice().finalize();
+  const int max_steps = int(3.0 / r.dt);
+  for (r.steps = 0; r.steps < max_steps; ++r.steps) {
+    sys.step();
+    const auto& p = sys.dem().particles();
+    const double z = p.x[0].z(), w = -p.v[0].z();
+    if (r.steps % 10 == 0) {
+      r.time.push_back(sys.dem().time());
+      r.height.push_back(z);
+      r.speed.push_back(w);
+    }
+    r.u_terminal = std::max(r.u_terminal, w);
+    if (z < 1.0 * d) break;
+    if (r.steps % 100 == 0) sys.check_fluid();
+  }
+  r.error = r.u_terminal / r.u_reference - 1;
   r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
 }

@@ -113,3 +113,32 @@ struct PermeabilityResult {
 PermeabilityResult packing_permeability(const PermeabilityInput& in = {});
 
 }  // namespace softsand::coupling
+
+namespace softsand::coupling {
+
+// A sphere settling in a closed box, the experiment of ten Cate et al. (2002, Phys. Fluids
+// 14 4012): sphere d = 15 mm, density 1120 kg/m^3, box 100 x 100 x 160 mm, released with
+// its centre 120 mm above the bottom, in one of four silicone oils E1..E4 (density,
+// viscosity, measured terminal speed): E1 970, 0.373 Pa s, 0.038 m/s (Re 1.5); E2 965,
+// 0.212, 0.060 (Re 4.1); E3 962, 0.113, 0.091 (Re 11.6); E4 960, 0.058, 0.128 (Re 32).
+// Box faces are no-slip; buoyancy enters as the reduced gravity (1 - rho_f/rho_s) g on the
+// sphere (the fluid carries no hydrostatic gradient). The run stops when the centre is one
+// diameter above the bottom; no DEM walls are needed before that.
+struct SettlingInput {
+  int fluid = 2;                  // 1..4
+  double cells_per_diameter = 8;
+  double mach = 0.08;             // lattice speed of the measured terminal speed / c_s
+  lbm::CollisionKind collision = lbm::CollisionKind::trt;
+};
+struct SettlingResult {
+  double u_terminal = 0;       // m/s, the largest settling speed
+  double u_reference = 0;      // m/s, ten Cate et al.
+  double error = 0;            // relative
+  double tau = 0, dt = 0;
+  int steps = 0;
+  double seconds = 0;
+  std::vector<double> time, height, speed;  // trajectory (s, m above the bottom, m/s)
+};
+SettlingResult settling_ten_cate(const SettlingInput& in = {});
+
+}  // namespace softsand::coupling

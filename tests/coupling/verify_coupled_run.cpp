@@ -48,6 +48,17 @@ int main(int argc, char** argv) {
                 r.converged ? "" : " NOT CONVERGED");
     return 0;
   }
+  if (what == "settling") {
+    SettlingInput in;
+    if (argc > 2) in.fluid = std::atoi(argv[2]);
+    if (argc > 3) in.cells_per_diameter = std::atof(argv[3]);
+    const SettlingResult r = settling_ten_cate(in);
+    for (std::size_t i = 0; i < r.time.size(); i += 10)
+      std::printf("t %.3f s  z %.4f m  w %.4f m/s\n", r.time[i], r.height[i], r.speed[i]);
+    std::printf("ten Cate E%d: u_terminal %.4f m/s, measured %.4f, error %.2f%%, tau %.4f, dt %.3e s, %d steps, %.1f s\n",
+                in.fluid, r.u_terminal, r.u_reference, 100 * r.error, r.tau, r.dt, r.steps, r.seconds);
+    return 0;
+  }
   if (what == "stiff") {
     StiffCaseInput in;
     if (argc > 2) in.pressure = std::atof(argv[2]);
