@@ -71,6 +71,7 @@ BenchCoupledResult bench_coupled(const BenchCoupledOptions& opt) {
   r.particles = int(centres.size());
   CouplingOptions co;
   co.freeze_particles = !opt.mobile;
+  co.remap_distance = opt.remap_distance;
   CoupledSystem sys(std::move(dem), {L, L, L}, units, cp, co);
   setup_faces(sys.lattice());
   r.nx = r.ny = r.nz = L;
@@ -119,7 +120,7 @@ BenchCoupledResult bench_coupled(const BenchCoupledOptions& opt) {
   t.precision(4);
   t << "bench coupled: " << r.particles << " spheres (jittered FCC, phi " << opt.solid_fraction << "), "
     << opt.cells_per_diameter << " cells per diameter, lattice " << L << "^3, " << r.threads << " thread(s), "
-    << (opt.mobile ? "mobile" : "fixed") << " particles, TRT tau " << tau << ", pressure-driven along x\n";
+    << (opt.mobile ? "mobile" : "fixed") << " particles (remap distance " << opt.remap_distance << " dx), TRT tau " << tau << ", pressure-driven along x\n";
   t << "  cells covered " << 100 * r.covered_cells_fraction << "%, " << r.entries_per_particle
     << " (cell, particle) entries per particle, first mapping " << r.t_initial_map << " s\n";
   t << "  per coupled step (ms): solid fraction " << 1e3 * r.t_solid_fraction << ", LBM+PSM " << 1e3 * r.t_lbm

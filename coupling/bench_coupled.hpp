@@ -16,7 +16,8 @@ struct BenchCoupledOptions {
   double solid_fraction = 0.6;
   int steps = 10;    // timed steps per round
   int rounds = 3;
-  bool mobile = false;  // also step the DEM (particles free: remapped every step)
+  bool mobile = false;  // also step the DEM (particles free: remapped when they move)
+  double remap_distance = 0;  // cells (CouplingOptions)
 };
 
 struct BenchCoupledResult {

@@ -53,7 +53,7 @@ CoupledSystem::CoupledSystem(dem::DemSystem dem, lbm::LatticeSize size, const lb
       collision_(collision),
       opt_(checked(options)),
       solver_(std::make_unique<lbm::Solver>(*lat_, collision)),  // validates tau and Lambda
-      map_(*lat_, MapOptions{opt_.origin, units.dx(), opt_.samples, opt_.weighting}) {
+      map_(*lat_, MapOptions{opt_.origin, units.dx(), opt_.samples, opt_.weighting, opt_.remap_distance}) {
   if (std::abs(units.tau() - collision.tau) > 1e-9 * collision.tau) {
     std::ostringstream m;
     m << "coupling: the collision tau " << collision.tau << " differs from the units' tau " << units.tau()

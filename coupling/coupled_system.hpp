@@ -37,6 +37,7 @@ struct CouplingOptions {
   Vec3 origin = Vec3::Zero();  // SI position of the lattice corner
   int samples = 6;             // solid-fraction sub-grid per axis (solid_fraction.hpp)
   Weighting weighting = Weighting::noble_torczynski;
+  double remap_distance = 0;   // cells; see MapOptions
   int dem_substeps = 0;        // DEM steps per LBM step; 0: choose from the two time steps
   bool freeze_particles = false;  // fixed beds and drag tests: no DEM steps, forces still summed
   std::array<double, 3> body_force{0, 0, 0};  // fluid body force density, N/m^3 (e.g. a

@@ -15,6 +15,8 @@ ParticleMap::ParticleMap(const lbm::Lattice& lattice, MapOptions options) : lat_
   if (!(opt_.dx > 0) || !std::isfinite(opt_.dx)) throw InputError("coupling: lattice spacing dx must be > 0");
   if (opt_.samples < 1 || opt_.samples > 32)
     throw InputError("coupling: solid-fraction samples per axis must be in [1, 32]");
+  if (!(opt_.remap_distance >= 0) || opt_.remap_distance > 0.5)
+    throw InputError("coupling: remap_distance must be in [0, 0.5] cells");
   const auto& s = lattice.size();
   grid_.n = {s.nx, s.ny, s.nz};
   for (int a = 0; a < 3; ++a) grid_.periodic[a] = lattice.periodic(a);
@@ -45,10 +47,12 @@ Index ParticleMap::update(const dem::ParticleStore& p, double tau) {
     covers_.assign(n, {});
   }
   std::vector<char> changed(n, 0);
+  const double remap2 = opt_.remap_distance * opt_.remap_distance * opt_.dx * opt_.dx;
   parallel_for(
       n,
       [&](std::size_t i) {
-        if (!(p.x[i] == x_mapped_[i]) || p.radius[i] != r_mapped_[i]) {
+        const bool moved = remap2 > 0 ? !((p.x[i] - x_mapped_[i]).squaredNorm() <= remap2) : !(p.x[i] == x_mapped_[i]);
+        if (moved || p.radius[i] != r_mapped_[i]) {
           map_particle(i, p.x[i], p.radius[i], covers_[i]);
           x_mapped_[i] = p.x[i];
           r_mapped_[i] = p.radius[i];

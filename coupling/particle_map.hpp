@@ -5,7 +5,7 @@
 // Two views of the same (cell, particle) entries:
 //  * particle-major (entries of particle i are [p_start[i], p_start[i+1]), in cell order):
 //    rebuilt per particle, only for particles whose position changed since they were last
-//    mapped (bitwise comparison with the mapped position), all of them after the DEM
+//    mapped (bitwise, or by more than MapOptions::remap_distance), all of them after the DEM
 //    reordered or deleted particles;
 //  * cell-major (entries of padded cell n are [start[n], start[n+1]), in particle order):
 //    a counting sort of the particle-major list, rebuilt when any particle was remapped.
@@ -32,6 +32,10 @@ struct MapOptions {
   double dx = 1;               // m
   int samples = 6;             // sub-grid points per axis in cut cells
   Weighting weighting = Weighting::noble_torczynski;
+  // Remap a particle when it moved more than this (cells) since it was last mapped; 0:
+  // at any change of its position (exact). A small value (0.05) skips most remaps of slow
+  // grains; the cover then lags the particle by at most that distance.
+  double remap_distance = 0;
 };
 
 class ParticleMap {

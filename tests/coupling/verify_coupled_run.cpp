@@ -71,6 +71,7 @@ int main(int argc, char** argv) {
     BenchCoupledOptions o;
     o.mobile = what == "bench_mobile";
     if (argc > 2) o.steps = std::atoi(argv[2]);
+    if (argc > 3) o.remap_distance = std::atof(argv[3]);
     std::fputs(bench_coupled(o).text.c_str(), stdout);
     return 0;
   }
