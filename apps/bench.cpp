@@ -37,6 +37,8 @@ bool have_command(const std::string& name) {
 
 int bench_dem(const Options& o) {
   dem::DemBenchOptions opt;
+  // The packing takes a minute or two to build; it is kept between invocations.
+  opt.cache_file = (fs::temp_directory_path() / "softsand_bench_dem_20k.data").string();
   if (!o.json) std::fprintf(stderr, "building the dense cohesive packing (%lld spheres)...\n", (long long)opt.particles);
   const dem::DemBenchScene scene = dem::build_dem_bench_scene(opt);
   if (!o.json) std::fprintf(stderr, "%s\n", scene.describe().c_str());

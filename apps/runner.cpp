@@ -3,6 +3,7 @@
 #include "apps/dem_case.hpp"
 #include "apps/dem_scene.hpp"
 #include "apps/plot.hpp"
+#include "apps/sweep.hpp"
 #include "apps/version.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
@@ -103,7 +104,9 @@ int check_case(const Options& o) {
 int print_keys(const Options& o) {
   for (const std::string& f : o.positional) {
     CaseFile c = CaseFile::load(f);
-    load_dem_case(c.root());
+    // Sweep files (they name a case to vary) and case files have their own keys.
+    if (c.root().has("lateral_force") && c.root().has("case")) load_sweep(f);
+    else load_dem_case(c.root());
   }
   std::fputs(key_reference_markdown().c_str(), stdout);
   return 0;

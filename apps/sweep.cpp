@@ -39,18 +39,8 @@ PowerLaw fit_power_law(const std::vector<double>& x, const std::vector<double>& 
   return p;
 }
 
-namespace {
-
-struct SweepSpec {
-  std::string name, case_file;
-  std::string force_key, cohesion_key;
-  std::vector<double> forces, cohesions;
-  long long shared_stages = 1;
-  std::string measure_stage, result_stage;
-};
-
 SweepSpec load_sweep(const std::string& file) {
-  CaseFile cf = CaseFile::load(file);
+  CaseFile cf = CaseFile::load(file, {}, "sweep");
   ConfigNode r = cf.root();
   SweepSpec s;
   s.name = r.text("name", "sweep", "name of the sweep (output folder)");
@@ -71,6 +61,8 @@ SweepSpec load_sweep(const std::string& file) {
   r.finish();
   return s;
 }
+
+namespace {
 
 std::string fmt(double v) {
   char b[32];

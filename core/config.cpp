@@ -21,6 +21,7 @@ namespace softsand {
 class ConfigDocument {
  public:
   std::string filename;
+  std::string kind = "case";
   YAML::Node root;
   YAML::Node resolved{YAML::NodeType::Map};
   std::set<std::string> overridden;  // key paths set with --set
@@ -149,7 +150,7 @@ struct ConfigNode::Impl {
   void ask(std::string_view key, std::string kind, std::string def, std::string range, std::string_view doc_text) {
     asked.emplace_back(key);
     std::lock_guard lock(g_registry_mutex);
-    KeyDoc& entry = registry()[key_pattern(key)];
+    KeyDoc& entry = registry()[doc->kind + "\n" + key_pattern(key)];
     // A key that is one of several alternatives (which_of) keeps that description.
     if (entry.default_text.rfind("one of", 0) == 0 && def == "required") {
       entry.kind = std::move(kind);
@@ -611,9 +612,11 @@ void apply_override(ConfigDocument& doc, const std::string& assignment) {
 
 }  // namespace
 
-CaseFile CaseFile::load(const std::string& filename, const std::vector<std::string>& overrides) {
+CaseFile CaseFile::load(const std::string& filename, const std::vector<std::string>& overrides,
+                        const std::string& kind) {
   auto doc = std::make_shared<ConfigDocument>();
   doc->filename = filename;
+  doc->kind = kind;
   const std::string text = read_text_file(filename);
   try {
     doc->root = YAML::Load(text);
@@ -647,9 +650,16 @@ const std::string& CaseFile::filename() const { return doc_->filename; }
 std::string key_reference_markdown() {
   std::lock_guard lock(g_registry_mutex);
   std::ostringstream os;
-  os << "| key | type or dimension | default | valid range | meaning |\n";
-  os << "|---|---|---|---|---|\n";
-  for (const auto& [pattern, d] : registry()) {
+  std::string current;
+  for (const auto& [key, d] : registry()) {
+    const auto nl = key.find('\n');
+    const std::string kind = key.substr(0, nl), pattern = key.substr(nl + 1);
+    if (kind != current) {
+      os << (current.empty() ? "" : "\n") << "## " << kind << " files\n\n";
+      os << "| key | type or dimension | default | valid range | meaning |\n";
+      os << "|---|---|---|---|---|\n";
+      current = kind;
+    }
     os << "| `" << pattern << "` | " << d.kind << " | " << d.default_text << " | " << d.range << " | " << d.doc
        << " |\n";
   }

@@ -112,7 +112,9 @@ class ConfigNode {
 // and applies `--set path.to.key=value` overrides before any read.
 class CaseFile {
  public:
-  static CaseFile load(const std::string& filename, const std::vector<std::string>& overrides = {});
+  // `kind` names the sort of file ("case", "sweep") for messages and the key reference.
+  static CaseFile load(const std::string& filename, const std::vector<std::string>& overrides = {},
+                       const std::string& kind = "case");
   ConfigNode root() const;
   // YAML text of the resolved case: every key that was read, with defaults filled in.
   std::string resolved_yaml() const;
@@ -122,7 +124,7 @@ class CaseFile {
   std::shared_ptr<ConfigDocument> doc_;
 };
 
-// Every key any loader has read, as Markdown (the generated key reference).
+// Every key any loader has read, as Markdown tables, one per kind of file.
 std::string key_reference_markdown();
 
 }  // namespace softsand

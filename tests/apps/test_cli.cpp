@@ -200,7 +200,7 @@ TEST_CASE("cli: docs/case_reference.md is what the loaders read") {
   Result r = run(args);
   REQUIRE(r.code == 0);
   const std::string doc = slurp(kSrc / "docs" / "case_reference.md");
-  const auto table = doc.find("| key |");
+  const auto table = doc.find("## case files");
   REQUIRE(table != std::string::npos);
   CHECK_MESSAGE(doc.substr(table) == r.output,
                 "docs/case_reference.md is out of date: regenerate it with scripts/make_case_reference.sh");

@@ -1,0 +1,541 @@
+// `softsand verify`: benchmarks (error against wall time) and the output of the suite.
+// The stability envelope is in verify_stability.cpp. See verify.hpp.
+#include "apps/verify.hpp"
+
+#include "apps/plot.hpp"
+#include "core/error.hpp"
+#include "core/json_output.hpp"
+#include "dem/contact_model.hpp"
+#include "dem/dem_system.hpp"
+#include "dem/time_step.hpp"
+#include "lbm/fields.hpp"
+#include "lbm/solver.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+namespace softsand::app {
+namespace verify {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+constexpr double kR = 0.68e-3;   // the paper's grain radius, m
+constexpr double kRho = 2650.0;  // kg/m^3
+
+dem::MaterialTable material(double young, double e, double mu, double ch) {
+  dem::Material m;
+  m.young = young;
+  m.restitution = e;
+  m.friction = mu;
+  dem::MaterialTable t({m});
+  if (ch > 0) t.set_cohesion_all(ch);
+  return t;
+}
+
+dem::Domain box(double half) {
+  dem::Domain d;
+  d.lo = Vec3::Constant(-half);
+  d.hi = Vec3::Constant(half);
+  return d;
+}
+
+double sphere_mass(double r) { return kRho * 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+double ystar(double young, double nu = 0.15) { return young / (2 * (1 - nu * nu)); }
+
+// Zero crossings of the overlap by linear interpolation between steps; maximum overlap.
+struct CollisionRecorder {
+  double prev_t = 0, prev_d = 0;
+  bool started = false;
+  double t_in = -1, t_out = -1, max_d = 0;
+  void record(double t, double d) {
+    if (started) {
+      if (prev_d <= 0 && d > 0 && t_in < 0) t_in = prev_t + (0 - prev_d) / (d - prev_d) * (t - prev_t);
+      if (prev_d > 0 && d <= 0 && t_in >= 0 && t_out < 0) t_out = prev_t + (0 - prev_d) / (d - prev_d) * (t - prev_t);
+    }
+    started = true;
+    prev_t = t;
+    prev_d = d;
+    max_d = std::max(max_d, d);
+  }
+};
+
+struct ImpactOut {
+  double contact_time = -1, max_overlap = 0, restitution = 0;
+  long steps = 0;
+  double wall_s = 0;
+};
+
+// Two spheres of the paper's size approaching at +-v/2 along x, gap 2e-7 m.
+ImpactOut pair_impact(double e, double v_rel, double dt) {
+  dem::DemSettings st;
+  st.dt = dt;
+  dem::DemSystem s(box(0.005), material(1e7, e, 0.7, 0), st);
+  const double x0 = kR + 1e-7;
+  s.add_particle(0, 0, Vec3(-x0, 0, 0), kR, Vec3(0.5 * v_rel, 0, 0));
+  s.add_particle(1, 0, Vec3(x0, 0, 0), kR, Vec3(-0.5 * v_rel, 0, 0));
+  const double tc = dem::hertz_contact_time(kR / 2, sphere_mass(kR) / 2, ystar(1e7), v_rel);
+  const long max_steps = static_cast<long>(std::ceil((2e-7 / v_rel + 3 * tc) / dt)) + 10;
+  CollisionRecorder rec;
+  auto overlap = [&] {
+    const auto& p = s.particles();
+    return p.radius[0] + p.radius[1] - (p.x[0] - p.x[1]).norm();
+  };
+  const auto t0 = Clock::now();
+  rec.record(0, overlap());
+  long k = 0;
+  for (; k < max_steps; ++k) {
+    s.step();
+    rec.record(s.time(), overlap());
+    if (rec.t_out >= 0 && k > 0) {
+      s.step();  // one more step: the velocities after the last contact force
+      ++k;
+      break;
+    }
+  }
+  ImpactOut out;
+  out.wall_s = seconds_since(t0);
+  out.steps = k;
+  const auto& p = s.particles();
+  const std::size_t i0 = p.id[0] == 0 ? 0 : 1, i1 = 1 - i0;
+  out.contact_time = rec.t_out >= 0 ? rec.t_out - rec.t_in : -1;
+  out.max_overlap = rec.max_d;
+  out.restitution = (p.v[i1].x() - p.v[i0].x()) / v_rel;
+  return out;
+}
+
+void fit_order(Benchmark& b) { b.observed_order = observed_order(b.runs, b.parameter == "resolution"); }
+
+// --- LBM helpers (as tests/lbm) -----------------------------------------------------------
+
+// Runs until the velocity profile changes by less than tol (relative) over `chunk` steps.
+long run_to_steady(lbm::Solver& s, double tol, int chunk, long max_steps) {
+  std::vector<double> prev;
+  long done = 0;
+  for (; done < max_steps; done += chunk) {
+    s.run(chunk);
+    const auto m = lbm::lattice_moments(s.lattice(), s.body_force());
+    double umax = 0, diff = 0;
+    for (std::size_t c = 0; c < m.ux.size(); ++c) {
+      umax = std::max(umax, std::abs(m.ux[c]));
+      if (!prev.empty()) diff = std::max(diff, std::abs(m.ux[c] - prev[c]));
+    }
+    if (!prev.empty() && diff <= tol * umax) return done + chunk;
+    prev = m.ux;
+  }
+  throw InstabilityError("verify: Poiseuille did not reach a steady state within " + std::to_string(max_steps) +
+                         " steps");
+}
+
+double tg_kinetic_energy(const lbm::Lattice& lat) {
+  const auto m = lbm::lattice_moments(lat, {0, 0, 0});
+  double e = 0;
+  for (std::size_t c = 0; c < m.ux.size(); ++c)
+    e += m.rho[c] * (m.ux[c] * m.ux[c] + m.uy[c] * m.uy[c] + m.uz[c] * m.uz[c]);
+  return 0.5 * e;
+}
+
+}  // namespace
+
+std::optional<double> observed_order(const std::vector<RunResult>& runs, bool resolution, double floor) {
+  std::vector<double> lx, ly;
+  for (const auto& r : runs)
+    if (r.error > floor && std::isfinite(r.error) && r.h > 0) {
+      lx.push_back(std::log(resolution ? 1.0 / r.h : r.h));
+      ly.push_back(std::log(r.error));
+    }
+  if (lx.size() < 2) return std::nullopt;
+  const double n = double(lx.size());
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < lx.size(); ++i) mx += lx[i] / n, my += ly[i] / n;
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < lx.size(); ++i) sxy += (lx[i] - mx) * (ly[i] - my), sxx += (lx[i] - mx) * (lx[i] - mx);
+  if (sxx <= 0) return std::nullopt;
+  return sxy / sxx;
+}
+
+Benchmark hertz_impact(bool quick) {
+  Benchmark b;
+  b.name = "hertz_impact";
+  b.parameter = "dt";
+  b.expected_order = 2.0;
+  const double v = 0.2, reff = kR / 2, meff = sphere_mass(kR) / 2, ys = ystar(1e7);
+  const double tc = dem::hertz_contact_time(reff, meff, ys, v), dmax = dem::hertz_max_overlap(reff, meff, ys, v);
+  {
+    std::ostringstream r;
+    r << "Hertz theory, undamped (e = 1) normal sphere-sphere impact, R = 0.68 mm, Y = 1e7 Pa, nu = 0.15, "
+         "relative speed 0.2 m/s: contact time "
+      << tc << " s, max overlap " << dmax << " m, restitution 1; error = max of the three relative errors";
+    b.reference = r.str();
+  }
+  std::vector<int> per_contact = quick ? std::vector<int>{10, 20, 40, 80, 160} : std::vector<int>{10, 20, 40, 80, 160, 320, 640};
+  for (int n : per_contact) {
+    const double dt = tc / n;
+    const ImpactOut o = pair_impact(1.0, v, dt);
+    RunResult r;
+    r.h = dt;
+    const double et = o.contact_time > 0 ? std::abs(o.contact_time / tc - 1) : 1.0;
+    const double ed = std::abs(o.max_overlap / dmax - 1), ee = std::abs(o.restitution - 1);
+    r.error = std::max({et, ed, ee});
+    r.wall_s = o.wall_s;
+    r.steps = double(o.steps);
+    r.extra = {{"steps_per_contact", double(n)}, {"contact_time_error", et}, {"max_overlap_error", ed},
+               {"restitution_error", ee}};
+    b.runs.push_back(r);
+  }
+  fit_order(b);
+  // Model check: restitution of the damped law (beta from e, derived for a linear spring)
+  // against the input e, at the finest dt (not a convergence quantity).
+  std::ostringstream note;
+  note << "damped model check at dt = t_c/" << per_contact.back() << ":";
+  for (double e : {0.055, 0.5, 0.9}) {
+    const ImpactOut o = pair_impact(e, v, tc / per_contact.back());
+    note << " e_in " << e << " -> e_out " << o.restitution << " (" << 100 * (o.restitution / e - 1) << "%);";
+  }
+  b.note = note.str();
+  return b;
+}
+
+Benchmark cohesive_pair(bool quick) {
+  Benchmark b;
+  b.name = "cohesive_pair";
+  b.parameter = "dt";
+  const double ch = 3e5, ys = ystar(1e7);
+  // Root of 4/3 Y* sqrt(R/2) delta^(3/2) = Ch A(2R - delta) by bisection.
+  auto f = [&](double d) {
+    return 4.0 / 3.0 * ys * std::sqrt(kR / 2) * std::pow(d, 1.5) - ch * dem::overlap_area(2 * kR - d, kR, kR);
+  };
+  double lo = 1e-15, hi = 0.5 * kR;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (f(mid) < 0 ? lo : hi) = mid;
+  }
+  const double dref = 0.5 * (lo + hi);
+  {
+    std::ostringstream r;
+    r << "analytic root of 4/3 Y* sqrt(R*) delta^1.5 = Ch A (Ch = 3e5 Pa, R = 0.68 mm, Y = 1e7 Pa, e = 0.055): "
+         "equilibrium overlap "
+      << dref << " m; run 4 ms from rest at overlap 1 um";
+    b.reference = r.str();
+  }
+  b.note = "the static force balance does not depend on dt: no order is expected, the error is the residual of "
+           "settling (round-off once settled)";
+  const double tr = dem::rayleigh_time(kR, kRho, 1e7, 0.15);
+  std::vector<double> fr = quick ? std::vector<double>{0.05, 0.1, 0.2} : std::vector<double>{0.025, 0.05, 0.1, 0.2};
+  for (double frac : fr) {
+    dem::DemSettings st;
+    st.dt = frac * tr;
+    dem::DemSystem s(box(0.005), material(1e7, 0.055, 0.7, ch), st);
+    s.add_particle(0, 0, Vec3(-0.6795e-3, 0, 0), kR);
+    s.add_particle(1, 0, Vec3(0.6795e-3, 0, 0), kR);
+    const long steps = static_cast<long>(std::ceil(4e-3 / st.dt));
+    const auto t0 = Clock::now();
+    s.run(steps);
+    RunResult r;
+    r.wall_s = seconds_since(t0);
+    r.h = st.dt;
+    r.steps = double(steps);
+    const auto& p = s.particles();
+    const double delta = 2 * kR - (p.x[0] - p.x[1]).norm();
+    r.error = std::abs(delta / dref - 1);
+    r.extra = {{"dt_over_rayleigh", frac}, {"overlap", delta}};
+    b.runs.push_back(r);
+  }
+  return b;
+}
+
+Benchmark poiseuille(bool trt, bool quick) {
+  Benchmark b;
+  b.name = trt ? "poiseuille_trt" : "poiseuille_bgk";
+  b.parameter = "resolution";
+  const lbm::CollisionParams p{trt ? lbm::CollisionKind::trt : lbm::CollisionKind::bgk, 0.9, 3.0 / 16.0};
+  b.reference = std::string("analytic parabola u = F/(2 nu) y (H - y), body-force channel 1 x H x 1 between half-way "
+                            "bounce-back plates, tau = 0.9, u_max = 0.02 (lattice), ") +
+                (trt ? "TRT Lambda = 3/16" : "BGK") + "; error = relative L2 of u over the section at steady state";
+  if (trt) {
+    b.note = "TRT with Lambda = 3/16 is exact for Poiseuille flow: the error is round-off at every H, no order is "
+             "fitted to round-off";
+  } else {
+    b.expected_order = 2.0;
+  }
+  std::vector<int> hs = quick ? std::vector<int>{8, 16, 32} : std::vector<int>{8, 16, 32, 64};
+  for (int H : hs) {
+    lbm::Lattice lat({1, H, 1});
+    const lbm::Flag wall = lat.add_boundary({"plates", lbm::BoundaryKind::no_slip});
+    lat.set_face(lbm::Face::y_min, wall);
+    lat.set_face(lbm::Face::y_max, wall);
+    const double nu = (p.tau - 0.5) / 3.0, umax = 0.02;
+    const double F = 8.0 * nu * umax / (double(H) * H);
+    lbm::Solver s(lat, p, {F, 0, 0});
+    const auto t0 = Clock::now();
+    const long steps = run_to_steady(s, 1e-13, 200, 2000000);
+    RunResult r;
+    r.wall_s = seconds_since(t0);
+    r.h = H;
+    r.steps = double(steps);
+    const auto m = lbm::lattice_moments(lat, s.body_force());
+    double e = 0, n = 0;
+    for (int j = 0; j < H; ++j) {
+      const double ref = F / (2.0 * nu) * (j + 0.5) * (H - 0.5 - j);
+      e += (m.ux[std::size_t(j)] - ref) * (m.ux[std::size_t(j)] - ref);
+      n += ref * ref;
+    }
+    r.error = std::sqrt(e / n);
+    r.extra = {{"cell_updates_per_s", double(steps) * H / std::max(r.wall_s, 1e-9)}};
+    b.runs.push_back(r);
+  }
+  if (!trt) fit_order(b);
+  return b;
+}
+
+Benchmark taylor_green(bool quick) {
+  Benchmark b;
+  b.name = "taylor_green";
+  b.parameter = "resolution";
+  b.expected_order = 2.0;
+  b.reference = "analytic decay rate of the 2-D Taylor-Green vortex, E ~ exp(-4 nu k^2 t), N x N x 1 periodic, BGK "
+                "tau = 0.8, u0 = 0.01; error = |nu_measured / nu - 1| over one e-folding time";
+  std::vector<int> ns = quick ? std::vector<int>{16, 32, 64} : std::vector<int>{16, 32, 64, 128};
+  const lbm::CollisionParams p{lbm::CollisionKind::bgk, 0.8, 3.0 / 16.0};
+  for (int N : ns) {
+    lbm::Lattice lat({N, N, 1});
+    const double k = 2.0 * std::numbers::pi / N, u0 = 0.01;
+    lat.set_equilibrium(
+        [&](int i, int j, int) {
+          const double x = k * (i + 0.5), y = k * (j + 0.5);
+          return 1.0 - 3.0 * u0 * u0 / 4.0 * (std::cos(2 * x) + std::cos(2 * y));
+        },
+        [&](int i, int j, int) {
+          const double x = k * (i + 0.5), y = k * (j + 0.5);
+          return std::array<double, 3>{-u0 * std::cos(x) * std::sin(y), u0 * std::sin(x) * std::cos(y), 0.0};
+        });
+    lbm::Solver s(lat, p);
+    const double nu = (p.tau - 0.5) / 3.0;
+    const int t0s = 10, T = int(std::lround(1.0 / (4.0 * nu * k * k)));
+    const auto t0 = Clock::now();
+    s.run(t0s);
+    const double e0 = tg_kinetic_energy(lat);
+    s.run(T);
+    const double e1 = tg_kinetic_energy(lat);
+    RunResult r;
+    r.wall_s = seconds_since(t0);
+    r.h = N;
+    r.steps = double(t0s + T);
+    const double nu_m = std::log(e0 / e1) / (4.0 * k * k * T);
+    r.error = std::abs(nu_m / nu - 1);
+    r.extra = {{"cell_updates_per_s", r.steps * N * N / std::max(r.wall_s, 1e-9)}};
+    b.runs.push_back(r);
+  }
+  fit_order(b);
+  return b;
+}
+
+}  // namespace verify
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json opt_num(const std::optional<double>& v) { return v && std::isfinite(*v) ? json(*v) : json(nullptr); }
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+void write_text_atomic(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!f) throw IoError("verify: cannot write " + tmp.string());
+    f << text;
+    if (!f) throw IoError("verify: cannot write " + tmp.string());
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw IoError("verify: cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message());
+}
+
+std::string csv_quote(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"') o += "\"\"";
+    else if (c == '\n') o += ' ';
+    else o += c;
+  }
+  return o + "\"";
+}
+
+std::string fmtg(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+bool bench_ok(const verify::Benchmark& b) {
+  if (!b.expected_order) return true;
+  return b.observed_order && std::abs(*b.observed_order - *b.expected_order) <= 0.3 * *b.expected_order;
+}
+
+void output_benchmark(const fs::path& dir, const verify::Benchmark& b, json& doc) {
+  // Table.
+  std::ostringstream csv;
+  csv << b.parameter << ",error,wall_s,steps,steps_per_s";
+  if (!b.runs.empty())
+    for (const auto& [k, v] : b.runs.front().extra) csv << ',' << k;
+  csv << '\n';
+  std::printf("\n%s  (%s)\n  %-12s %-12s %-10s %-10s %-12s\n", b.name.c_str(), b.reference.c_str(), b.parameter.c_str(),
+              "error", "wall_s", "steps", "steps/s");
+  json runs = json::array();
+  for (const auto& r : b.runs) {
+    const double sps = r.steps / std::max(r.wall_s, 1e-9);
+    csv << fmtg(r.h) << ',' << fmtg(r.error) << ',' << fmtg(r.wall_s) << ',' << fmtg(r.steps) << ',' << fmtg(sps);
+    for (const auto& kv : r.extra) csv << ',' << fmtg(kv.second);
+    csv << '\n';
+    std::printf("  %-12.4g %-12.4g %-10.4g %-10.0f %-12.4g\n", r.h, r.error, r.wall_s, r.steps, sps);
+    json jr;
+    jr[b.parameter] = num(r.h);
+    jr["error"] = num(r.error);
+    jr["wall_s"] = num(r.wall_s);
+    jr["steps"] = num(r.steps);
+    jr["steps_per_s"] = num(sps);
+    for (const auto& kv : r.extra) jr[kv.first] = num(kv.second);
+    runs.push_back(jr);
+  }
+  std::printf("  expected order %s, observed %s%s%s\n",
+              b.expected_order ? fmtg(*b.expected_order).c_str() : "none",
+              b.observed_order ? fmtg(*b.observed_order).c_str() : "none", b.note.empty() ? "" : "; ", b.note.c_str());
+  write_text_atomic(dir / (b.name + ".csv"), csv.str());
+  // Plot: error against wall time.
+  app::PlotSpec spec;
+  spec.title = b.name + ": error against wall time";
+  spec.xlabel = "wall time (s)";
+  spec.ylabel = "relative error (-)";
+  spec.logx = spec.logy = true;
+  app::PlotSeries s;
+  s.title = b.name + " (" + b.parameter + " varied)";
+  s.style = "linespoints";
+  for (const auto& r : b.runs)
+    if (r.error > 0 && r.wall_s > 0) s.x.push_back(r.wall_s), s.y.push_back(r.error);
+  spec.series.push_back(s);
+  std::string why;
+  if (!s.x.empty() && !app::write_png_plot(dir / (b.name + ".png"), spec, &why))
+    std::printf("  (no plot: %s)\n", why.c_str());
+  json jb;
+  jb["name"] = b.name;
+  jb["reference"] = b.reference;
+  jb["parameter"] = b.parameter;
+  jb["expected_order"] = opt_num(b.expected_order);
+  jb["observed_order"] = opt_num(b.observed_order);
+  jb["note"] = b.note;
+  jb["order_ok"] = bench_ok(b);
+  jb["runs"] = runs;
+  doc["benchmarks"].push_back(jb);
+}
+
+void output_stability(const fs::path& dir, const std::vector<verify::StabilityCase>& cases, json& doc) {
+  std::ostringstream csv;
+  csv << "case,outcome,exit_code,pre_check,energy_gain,accuracy,silent_failure,cause\n";
+  for (const auto& c : cases) {
+    csv << csv_quote(c.name) << ',' << c.outcome << ',' << c.exit_code << ',' << c.pre_check << ','
+        << fmtg(c.energy_gain) << ',' << fmtg(c.accuracy) << ',' << (c.silent_failure ? 1 : 0) << ','
+        << csv_quote(c.silent_failure ? "SILENT FAILURE: " + c.silent_reason + " | " + c.cause : c.cause) << '\n';
+    json j;
+    j["case"] = c.name;
+    j["outcome"] = c.outcome;
+    j["cause"] = c.cause;
+    j["exit_code"] = c.exit_code;
+    j["pre_check"] = c.pre_check;
+    j["energy_gain"] = num(c.energy_gain);
+    j["accuracy"] = num(c.accuracy);
+    j["silent_failure"] = c.silent_failure;
+    if (c.silent_failure) j["silent_reason"] = c.silent_reason;
+    json p;
+    for (const auto& kv : c.params) p[kv.first] = num(kv.second);
+    j["params"] = p;
+    doc["stability"].push_back(j);
+  }
+  write_text_atomic(dir / "stability.csv", csv.str());
+}
+
+}  // namespace
+
+int run_verify(const Options& o, int threads) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const fs::path dir = o.out_dir.empty() ? fs::path("runs/verify") : fs::path(o.out_dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw IoError("verify: cannot create " + dir.string() + ": " + ec.message());
+
+  const std::vector<std::string> names = {"hertz_impact", "cohesive_pair", "poiseuille_bgk", "poiseuille_trt",
+                                          "taylor_green",  "stability_dem", "stability_lbm"};
+  const std::string only = o.positional.empty() ? std::string() : o.positional[0];
+  auto selected = [&](const std::string& n) { return only.empty() || n.rfind(only, 0) == 0; };
+  if (!only.empty() && std::none_of(names.begin(), names.end(), selected)) {
+    std::string list;
+    for (const auto& n : names) list += " " + n;
+    throw InputError("verify: unknown benchmark '" + only + "'; known (a prefix selects several):" + list +
+                     " (stability: both stability studies, poiseuille: both operators)");
+  }
+  std::printf("softsand verify%s: %d threads, output in %s\n", o.quick ? " --quick" : "", threads, dir.string().c_str());
+
+  json doc;
+  doc["quick"] = o.quick;
+  doc["threads"] = threads;
+  doc["benchmarks"] = json::array();
+  doc["stability"] = json::array();
+  bool ok = true;
+  std::vector<verify::Benchmark> benches;
+  if (selected("hertz_impact")) benches.push_back(verify::hertz_impact(o.quick));
+  if (selected("cohesive_pair")) benches.push_back(verify::cohesive_pair(o.quick));
+  if (selected("poiseuille_bgk")) benches.push_back(verify::poiseuille(false, o.quick));
+  if (selected("poiseuille_trt")) benches.push_back(verify::poiseuille(true, o.quick));
+  if (selected("taylor_green")) benches.push_back(verify::taylor_green(o.quick));
+  for (const auto& b : benches) {
+    output_benchmark(dir, b, doc);
+    if (!bench_ok(b)) {
+      ok = false;
+      std::printf("  ** %s: observed order does not match the expected one\n", b.name.c_str());
+    }
+  }
+
+  std::vector<verify::StabilityCase> cases;
+  if (selected("stability_dem")) {
+    auto c = verify::stability_dem(o.quick);
+    cases.insert(cases.end(), c.begin(), c.end());
+  }
+  if (selected("stability_lbm")) {
+    auto c = verify::stability_lbm(o.quick);
+    cases.insert(cases.end(), c.begin(), c.end());
+  }
+  if (!cases.empty()) {
+    int stable = 0, stopped = 0, silent = 0;
+    std::printf("\nstability envelope: %zu runs\n", cases.size());
+    for (const auto& c : cases) {
+      (c.outcome == "stable" ? stable : stopped)++;
+      if (c.silent_failure) {
+        ++silent;
+        std::printf("  ** SILENT FAILURE: %s: %s\n", c.name.c_str(), c.silent_reason.c_str());
+      }
+    }
+    std::printf("  %d stable, %d stopped, %d silent failures (table: %s)\n", stable, stopped, silent,
+                (dir / "stability.csv").string().c_str());
+    if (silent > 0) ok = false;
+    output_stability(dir, cases, doc);
+  }
+  doc["ok"] = ok;
+  doc["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  write_json_atomic(dir / "verify.json", doc);
+  std::printf("\nverify: %s in %.1f s; %s\n", ok ? "all checks passed" : "CHECKS FAILED", doc["wall_s"].get<double>(),
+              (dir / "verify.json").string().c_str());
+  return ok ? 0 : 1;
+}
+
+}  // namespace softsand::app
