@@ -178,10 +178,12 @@ Benchmark hertz_impact(bool quick) {
       << tc << " s, max overlap " << dmax << " m, restitution 1; error = max of the three relative errors";
     b.reference = r.str();
   }
-  std::vector<int> per_contact = quick ? std::vector<int>{10, 20, 40, 80, 160} : std::vector<int>{10, 20, 40, 80, 160, 320, 640};
+  std::vector<int> per_contact = quick ? std::vector<int>{10, 20, 40, 80, 160, 320} : std::vector<int>{10, 20, 40, 80, 160, 320, 640, 1280};
   for (int n : per_contact) {
     const double dt = tc / n;
-    const ImpactOut o = pair_impact(1.0, v, dt);
+    // A two-sphere impact takes microseconds: the wall time is the best of 5 repeats.
+    ImpactOut o = pair_impact(1.0, v, dt);
+    for (int rep = 1; rep < 5; ++rep) o.wall_s = std::min(o.wall_s, pair_impact(1.0, v, dt).wall_s);
     RunResult r;
     r.h = dt;
     const double et = o.contact_time > 0 ? std::abs(o.contact_time / tc - 1) : 1.0;
@@ -268,7 +270,7 @@ Benchmark poiseuille(bool trt, bool quick) {
   } else {
     b.expected_order = 2.0;
   }
-  std::vector<int> hs = quick ? std::vector<int>{8, 16, 32} : std::vector<int>{8, 16, 32, 64};
+  std::vector<int> hs = quick ? std::vector<int>{8, 16, 32, 64} : std::vector<int>{8, 16, 32, 64, 128};
   for (int H : hs) {
     lbm::Lattice lat({1, H, 1});
     const lbm::Flag wall = lat.add_boundary({"plates", lbm::BoundaryKind::no_slip});
@@ -305,7 +307,7 @@ Benchmark taylor_green(bool quick) {
   b.expected_order = 2.0;
   b.reference = "analytic decay rate of the 2-D Taylor-Green vortex, E ~ exp(-4 nu k^2 t), N x N x 1 periodic, BGK "
                 "tau = 0.8, u0 = 0.01; error = |nu_measured / nu - 1| over one e-folding time";
-  std::vector<int> ns = quick ? std::vector<int>{16, 32, 64} : std::vector<int>{16, 32, 64, 128};
+  std::vector<int> ns = quick ? std::vector<int>{16, 32, 64, 128} : std::vector<int>{16, 32, 64, 128, 256};
   const lbm::CollisionParams p{lbm::CollisionKind::bgk, 0.8, 3.0 / 16.0};
   for (int N : ns) {
     lbm::Lattice lat({N, N, 1});

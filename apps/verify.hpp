@@ -81,7 +81,7 @@ struct StabilityCase {
 // DEM: scene "pair" or "pack"; dt_fraction <= 0 means the automatic time step.
 StabilityCase dem_case(const std::string& scene, double young, double restitution, double ch, double speed,
                        double dt_fraction, bool quick);
-// LBM: 3-D Taylor-Green, 16^3 (quick: 12^3).
+// LBM: 3-D Taylor-Green, 24^3 for 2000 steps (quick: 16^3, 500 steps), watchdog every 50 steps.
 StabilityCase lbm_case(int kind /* 0 bgk, 1 trt, 2 regularized */, double tau, double mach, bool quick);
 
 std::vector<StabilityCase> stability_dem(bool quick);

@@ -5,7 +5,7 @@
 //         plus four Hertz contact times; compared with the same impact at a fine dt
 //         (min(t_c/400, 0.02 t_R)): maximum overlap and (without cohesion) restitution.
 //   pack: 27 spheres in a simple-cubic block at 1% overlap with random velocities of the
-//         impact speed (fixed seed), run for 40 t_R (quick: 20 t_R).
+//         impact speed (fixed seed), run for 40 t_R (quick: 20 t_R); every run lasts at least three watchdog intervals.
 // Energy: H = kinetic + Hertz elastic + cohesive potential (-Ch pi (R delta^2/2 - delta^3/12)
 // per contact, the integral of the SJKR force for equal spheres); H must not grow (the
 // tangential spring energy is not in H: a small tolerance). energy_gain = (max H over the
@@ -221,6 +221,10 @@ StabilityCase dem_case(const std::string& scene, double young, double restitutio
   std::ostringstream summary;
   summary << r.steps << " steps, energy change " << g(100 * c.energy_gain) << "%";
   if (scene == "pair") {
+    summary << ", max overlap " << g(r.max_overlap / kR) << " R";
+    if (r.max_overlap > 0.25 * kR)
+      wrong.push_back("the overlap reached " + g(r.max_overlap / kR) +
+                      " R, above the watchdog limit 0.25 R, between two watchdog checks");
     const PairRef& ref = pair_reference(young, restitution, ch, speed);
     if (ref.run.stopped) {
       wrong.push_back("the fine-dt reference (dt = " + g(ref.dt) + " s) was stopped by the watchdog, this run was not: " +
@@ -254,7 +258,7 @@ StabilityCase dem_case(const std::string& scene, double young, double restitutio
 std::vector<StabilityCase> stability_dem(bool quick) {
   std::vector<StabilityCase> out;
   const std::vector<double> ys = quick ? std::vector<double>{1e6, 1e8, 1e10} : std::vector<double>{1e6, 1e7, 1e8, 1e9, 1e10};
-  const std::vector<double> es = quick ? std::vector<double>{0.01, 1.0} : std::vector<double>{0.01, 0.055, 0.5, 1.0};
+  const std::vector<double> es = quick ? std::vector<double>{0.01, 0.5, 1.0} : std::vector<double>{0.01, 0.055, 0.5, 1.0};
   const std::vector<double> chs = quick ? std::vector<double>{0, 3e7} : std::vector<double>{0, 3e5, 3e7};
   const std::vector<double> vs = quick ? std::vector<double>{0.1, 10} : std::vector<double>{0.1, 1, 10};
   const std::vector<double> dts =
@@ -279,8 +283,8 @@ StabilityCase lbm_case(int kind_i, double tau, double mach, bool quick) {
   const lbm::CollisionKind kind =
       kind_i == 0 ? lbm::CollisionKind::bgk : kind_i == 1 ? lbm::CollisionKind::trt : lbm::CollisionKind::regularized;
   StabilityCase c;
-  const int N = quick ? 12 : 16;
-  const int steps = quick ? 300 : 1000;
+  const int N = quick ? 16 : 24;
+  const int steps = quick ? 500 : 2000;
   const double u0 = mach * std::sqrt(lbm::cs2);
   {
     char b[160];
@@ -364,9 +368,9 @@ StabilityCase lbm_case(int kind_i, double tau, double mach, bool quick) {
 
 std::vector<StabilityCase> stability_lbm(bool quick) {
   std::vector<StabilityCase> out;
-  const std::vector<double> taus = quick ? std::vector<double>{0.5, 0.5 + 1e-5, 0.5 + 1e-3, 0.6, 2.0}
+  const std::vector<double> taus = quick ? std::vector<double>{0.5, 0.5 + 1e-5, 0.5 + 1e-3, 0.51, 0.6, 2.0}
                                          : std::vector<double>{0.5, 0.5 + 1e-5, 0.5 + 1e-4, 0.5 + 1e-3, 0.51, 0.6, 1.0, 2.0};
-  const std::vector<double> machs = quick ? std::vector<double>{0.05, 0.3} : std::vector<double>{0.05, 0.1, 0.2, 0.3};
+  const std::vector<double> machs = quick ? std::vector<double>{0.05, 0.1, 0.3} : std::vector<double>{0.05, 0.1, 0.2, 0.3};
   for (int kind = 0; kind < 3; ++kind)
     for (double tau : taus)
       for (double ma : machs) {

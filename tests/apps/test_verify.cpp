@@ -1,0 +1,75 @@
+// `softsand verify` at library level (apps/verify.hpp): the quick Hertz convergence order,
+// the exact TRT Poiseuille, the order fit, and stability runs that must be stopped by the
+// watchdog (exit code 3 semantics) with a cause, or be stable at the automatic time step.
+#include "apps/verify.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+using namespace softsand::app::verify;
+
+TEST_CASE("verify: observed order of synthetic data") {
+  std::vector<RunResult> runs;
+  for (double h : {0.1, 0.05, 0.025}) runs.push_back({h, 3.0 * h * h, 0, 0, {}});
+  const auto o = observed_order(runs, false);
+  REQUIRE(o);
+  CHECK(*o == doctest::Approx(2.0).epsilon(1e-12));
+  std::vector<RunResult> res;
+  for (double n : {8.0, 16.0, 32.0}) res.push_back({n, 1.0 / (n * n), 0, 0, {}});
+  REQUIRE(observed_order(res, true));
+  CHECK(*observed_order(res, true) == doctest::Approx(2.0).epsilon(1e-12));
+  // Round-off errors give no order.
+  std::vector<RunResult> flat{{8, 1e-15, 0, 0, {}}, {16, 3e-15, 0, 0, {}}};
+  CHECK_FALSE(observed_order(flat, true));
+}
+
+TEST_CASE("verify: Hertz impact converges at second order in dt") {
+  const Benchmark b = hertz_impact(true);
+  REQUIRE(b.observed_order);
+  CHECK(*b.observed_order == doctest::Approx(2.0).epsilon(0.15));
+  CHECK(b.runs.back().error < 1e-4);
+  for (const auto& r : b.runs) CHECK(std::isfinite(r.wall_s));
+}
+
+TEST_CASE("verify: cohesive pair settles on the analytic root") {
+  const Benchmark b = cohesive_pair(true);
+  CHECK_FALSE(b.expected_order);
+  for (const auto& r : b.runs) CHECK(r.error < 1e-8);
+}
+
+TEST_CASE("verify: TRT Poiseuille is exact, no order fitted") {
+  const Benchmark b = poiseuille(true, true);
+  CHECK_FALSE(b.observed_order);
+  for (const auto& r : b.runs) CHECK(r.error < 1e-10);
+}
+
+TEST_CASE("verify: stiff DEM pair far above the Rayleigh time is stopped with a cause") {
+  // Y = 1e6 Pa, 10 m/s, e = 0.01, dt = 1 t_R: the watchdog stops it (runaway motion), and
+  // check_time_step would have refused the dt up front.
+  const StabilityCase c = dem_case("pair", 1e6, 0.01, 0.0, 10.0, 1.0, true);
+  CHECK(c.outcome == "stopped");
+  CHECK(c.exit_code == 3);
+  CHECK(c.cause.find("dem watchdog") != std::string::npos);
+  CHECK(c.pre_check == "refused");
+}
+
+TEST_CASE("verify: automatic time step is stable and accurate for a stiff cohesive pair") {
+  const StabilityCase c = dem_case("pair", 1e10, 0.055, 3e5, 1.0, -1, true);
+  CHECK(c.outcome == "stable");
+  CHECK_FALSE(c.silent_failure);
+  CHECK(c.accuracy < 0.05);
+}
+
+TEST_CASE("verify: LBM BGK at tau = 0.5 + 1e-5, Mach 0.3 is stopped; tau = 0.5 is refused") {
+  const StabilityCase c = lbm_case(0, 0.5 + 1e-5, 0.3, true);
+  CHECK(c.outcome == "stopped");
+  CHECK(c.exit_code == 3);
+  CHECK(c.cause.find("cell (") != std::string::npos);
+  const StabilityCase r = lbm_case(0, 0.5, 0.05, true);
+  CHECK(r.outcome == "stopped");
+  CHECK(r.exit_code == 2);
+  const StabilityCase s = lbm_case(2, 0.6, 0.1, true);
+  CHECK(s.outcome == "stable");
+  CHECK_FALSE(s.silent_failure);
+}
