@@ -1,0 +1,94 @@
+// The paper's UCS protocol in miniature (400 grains, all stages), through the executable:
+// the pistons reach F_lat, grains outside the cut cylinder are gone, the stress-strain
+// curve has a peak, the strength is nil without cohesion and grows with it.
+#include "core/checkpoint.hpp"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Csv {
+  std::vector<std::string> cols;
+  std::vector<std::vector<double>> rows;
+  std::size_t col(const std::string& n) const {
+    const auto it = std::find(cols.begin(), cols.end(), n);
+    REQUIRE_MESSAGE(it != cols.end(), "missing column " << n);
+    return static_cast<std::size_t>(it - cols.begin());
+  }
+};
+
+Csv read_csv(const fs::path& p) {
+  Csv c;
+  std::ifstream in(p);
+  REQUIRE_MESSAGE(in.good(), "cannot read " << p);
+  std::string line;
+  std::getline(in, line);
+  std::stringstream h(line);
+  for (std::string x; std::getline(h, x, ',');) c.cols.push_back(x);
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::vector<double> r;
+    for (std::string x; std::getline(ss, x, ',');) r.push_back(std::strtod(x.c_str(), nullptr));
+    c.rows.push_back(r);
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("ucs: miniature protocol over Ch = 0, 1e5, 3e5 Pa") {
+  const fs::path out = fs::temp_directory_path() / "softsand_ucs_mini";
+  fs::remove_all(out);
+  std::string cmd = "'";
+  cmd.append(SOFTSAND_EXE).append("' sweep '").append(SOFTSAND_SOURCE);
+  cmd.append("/tests/cases/ucs_mini_sweep.yaml' --out '").append(out.string()).append("' >/dev/null 2>&1");
+  REQUIRE(std::system(cmd.c_str()) == 0);
+
+  // (a) the pistons reach F_lat: 8 pistons at 0.4 N each.
+  const Csv compact = read_csv(out / "prep_F0" / "stage_compact.csv");
+  const double pistons = compact.rows.back()[compact.col("load_pistons_n")];
+  CHECK(pistons == doctest::Approx(8 * 0.4).epsilon(0.02));
+
+  // (c) after the cut every grain centre is inside the 5 mm cylinder (deletion by centre;
+  // the relaxation may move a grain out by a fraction of a diameter).
+  const softsand::Checkpoint core = softsand::Checkpoint::load(out / "run_F0_Ch2" / "checkpoint_core.h5");
+  const auto& x = core.reals("dem/x");
+  REQUIRE(!x.empty());
+  double rmax = 0;
+  for (std::size_t i = 0; i + 2 < x.size(); i += 3) rmax = std::max(rmax, std::hypot(x[i], x[i + 1]));
+  CHECK(rmax < 5e-3 + 0.9e-3);
+  CHECK(x.size() / 3 < 400);
+
+  // (d) the stress-strain curve of the cemented sample has a peak: it falls after it.
+  const Csv ss = read_csv(out / "run_F0_Ch2" / "stress_strain.csv");
+  const std::size_t is = ss.col("axial_stress_pa");
+  std::size_t ipeak = 0;
+  for (std::size_t i = 0; i < ss.rows.size(); ++i)
+    if (ss.rows[i][is] > ss.rows[ipeak][is]) ipeak = i;
+  const double peak = ss.rows[ipeak][is];
+  CHECK(ipeak + 5 < ss.rows.size());
+  CHECK(ss.rows.back()[is] < 0.9 * peak);
+
+  // Strength: nil without cohesion (within noise), growing with Ch.
+  const Csv sweep = read_csv(out / "sweep.csv");
+  REQUIRE(sweep.rows.size() == 3);
+  const std::size_t iu = sweep.col("ucs_pa");
+  const double u0 = sweep.rows[0][iu], u1 = sweep.rows[1][iu], u3 = sweep.rows[2][iu];
+  MESSAGE("UCS at Ch = 0, 1e5, 3e5 Pa: " << u0 << ", " << u1 << ", " << u3 << " Pa");
+  CHECK(u3 == doctest::Approx(peak));
+  CHECK(u0 < 0.05 * u3);
+  CHECK(u1 > u0);
+  CHECK(u3 > 5 * u1);
+  CHECK(fs::exists(out / "sweep.json"));
+}
