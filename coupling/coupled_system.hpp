@@ -67,6 +67,13 @@ class CoupledSystem {
   const ParticleMap& map() const { return map_; }
   const CouplingOptions& options() const { return opt_; }
 
+  // After changing lattice flags or faces during a run (finalizes the lattice again and
+  // remaps every particle: entries exist only on fluid cells).
+  void geometry_changed() {
+    lat_->finalize();
+    map_.invalidate();
+  }
+
   void step();
   // steps coupled steps with the LBM watchdog every `check_every` steps and at the end.
   void run(Index steps, Index check_every = 100);

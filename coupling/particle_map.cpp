@@ -107,13 +107,18 @@ void ParticleMap::rebuild_tables(double tau) {
   // cell-major: counting sort, entries of a cell in particle order
   const std::size_t cells = std::size_t(lat_.padded_cells());
   std::fill(start_.begin(), start_.end(), 0);
-  std::vector<double> eps_sum(cells, 0.0);
+  // scratch kept between calls (an 8 MB vector per step costs more in page faults than
+  // in arithmetic)
+  eps_sum_.resize(cells);
+  std::fill(eps_sum_.begin(), eps_sum_.end(), 0.0);
+  std::vector<double>& eps_sum = eps_sum_;
   for (std::size_t k = 0; k < m; ++k) {
     ++start_[std::size_t(p_cell_[k]) + 1];
     eps_sum[std::size_t(p_cell_[k])] += p_eps_[k];
   }
   for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
-  std::vector<std::int32_t> cursor(start_.begin(), start_.end() - 1);
+  cursor_.assign(start_.begin(), start_.end() - 1);
+  std::vector<std::int32_t>& cursor = cursor_;
   c_particle_.resize(m);
   c_b_.resize(m);
   for (std::size_t i = 0; i < n; ++i)
@@ -126,12 +131,7 @@ void ParticleMap::rebuild_tables(double tau) {
       const double b = psm_weight(std::min(1.0, sum), tau, opt_.weighting);
       c_b_[std::size_t(pos)] = b * p_eps_[std::size_t(k)] / sum;
     }
-  c_usx_.assign(m, 0.0);
-  c_usy_.assign(m, 0.0);
-  c_usz_.assign(m, 0.0);
-  c_fx_.assign(m, 0.0);
-  c_fy_.assign(m, 0.0);
-  c_fz_.assign(m, 0.0);
+  for (auto* v : {&c_usx_, &c_usy_, &c_usz_, &c_fx_, &c_fy_, &c_fz_}) v->assign(m, 0.0);
 }
 
 void ParticleMap::set_solid_velocities(const dem::ParticleStore& p, double dt) {

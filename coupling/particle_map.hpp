@@ -90,6 +90,8 @@ class ParticleMap {
   std::vector<std::int32_t> c_particle_;
   std::vector<double> c_b_, c_usx_, c_usy_, c_usz_, c_fx_, c_fy_, c_fz_;
   double tau_ = -1;
+  std::vector<double> eps_sum_;        // scratch of rebuild_tables
+  std::vector<std::int32_t> cursor_;   // scratch of rebuild_tables
 };
 
 }  // namespace softsand::coupling

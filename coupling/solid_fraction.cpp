@@ -62,11 +62,17 @@ void sphere_cover(const std::array<double, 3>& p, double r, const GridShape& gri
             sy[s] = oy * oy;
             sz[s] = oz * oz;
           }
+          // Along x the sub-points inside form one interval: walk in from both ends
+          // (sx is unimodal in a), counting only the boundary tests that fail.
           int count = 0;
           for (int c = 0; c < ns; ++c)
             for (int b = 0; b < ns; ++b) {
               const double lim = r2 - sz[c] - sy[b];
-              for (int a = 0; a < ns; ++a) count += sx[a] < lim;
+              if (lim <= 0) continue;
+              int lo_a = 0, hi_a = ns - 1;
+              while (lo_a <= hi_a && !(sx[lo_a] < lim)) ++lo_a;
+              while (hi_a >= lo_a && !(sx[hi_a] < lim)) --hi_a;
+              count += hi_a - lo_a + 1;
             }
           if (count == 0) continue;
           eps = count * wgt;
