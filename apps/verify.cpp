@@ -338,7 +338,14 @@ Benchmark taylor_green(bool quick) {
     r.extra = {{"cell_updates_per_s", r.steps * N * N / std::max(r.wall_s, 1e-9)}};
     b.runs.push_back(r);
   }
-  fit_order(b);
+  // Above N = 64 the error meets a floor of ~3e-5 (start-up transient and O(Ma^2)
+  // compressibility; the signed error changes sign near N = 128): the order is fitted
+  // over N <= 64.
+  std::vector<RunResult> fit;
+  for (const auto& r : b.runs)
+    if (r.h <= 64) fit.push_back(r);
+  b.observed_order = observed_order(fit, true);
+  b.note = "order fitted over N <= 64; above, the error reaches a floor of ~3e-5 (start-up transient, O(Ma^2))";
   return b;
 }
 
@@ -438,16 +445,27 @@ void output_benchmark(const fs::path& dir, const verify::Benchmark& b, json& doc
   jb["observed_order"] = opt_num(b.observed_order);
   jb["note"] = b.note;
   jb["order_ok"] = bench_ok(b);
+  // Orders between successive runs (the fit above is over all of them).
+  json local = json::array();
+  for (std::size_t i = 1; i < b.runs.size(); ++i) {
+    const auto& a = b.runs[i - 1];
+    const auto& c = b.runs[i];
+    const double hr = b.parameter == "resolution" ? c.h / a.h : a.h / c.h;
+    local.push_back(a.error > 1e-12 && c.error > 1e-12 && hr > 1 ? num(std::log(a.error / c.error) / std::log(hr))
+                                                                   : json(nullptr));
+  }
+  jb["local_orders"] = local;
   jb["runs"] = runs;
   doc["benchmarks"].push_back(jb);
 }
 
 void output_stability(const fs::path& dir, const std::vector<verify::StabilityCase>& cases, json& doc) {
   std::ostringstream csv;
-  csv << "case,outcome,exit_code,pre_check,energy_gain,accuracy,silent_failure,cause\n";
+  csv << "case,outcome,exit_code,pre_check,energy_gain,accuracy,silent_failure,inaccurate,cause\n";
   for (const auto& c : cases) {
     csv << csv_quote(c.name) << ',' << c.outcome << ',' << c.exit_code << ',' << c.pre_check << ','
         << fmtg(c.energy_gain) << ',' << fmtg(c.accuracy) << ',' << (c.silent_failure ? 1 : 0) << ','
+        << (c.inaccurate ? 1 : 0) << ','
         << csv_quote(c.silent_failure ? "SILENT FAILURE: " + c.silent_reason + " | " + c.cause : c.cause) << '\n';
     json j;
     j["case"] = c.name;
@@ -458,6 +476,7 @@ void output_stability(const fs::path& dir, const std::vector<verify::StabilityCa
     j["energy_gain"] = num(c.energy_gain);
     j["accuracy"] = num(c.accuracy);
     j["silent_failure"] = c.silent_failure;
+    j["inaccurate"] = c.inaccurate;
     if (c.silent_failure) j["silent_reason"] = c.silent_reason;
     json p;
     for (const auto& kv : c.params) p[kv.first] = num(kv.second);
@@ -518,16 +537,21 @@ int run_verify(const Options& o, int threads) {
     cases.insert(cases.end(), c.begin(), c.end());
   }
   if (!cases.empty()) {
-    int stable = 0, stopped = 0, silent = 0;
+    int stable = 0, stopped = 0, silent = 0, inaccurate = 0;
     std::printf("\nstability envelope: %zu runs\n", cases.size());
     for (const auto& c : cases) {
       (c.outcome == "stable" ? stable : stopped)++;
+      if (c.inaccurate && !c.silent_failure && c.pre_check != "refused") {
+        ++inaccurate;
+        std::printf("  inaccurate (not a blow-up): %s: %s\n", c.name.c_str(), c.cause.substr(0, 120).c_str());
+      }
       if (c.silent_failure) {
         ++silent;
         std::printf("  ** SILENT FAILURE: %s: %s\n", c.name.c_str(), c.silent_reason.c_str());
       }
     }
-    std::printf("  %d stable, %d stopped, %d silent failures (table: %s)\n", stable, stopped, silent,
+    std::printf("  %d stable, %d stopped, %d silent failures, %d inaccurate at an accepted dt (table: %s)\n", stable,
+                stopped, silent, inaccurate,
                 (dir / "stability.csv").string().c_str());
     if (silent > 0) ok = false;
     output_stability(dir, cases, doc);

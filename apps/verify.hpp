@@ -73,7 +73,8 @@ struct StabilityCase {
   std::string pre_check;   // "ok", "warning", "refused" (check_time_step / assess_stability)
   double energy_gain = 0;  // (max H - H0) / energy scale (DEM) or E_max/E0 - 1 (LBM)
   double accuracy = 0;     // DEM pair: relative deviation from the fine-dt reference
-  bool silent_failure = false;  // finite, not stopped, but wrong
+  bool silent_failure = false;  // not stopped, but wrong (blow-up, ejection, energy gain, unseen overlap)
+  bool inaccurate = false;      // finite and bounded, but > 10% off the fine-dt reference
   std::string silent_reason;
   std::vector<std::pair<std::string, double>> params;
 };

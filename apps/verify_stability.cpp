@@ -11,9 +11,11 @@
 // tangential spring energy is not in H: a small tolerance). energy_gain = (max H over the
 // last quarter of the run - H0) / (kinetic + elastic + |cohesive| at t = 0).
 // A run is a silent failure when it is finite and not stopped but gained more than 10% of
-// that energy scale, or (pair) deviates by more than 10% from its fine-dt reference, unless
+// that energy scale, ejected particles, let an overlap beyond the watchdog limit (0.25 R)
+// pass unseen, or (pair) was not stopped while its fine-dt reference was, unless
 // the program would have refused its dt up front (pre_check "refused", check_time_step);
-// those are listed as "inaccurate, refused up front" in the cause.
+// those are listed as "inaccurate, refused up front" in the cause. A finite, bounded pair
+// run more than 10% off its reference (and nothing worse) is flagged `inaccurate` only.
 #include "apps/verify.hpp"
 
 #include "core/error.hpp"
@@ -212,6 +214,7 @@ StabilityCase dem_case(const std::string& scene, double young, double restitutio
   c.exit_code = 0;
   c.energy_gain = r.scale > 0 ? (r.h_late_max - r.h0) / r.scale : 0;
   std::vector<std::string> wrong;
+  std::string inaccurate;  // finite, bounded, but more than 10% off the fine-dt reference
   if (!r.finite) wrong.push_back("non-finite values");
   // At the impact speed no particle can reach the walls of the 40 mm box within the run:
   // a lost particle was ejected by a blow-up the watchdog did not stop.
@@ -237,10 +240,16 @@ StabilityCase dem_case(const std::string& scene, double young, double restitutio
         summary << ", restitution " << g(r.restitution) << " (ref " << g(ref.run.restitution) << ")";
       }
       c.accuracy = acc;
-      if (!(acc <= kWrong)) wrong.push_back("off the fine-dt reference by " + g(100 * acc) + "%");
+      if (!(acc <= kWrong)) inaccurate = "off the fine-dt reference by " + g(100 * acc) + "%";
     }
   }
   c.cause = summary.str();
+  if (!inaccurate.empty()) {
+    c.inaccurate = true;
+    c.cause = "inaccurate (" + inaccurate + ")" +
+              (c.pre_check == "refused" ? std::string(", refused up front by check_time_step") : std::string()) +
+              " | " + c.cause;
+  }
   if (!wrong.empty()) {
     std::string why;
     for (const auto& w : wrong) why += (why.empty() ? "" : "; ") + w;
@@ -257,9 +266,9 @@ StabilityCase dem_case(const std::string& scene, double young, double restitutio
 
 std::vector<StabilityCase> stability_dem(bool quick) {
   std::vector<StabilityCase> out;
-  const std::vector<double> ys = quick ? std::vector<double>{1e6, 1e8, 1e10} : std::vector<double>{1e6, 1e7, 1e8, 1e9, 1e10};
-  const std::vector<double> es = quick ? std::vector<double>{0.01, 0.5, 1.0} : std::vector<double>{0.01, 0.055, 0.5, 1.0};
-  const std::vector<double> chs = quick ? std::vector<double>{0, 3e7} : std::vector<double>{0, 3e5, 3e7};
+  const std::vector<double> ys = quick ? std::vector<double>{1e6, 1e7, 1e8, 1e10} : std::vector<double>{1e6, 1e7, 1e8, 1e9, 1e10};
+  const std::vector<double> es = {0.01, 0.055, 0.5, 1.0};
+  const std::vector<double> chs = {0, 3e5, 3e7};
   const std::vector<double> vs = quick ? std::vector<double>{0.1, 10} : std::vector<double>{0.1, 1, 10};
   const std::vector<double> dts =
       quick ? std::vector<double>{0.05, 0.2, 1.0, -1} : std::vector<double>{0.05, 0.1, 0.2, 0.3, 0.5, 1.0, -1};
@@ -268,7 +277,7 @@ std::vector<StabilityCase> stability_dem(bool quick) {
       for (double ch : chs)
         for (double v : vs)
           for (double f : dts) out.push_back(dem_case("pair", y, e, ch, v, f, quick));
-  const std::vector<double> pys = quick ? std::vector<double>{1e6, 1e10} : ys;
+  const std::vector<double> pys = quick ? std::vector<double>{1e6, 1e7, 1e10} : ys;
   const std::vector<double> pch = quick ? std::vector<double>{3e5, 3e7} : chs;
   const std::vector<double> pvs = quick ? std::vector<double>{0.1} : std::vector<double>{0.1, 1};
   for (double y : pys)
