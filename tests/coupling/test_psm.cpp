@@ -172,3 +172,23 @@ TEST_CASE("checkpoint restart continues bitwise identically") {
   CHECK(a.dem().particles().omega == b.dem().particles().omega);
   CHECK(a.solid_fraction() == b.solid_fraction());
 }
+
+TEST_CASE("coupled report names both time steps and the resolution - frozen particles stay put") {
+  CouplingOptions opt;
+  opt.freeze_particles = true;
+  CoupledSystem sys = make_cube(20, {{Vec3(10, 10, 10), 2.5, Vec3(0.01, 0, 0)}}, opt);
+  const std::string t = sys.report();
+  INFO(t);
+  CHECK(t.find("LBM dt") != std::string::npos);
+  CHECK(t.find("DEM dt") != std::string::npos);
+  CHECK(t.find("ratio") != std::string::npos);
+  CHECK(t.find("cells per mean diameter") != std::string::npos);
+  CHECK(t.find("warning: fewer than 6 cells") != std::string::npos);  // d = 5 cells
+  CHECK(t.find("no lubrication") != std::string::npos);
+  CHECK(sys.subcycling().substeps >= 1);
+  CHECK(sys.dem().settings().dt == doctest::Approx(sys.units().dt() / sys.subcycling().substeps));
+  const Vec3 x0 = sys.dem().particles().x[0];
+  sys.run(5);
+  CHECK(sys.dem().particles().x[0] == x0);
+  CHECK(sys.hydro_force()[0].x() < 0);  // moving sphere in fluid at rest: drag opposes v
+}
