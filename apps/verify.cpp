@@ -393,7 +393,18 @@ bool bench_ok(const verify::Benchmark& b) {
   return b.observed_order && std::abs(*b.observed_order - *b.expected_order) <= 0.3 * *b.expected_order;
 }
 
-void output_benchmark(const fs::path& dir, const verify::Benchmark& b, json& doc) {
+void output_benchmark(const fs::path& dir, const verify::Benchmark& b, json& doc, std::string& md) {
+  {
+    std::ostringstream m;
+    m << "\n### " << b.name << "\n\n" << b.reference << ".\n\nExpected order: "
+      << (b.expected_order ? fmtg(*b.expected_order) : std::string("none")) << "; observed: "
+      << (b.observed_order ? fmtg(*b.observed_order) : std::string("none")) << (b.note.empty() ? "" : " (" + b.note + ")")
+      << ".\n\n| " << b.parameter << " | error | wall time (s) | steps | steps/s |\n|---|---|---|---|---|\n";
+    for (const auto& r : b.runs)
+      m << "| " << fmtg(r.h) << " | " << fmtg(r.error) << " | " << fmtg(r.wall_s) << " | " << fmtg(r.steps) << " | "
+        << fmtg(r.steps / std::max(r.wall_s, 1e-9)) << " |\n";
+    md += m.str();
+  }
   // Table.
   std::ostringstream csv;
   csv << b.parameter << ",error,wall_s,steps,steps_per_s";
@@ -459,7 +470,55 @@ void output_benchmark(const fs::path& dir, const verify::Benchmark& b, json& doc
   doc["benchmarks"].push_back(jb);
 }
 
-void output_stability(const fs::path& dir, const std::vector<verify::StabilityCase>& cases, json& doc) {
+// Groups of the stability table for the summary: DEM by scene and time step, LBM by
+// operator and tau.
+std::string stability_group(const verify::StabilityCase& c) {
+  std::istringstream in(c.name);
+  std::vector<std::string> t;
+  for (std::string w; in >> w;) t.push_back(w);
+  if (t.size() >= 2 && t[0] == "dem") {
+    std::string dt = t.back();
+    if (dt.rfind("dt=auto", 0) == 0) dt = "dt=auto";
+    return "dem " + t[1] + " " + dt;
+  }
+  if (t.size() >= 5 && t[0] == "lbm") return "lbm " + t[3] + " " + t[4];
+  return c.name;
+}
+
+void output_stability(const fs::path& dir, const std::vector<verify::StabilityCase>& cases, json& doc,
+                      std::string& md) {
+  {
+    struct Count { int n = 0, stable = 0, stopped = 0, silent = 0, inaccurate = 0, refused = 0; };
+    std::vector<std::pair<std::string, Count>> groups;
+    for (const auto& c : cases) {
+      const std::string key = stability_group(c);
+      auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == key; });
+      if (it == groups.end()) it = groups.insert(groups.end(), {key, Count{}});
+      Count& k = it->second;
+      ++k.n;
+      (c.outcome == "stable" ? k.stable : k.stopped)++;
+      if (c.silent_failure) ++k.silent;
+      else if (c.inaccurate) ++k.inaccurate;
+      if (c.pre_check == "refused") ++k.refused;
+    }
+    std::ostringstream m;
+    m << "\n### Stability envelope\n\n" << cases.size()
+      << " runs (every run: stability.csv). Stopped = InstabilityError (exit code 3) or InputError (exit code 2); "
+         "silent = finite and not stopped but wrong; inaccurate = bounded but > 10% off the fine-dt reference; "
+         "pre-check refused = check_time_step / assess_stability would refuse the run up front.\n\n"
+         "| group | runs | stable | stopped | silent | inaccurate | pre-check refused |\n|---|---|---|---|---|---|---|\n";
+    for (const auto& [key, k] : groups)
+      m << "| " << key << " | " << k.n << " | " << k.stable << " | " << k.stopped << " | " << k.silent << " | "
+        << k.inaccurate << " | " << k.refused << " |\n";
+    bool any = false;
+    for (const auto& c : cases)
+      if (c.silent_failure) {
+        if (!any) m << "\nSilent failures:\n\n";
+        any = true;
+        m << "* " << c.name << " (pre-check " << c.pre_check << "): " << c.silent_reason.substr(0, 200) << "\n";
+      }
+    md += m.str();
+  }
   std::ostringstream csv;
   csv << "case,outcome,exit_code,pre_check,energy_gain,accuracy,silent_failure,inaccurate,cause\n";
   for (const auto& c : cases) {
@@ -513,6 +572,7 @@ int run_verify(const Options& o, int threads) {
   doc["benchmarks"] = json::array();
   doc["stability"] = json::array();
   bool ok = true;
+  std::string md = std::string("# softsand verify") + (o.quick ? " --quick" : "") + "\n";
   std::vector<verify::Benchmark> benches;
   if (selected("hertz_impact")) benches.push_back(verify::hertz_impact(o.quick));
   if (selected("cohesive_pair")) benches.push_back(verify::cohesive_pair(o.quick));
@@ -520,7 +580,7 @@ int run_verify(const Options& o, int threads) {
   if (selected("poiseuille_trt")) benches.push_back(verify::poiseuille(true, o.quick));
   if (selected("taylor_green")) benches.push_back(verify::taylor_green(o.quick));
   for (const auto& b : benches) {
-    output_benchmark(dir, b, doc);
+    output_benchmark(dir, b, doc, md);
     if (!bench_ok(b)) {
       ok = false;
       std::printf("  ** %s: observed order does not match the expected one\n", b.name.c_str());
@@ -554,11 +614,12 @@ int run_verify(const Options& o, int threads) {
                 stopped, silent, inaccurate,
                 (dir / "stability.csv").string().c_str());
     if (silent > 0) ok = false;
-    output_stability(dir, cases, doc);
+    output_stability(dir, cases, doc, md);
   }
   doc["ok"] = ok;
   doc["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   write_json_atomic(dir / "verify.json", doc);
+  write_text_atomic(dir / "summary.md", md);
   std::printf("\nverify: %s in %.1f s; %s\n", ok ? "all checks passed" : "CHECKS FAILED", doc["wall_s"].get<double>(),
               (dir / "verify.json").string().c_str());
   return ok ? 0 : 1;

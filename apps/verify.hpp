@@ -23,7 +23,7 @@
 // gained, or far from its converged reference) is a silent failure and is listed loudly.
 //
 // Outputs in DIR (default runs/verify): <benchmark>.csv and <benchmark>.png (error against
-// wall time, log axes), stability.csv, verify.json.
+// wall time, log axes), stability.csv, verify.json, summary.md (the tables in Markdown).
 // Return value: 0 if every benchmark meets its expected order and no silent failure was
 // found, 1 otherwise (the tables are written in both cases).
 #include <optional>
