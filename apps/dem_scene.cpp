@@ -559,10 +559,13 @@ std::string DemScene::check_report(int threads) const {
   os << "memory now: " << fmt("%.1f", bytes / 1048576.0) << " MiB ("
      << fmt("%.0f", P.empty() ? 0.0 : bytes / P.size()) << " bytes per grain; contact lists grow as the pack densifies, "
      << "about 700 bytes per grain in a dense pack)\n";
-  // Cost model: ns per grain-step per thread, measured by `softsand bench dem` on this machine kind.
-  const double ns_per_grain_step = 100.0;
+  // Cost model: ns per grain-step on one thread, from `softsand bench dem` on this machine
+  // kind (7e6 grain-steps/s on one core for a dense cohesive pack), and 1.8x on 2 threads.
+  const double ns_per_grain_step = 150.0;
   const int th = threads > 0 ? threads : 2;
-  double total_steps = 0;
+  const double speedup = th == 1 ? 1.0 : 0.9 * th;
+  const double grains = static_cast<double>(P.size());
+  double total_steps = 0, seconds = 0, grains_after_cut = grains;
   os << "stages:\n";
   for (const StageSpec& s : case_.stages) {
     double steps = 0;
@@ -586,12 +589,24 @@ std::string DemScene::check_report(int threads) const {
       how = "static (at most " + fmt("%g", s.until.max_time) + " s)";
     }
     total_steps += steps;
-    os << "  " << s.name << ": until " << how << ", up to " << fmt("%.3g", steps) << " steps\n";
+    // Grains left after a cut: the cylinder's share of the grains' region.
+    double stage_grains = grains;
+    if (s.keep_inside && s.keep_inside->kind == "cylinder" && case_.particles.insert) {
+      const dem::Region all = case_.particles.insert->region.build();
+      const dem::Region kept = s.keep_inside->build();
+      stage_grains = grains * std::min(1.0, kept.volume() / all.volume() * 2.2);  // ~2.2x compaction
+    }
+    grains_after_cut = std::min(grains_after_cut, stage_grains);
+    const double stage_s = steps * std::min(stage_grains, grains_after_cut) * ns_per_grain_step * 1e-9 / speedup;
+    os << "  " << s.name << ": until " << how << ", up to " << fmt("%.3g", steps) << " steps, about "
+       << fmt("%.3g", std::min(stage_grains, grains_after_cut)) << " grains, up to " << fmt("%.3g", stage_s) << " s\n";
+    seconds += stage_s;
   }
-  const double seconds = total_steps * static_cast<double>(P.size()) * ns_per_grain_step * 1e-9 / (0.9 * th);
   os << "rough run time on " << th << " thread(s): up to " << fmt("%.3g", seconds) << " s ("
-     << fmt("%.2g", seconds / 3600) << " h), assuming " << ns_per_grain_step
-     << " ns per grain-step per thread and static stages running to max_time\n";
+     << fmt("%.2g", seconds / 3600) << " h) if every static stage ran to its max_time; static stages usually end "
+     << "far sooner (ucs_small: compaction ~0.2 s, cementation ~0.05 s, relaxation ~0.1 s of simulated time). "
+     << "Cost model: " << ns_per_grain_step << " ns per grain-step on one thread, " << fmt("%.1f", speedup)
+     << "x on " << th << " threads\n";
   return os.str();
 }
 

@@ -91,7 +91,23 @@ void plot_stress_strain(const fs::path& dir, const std::string& title) {
 
 }  // namespace
 
+bool is_sweep_file(const std::string& file) {
+  CaseFile c = CaseFile::load(file, {}, "sweep");
+  return c.root().has("lateral_force") && c.root().has("case");
+}
+
 int check_case(const Options& o) {
+  if (is_sweep_file(o.case_file)) {
+    // A sweep: validate it, then check its case at the first values of the sweep.
+    const SweepSpec s = load_sweep(o.case_file);
+    Options base = o;
+    base.case_file = s.case_file;
+    base.overrides.push_back(s.force_key + "=" + std::to_string(s.forces.at(0)));
+    base.overrides.push_back(s.cohesion_key + "=" + std::to_string(s.cohesions.at(0)));
+    std::printf("sweep %s: %zu lateral forces x %zu cohesions over %s (%lld shared stage(s))\n", o.case_file.c_str(),
+                s.forces.size(), s.cohesions.size(), s.case_file.c_str(), s.shared_stages);
+    return check_case(base);
+  }
   LoadedCase c = load_case(o);
   DemScene scene(c.dem);
   scene.build();
@@ -103,10 +119,13 @@ int check_case(const Options& o) {
 
 int print_keys(const Options& o) {
   for (const std::string& f : o.positional) {
-    CaseFile c = CaseFile::load(f);
     // Sweep files (they name a case to vary) and case files have their own keys.
-    if (c.root().has("lateral_force") && c.root().has("case")) load_sweep(f);
-    else load_dem_case(c.root());
+    if (is_sweep_file(f)) {
+      load_sweep(f);
+    } else {
+      CaseFile c = CaseFile::load(f);
+      load_dem_case(c.root());
+    }
   }
   std::fputs(key_reference_markdown().c_str(), stdout);
   return 0;
