@@ -1,6 +1,7 @@
 #include "apps/bench.hpp"
 
 #include "core/error.hpp"
+#include "coupling/bench_coupled.hpp"
 #include "dem/bench_dem.hpp"
 #include "lbm/bench_lbm.hpp"
 
@@ -139,11 +140,30 @@ int bench_lbm(const Options& o) {
   return 0;
 }
 
+int bench_coupled(const Options& o) {
+  coupling::BenchCoupledOptions opt;
+  const coupling::BenchCoupledResult r = coupling::bench_coupled(opt);
+  nlohmann::json j;
+  j["lattice"] = {r.nx, r.ny, r.nz};
+  j["particles"] = r.particles;
+  j["covered_cells_fraction"] = r.covered_cells_fraction;
+  j["threads"] = r.threads;
+  j["seconds_per_step"] = {{"solid_fraction", r.t_solid_fraction}, {"lbm_psm", r.t_lbm}, {"forces", r.t_forces},
+                           {"dem", r.t_dem}, {"coupled", r.t_coupled}, {"pure_lbm", r.t_pure_lbm}};
+  j["coupling_overhead"] = r.coupling_overhead;
+  j["mlups_coupled_2t"] = r.mlups_coupled_2t;
+  j["mlups_pure_lbm"] = r.mlups_pure;
+  if (o.json) std::printf("%s\n", j.dump(2).c_str());
+  else std::printf("%s\n", r.text.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int run_bench(const Options& o) {
   const std::string& what = o.positional.at(0);
   if (what == "dem") return bench_dem(o);
+  if (what == "coupled") return bench_coupled(o);
   return bench_lbm(o);
 }
 

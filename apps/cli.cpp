@@ -38,12 +38,15 @@ number of grains, memory estimate, stages with their step counts and a rough run
 this machine. Nothing is written.
 )";
   if (topic == "bench")
-    return R"(usage: softsand bench dem|lbm [--json]
+    return R"(usage: softsand bench dem|lbm|coupled [--json]
 
 Timed benchmarks (not tests). `dem`: a dense cohesive packing of 20,000 spheres; particle-
 steps per second at 1 and 2 threads, bytes per particle, and LIGGGHTS on the same packing
 when Debian's liggghts is installed. `lbm`: MLUPS on a 128^3 periodic box against the memory
 bandwidth roofline measured in the same run, and Palabos when libplb-dev is installed.
+`coupled`: a dense fixed packing of 2,000 spheres at 8 cells per diameter with pressure-
+driven flow: the coupled step split into LBM+PSM, solid fraction, forces and DEM, and the
+overhead against the pure LBM step on the same lattice.
 --json prints the figures as one JSON object.
 )";
   if (topic == "keys")
@@ -60,7 +63,7 @@ commands:
   run CASE.yaml      run a case (see softsand run --help)
   check CASE.yaml    validate a case and print what a run would do
   sweep SWEEP.yaml   run a case over lateral forces and cohesions; UCS against Ch*Phi_c
-  bench dem|lbm      timed benchmarks against peers and physical limits
+  bench dem|lbm|coupled  timed benchmarks against peers and physical limits
   keys CASE.yaml...  print the case-file key reference
   --version          program version and git commit
   --help             this text; `softsand <command> --help` for one command
@@ -138,8 +141,9 @@ Options parse_command_line(int argc, char** argv) {
     o.case_file = o.positional[0];
   }
   if (o.command == "keys" && o.positional.empty()) throw InputError("softsand keys needs at least one case file");
-  if (o.command == "bench" && (o.positional.size() != 1 || (o.positional[0] != "dem" && o.positional[0] != "lbm")))
-    throw InputError("softsand bench needs one target: dem or lbm");
+  if (o.command == "bench" && (o.positional.size() != 1 || (o.positional[0] != "dem" && o.positional[0] != "lbm" &&
+                                                          o.positional[0] != "coupled")))
+    throw InputError("softsand bench needs one target: dem, lbm or coupled");
   return o;
 }
 
