@@ -15,6 +15,8 @@ add_library(softsand_app STATIC
   bench.cpp
   plot.cpp
   sweep.cpp
+  verify.cpp
+  verify_stability.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
 )
 add_dependencies(softsand_app softsand_version)

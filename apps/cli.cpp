@@ -20,6 +20,19 @@ refused unless --overwrite is given. --restart continues from a checkpoint of th
 (written by a stage or on SIGINT/SIGTERM); the run continues with the stage it stopped in.
 --until-stage NAME stops after stage NAME (its checkpoint can start several continuations).
 )";
+  if (topic == "verify")
+    return R"(usage: softsand verify [--quick] [--out DIR] [--only NAME]
+
+The verification suite: error against wall time for references with known answers (Hertz
+impact over time steps, cohesive pair equilibrium, Poiseuille and Taylor-Green over
+resolutions) with the observed order of convergence, and the stability envelope (stiff,
+strongly damped, strongly cohesive, fast DEM cases; lattice tau down to 0.5 + 1e-5 and Mach
+up to 0.3): every run must be stable or stopped by the watchdog, never silently wrong.
+Writes per benchmark a CSV and a PNG of error against wall time, stability.csv, verify.json
+and summary.md into DIR (default runs/verify). --only takes a benchmark name or prefix
+(hertz_impact, cohesive_pair, poiseuille, taylor_green, stability_dem, stability_lbm).
+Exit code 1 when an order misses its expected value or a silent failure was found.
+)";
   if (topic == "sweep")
     return R"(usage: softsand sweep SWEEP.yaml [--out DIR] [--overwrite] [--threads N]
 
@@ -63,6 +76,7 @@ commands:
   run CASE.yaml      run a case (see softsand run --help)
   check CASE.yaml    validate a case and print what a run would do
   sweep SWEEP.yaml   run a case over lateral forces and cohesions; UCS against Ch*Phi_c
+  verify [--quick]   error against run time, observed orders, stability envelope
   bench dem|lbm|coupled  timed benchmarks against peers and physical limits
   keys CASE.yaml...  print the case-file key reference
   --version          program version and git commit
@@ -93,7 +107,8 @@ Options parse_command_line(int argc, char** argv) {
     o.command = "version";
     return o;
   }
-  if (first != "run" && first != "check" && first != "bench" && first != "keys" && first != "sweep")
+  if (first != "run" && first != "check" && first != "bench" && first != "keys" && first != "sweep" &&
+      first != "verify")
     throw InputError("unknown command '" + first + "'; try softsand --help");
   o.command = first;
   ++i;
@@ -109,6 +124,8 @@ Options parse_command_line(int argc, char** argv) {
       return o;
     } else if (a == "--out") {
       o.out_dir = value(a);
+    } else if (a == "--only") {
+      o.positional.push_back(value(a));
     } else if (a == "--until-stage") {
       o.until_stage = value(a);
     } else if (a == "--restart") {

@@ -248,6 +248,10 @@ DemCase load_dem_case(ConfigNode root) {
       t.number("max_overlap_ratio", 0.4, Range::open(0.0, 1.0),
                "watchdog: an overlap above this fraction of the smaller radius stops the run (soft grains "
                "such as the paper's Y = 1e7 Pa reach 10-20% physically at 100 kPa)");
+  c.time.watchdog_every =
+      t.integer("watchdog_every", 1, Range::closed(1, 1000),
+                "steps between watchdog checks (non-finite values, runaway overlap or motion); above 1 a fast "
+                "impact can pass between two checks unseen");
   t.finish();
 
   for (ConfigNode s : root.list("stages", "the protocol, run in order")) {

@@ -108,6 +108,7 @@ void DemScene::create_system() {
   settings.skin = case_.time.skin;
   settings.gravity = case_.time.gravity;
   settings.max_overlap_ratio = case_.time.max_overlap_ratio;
+  settings.watchdog_every = static_cast<int>(case_.time.watchdog_every);
   sys_ = std::make_unique<dem::DemSystem>(domain, materials_, settings);
 
   for (const WallSpec& w : case_.walls) {
@@ -136,22 +137,62 @@ void DemScene::create_system() {
 }
 
 double DemScene::expected_overlap_ratio() const {
-  // The contact stiffness grows with sqrt(overlap), and cohesion pulls contacts to a deep
-  // equilibrium overlap: for two equal spheres Hertz (4/3) Y* sqrt(R*) delta^(3/2) equals
-  // Ch A with A ~ 2 pi R* delta at delta / R* = (3 pi Ch / (2 Y*))^2 (0.076 for the paper's
-  // Y = 1e7 Pa and Ch = 3e5 Pa). A time step sized for 1% overlaps blows up there (seen:
-  // ucs_small at Ch = 3e5 Pa and 0.104 t_R), so the estimate uses the largest cohesion any
-  // stage sets, with a margin of 1.5 for confinement, relative to the mean radius
-  // (R* = R/2 for equal spheres).
+  // The contact stiffness grows with sqrt(overlap), so the stable time step falls as the
+  // overlaps deepen. Two things deepen them: cohesion pulls a contact to the overlap where
+  // Hertz (4/3) Y* sqrt(R*) delta^(3/2) equals Ch A, A ~ 2 pi R* delta (delta / R* =
+  // (3 pi Ch / (2 Y*))^2 = 0.076 for the paper's Y = 1e7 Pa and Ch = 3e5 Pa), and the
+  // confining stress p of servo walls adds a force of about p d^2 per contact. A step sized
+  // for 1% overlaps blew up at both (seen: ucs_small at Ch = 3e5 Pa, and the miniature
+  // sample at 30-65 kPa). The estimate solves Hertz = p d^2 + Ch A for the mean grain and
+  // the largest cohesion and stress of any stage, with a margin of 1.5.
   if (case_.time.expected_overlap > 0) return case_.time.expected_overlap;
-  double ch = 0;
-  for (const StageSpec& st : case_.stages)
+  double ch = 0, p = 0;
+  for (const StageSpec& st : case_.stages) {
     if (st.cohesion_pp) ch = std::max(ch, *st.cohesion_pp);
+    for (const WallControl& c : st.walls) {
+      if (c.motion != "servo") continue;
+      for (const WallSpec& w : case_.walls) {
+        if (w.name != c.wall) continue;
+        double area = 0;
+        if (w.kind == "rectangle") area = 4 * w.half_u * w.half_v;
+        // Octagon pistons: the face at the compacted size (about 2/3 of the initial inradius).
+        if (w.kind == "octagon")
+          area = 2 * (2.0 / 3.0) * w.radius * std::tan(std::numbers::pi / 8) * w.side_factor * (w.to - w.from);
+        if (area > 0) p = std::max(p, c.force / area);
+      }
+    }
+  }
+  double r = 0;
+  if (case_.particles.insert) r = 0.5 * case_.particles.insert->diameter.mean;
+  else if (sys_ && !sys_->particles().empty()) {
+    for (double x : sys_->particles().radius) r += x;
+    r /= static_cast<double>(sys_->particles().size());
+  }
   double ratio = 0.01;
+  if (r <= 0) return ratio;
   for (const dem::Material& m : case_.materials) {
     const double y_eff = m.young / (2.0 * (1.0 - m.poisson * m.poisson));
-    const double d_over_rstar = std::pow(3.0 * std::numbers::pi * ch / (2.0 * y_eff), 2);
-    ratio = std::max(ratio, 1.5 * 0.5 * d_over_rstar);
+    const double r_eff = 0.5 * r;
+    const double f_p = p * 4 * r * r;
+    auto excess = [&](double d) {
+      return (4.0 / 3.0) * y_eff * std::sqrt(r_eff) * std::pow(d, 1.5) - ch * 2 * std::numbers::pi * r_eff * d - f_p;
+    };
+    // Bisection for the positive root above the cohesive one (excess < 0 below it).
+    double lo = 0, hi = r;
+    if (excess(hi) < 0) {
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "cohesion Ch = %g Pa with a confining stress of %g Pa is too strong for Young's modulus %g "
+                    "Pa: Hertz repulsion cannot balance it at any overlap below the grain radius (grains would "
+                    "fuse and blow apart); keep Ch below about %g Pa (or raise Y)",
+                    ch, p, m.young, y_eff * 2 / (3 * std::numbers::pi) * std::sqrt(0.5) * 0.9);
+      throw InputError(buf);
+    }
+    for (int k = 0; k < 200; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (excess(mid) < 0 ? lo : hi) = mid;
+    }
+    ratio = std::max(ratio, 1.5 * hi / r);
   }
   return std::min(ratio, 0.3);
 }

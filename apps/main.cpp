@@ -4,6 +4,7 @@
 #include "apps/cli.hpp"
 #include "apps/runner.hpp"
 #include "apps/sweep.hpp"
+#include "apps/verify.hpp"
 #include "apps/version.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -35,6 +36,7 @@ int dispatch(const app::Options& o) {
   if (o.command == "run") return app::run_case(o, threads);
   if (o.command == "keys") return app::print_keys(o);
   if (o.command == "sweep") return app::run_sweep(o, threads);
+  if (o.command == "verify") return app::run_verify(o, threads);
   if (o.command == "bench") return app::run_bench(o);
   return 2;
 }

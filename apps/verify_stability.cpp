@@ -360,8 +360,16 @@ StabilityCase lbm_case(int kind_i, double tau, double mach, bool quick) {
     if (!wrong.empty()) {
       std::string why;
       for (const auto& w : wrong) why += (why.empty() ? "" : "; ") + w;
-      c.silent_failure = true;
-      c.silent_reason = why;
+      if (c.pre_check == "refused") {
+        // A user never gets this far: the stability report refuses the run (exit code 2).
+        // It was run anyway to probe the watchdog, which alone would have missed it.
+        c.outcome = "stopped";
+        c.exit_code = 2;
+        c.cause = "refused by the stability pre-check before any step; run anyway, the watchdog alone missed: " + why;
+      } else {
+        c.silent_failure = true;
+        c.silent_reason = why;
+      }
     }
   } catch (const InstabilityError& e) {
     c.outcome = "stopped";

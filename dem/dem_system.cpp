@@ -6,12 +6,30 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 #include <sstream>
 
 namespace softsand::dem {
 
 namespace {
+
+// Refuses a cohesion that Hertz repulsion cannot balance at a sane overlap. For two equal
+// spheres (4/3) Y* sqrt(R*) delta^(3/2) = Ch 2 pi R* delta at delta / R* = (3 pi Ch / (2 Y*))^2,
+// the same relation as a sphere on a wall with R* = R. Above delta = R*/2 (a quarter of the
+// radius of equal spheres) the grains would fuse and then fly apart: refuse the input.
+void check_cohesion_balance(const MaterialTable& m) {
+  for (const auto* table : {&m.pp_table(), &m.pw_table()})
+    for (const PairCoeffs& c : *table) {
+      if (!(c.cohesion > 0)) continue;
+      const Real q = 3.0 * std::numbers::pi * c.cohesion / (2.0 * c.y_eff);
+      if (q * q > 0.5)
+        throw InputError("dem: cohesion energy density " + std::to_string(c.cohesion) + " Pa is too strong for Y* = " +
+                         std::to_string(c.y_eff) + " Pa: the Hertz repulsion balances it only at an overlap of " +
+                         std::to_string(q * q) + " R* (grains would fuse and blow apart); keep Ch below " +
+                         std::to_string(2.0 * c.y_eff * std::sqrt(0.5) / (3.0 * std::numbers::pi)) + " Pa");
+    }
+}
 
 constexpr std::size_t kBlock = 1024;  // particles per block of the fixed-order reductions
 
@@ -55,6 +73,7 @@ std::size_t WallContactList::bytes() const {
 DemSystem::DemSystem(const Domain& domain, const MaterialTable& materials, const DemSettings& settings)
     : domain_(domain), materials_(materials), settings_(settings) {
   domain_.validate();
+  check_cohesion_balance(materials_);
   if (!(settings_.skin > 0)) throw InputError("dem: the neighbour skin must be > 0");
   if (settings_.dt < 0) throw InputError("dem: the time step must be > 0");
   const Vec3 L = domain_.length();
@@ -143,6 +162,7 @@ void DemSystem::remove_wall(Index wall_id) {
 }
 
 void DemSystem::set_materials(const MaterialTable& m) {
+  check_cohesion_balance(m);
   for (std::size_t i = 0; i < store_.size(); ++i)
     if (static_cast<std::size_t>(store_.type[i]) >= m.num_types())
       throw InputError("dem: new material table lacks type " + std::to_string(store_.type[i]));

@@ -33,7 +33,8 @@ struct DemSettings {
   Real skin = 2e-4;                // Verlet skin, m
   bool gravity = false;            // the paper's tests run without gravity
   Vec3 g = Vec3(0, 0, -9.81);      // m/s^2
-  int watchdog_every = 20;         // steps between watchdog checks (0: off)
+  int watchdog_every = 1;          // steps between watchdog checks (0: off); above 1 a fast impact
+                                   // can reach a runaway overlap between two checks unseen
   Real max_overlap_ratio = 0.25;   // watchdog: overlap / smaller radius (soft materials reach 10% at kPa loads)
   Real max_motion_ratio = 0.05;    // watchdog: |v| dt / radius
   // watchdog: kinetic energy growing by more than this factor at each of ke_growth_checks
