@@ -301,7 +301,12 @@ void DemScene::apply_stage_settings(const StageSpec& s, nlohmann::json& entry) {
     const std::size_t before = sys_->particles().size();
     sys_->delete_particles(s.keep_inside->build(), false);
     entry["grains_deleted"] = before - sys_->particles().size();
-    if (s.keep_inside->kind == "cylinder") stress_area_ = std::numbers::pi * std::pow(s.keep_inside->radius, 2);
+    if (s.keep_inside->kind == "cylinder") {
+      stress_area_ = std::numbers::pi * std::pow(s.keep_inside->radius, 2);
+      cut_radius_ = s.keep_inside->radius;
+      cut_centre_ = s.keep_inside->centre;
+      cut_axis_ = s.keep_inside->axis;
+    }
   }
   apply_cohesion(s.cohesion_pp, s.cohesion_pw);
   ramps_.clear();
@@ -356,7 +361,11 @@ nlohmann::json DemScene::measure() const {
     for (double r : P.radius) rsum += r;
     const double rm = rsum / P.size();
     const Vec3 pad = Vec3::Constant(rm);
-    const dem::Region bulk = dem::Region::box(lo + pad, hi - pad);
+    // After a cylinder cut the bulk is that cylinder (a box would count its empty corners).
+    const dem::Region bulk =
+        cut_radius_ > rm ? dem::Region::cylinder(cut_centre_, cut_axis_, cut_radius_ - rm, lo[cut_axis_] + rm,
+                                                 hi[cut_axis_] - rm)
+                         : dem::Region::box(lo + pad, hi - pad);
     const double phi = dem::packing_fraction(*sys_, bulk);
     m["phi"] = phi;
     m["Phi_c"] = z.mean_all * phi;
@@ -676,6 +685,8 @@ void DemScene::save(Checkpoint& ck) const {
   ck.put("scene/cohesion", coh);
   ck.put_scalar("scene/dt", dt_);
   ck.put_scalar("scene/stress_area", stress_area_);
+  ck.put("scene/cut", std::vector<double>{cut_radius_, cut_centre_.x(), cut_centre_.y(), cut_centre_.z(),
+                                          static_cast<double>(cut_axis_)});
   ck.put_scalar_int("scene/vtk_count", vtk_count_);
   // A stage in progress (checkpoint on SIGINT).
   const StageProgress& pr = progress_;
@@ -738,6 +749,10 @@ void DemScene::load(const Checkpoint& ck) {
   dt_ = ck.scalar("scene/dt");
   sys_->set_time_step(dt_);
   stress_area_ = ck.scalar("scene/stress_area");
+  const auto& cut = ck.reals("scene/cut");
+  cut_radius_ = cut.at(0);
+  cut_centre_ = Vec3(cut.at(1), cut.at(2), cut.at(3));
+  cut_axis_ = static_cast<int>(cut.at(4));
   vtk_count_ = static_cast<int>(ck.scalar_int("scene/vtk_count"));
 
   dem::DemState st;

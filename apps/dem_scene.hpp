@@ -65,6 +65,9 @@ class DemScene {
   double dt_ = 0;
   std::string dt_report_;
   double stress_area_ = 0;  // m^2, cross-section of the last cylinder cut
+  double cut_radius_ = 0;   // m, that cylinder (0: no cut yet)
+  Vec3 cut_centre_ = Vec3::Zero();
+  int cut_axis_ = 2;
   int vtk_count_ = 0;
   // Servo ramps of the current stage: wall id -> (start load, end load, start time, duration).
   struct Ramp { double from, to, t0, duration; };
