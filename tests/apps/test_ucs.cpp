@@ -60,15 +60,16 @@ TEST_CASE("ucs: miniature protocol over Ch = 0, 1e5, 3e5 Pa") {
   const double pistons = compact.rows.back()[compact.col("load_pistons_n")];
   CHECK(pistons == doctest::Approx(8 * 0.4).epsilon(0.02));
 
-  // (c) after the cut every grain centre is inside the 5 mm cylinder (deletion by centre;
-  // the relaxation may move a grain out by a fraction of a diameter).
-  const softsand::Checkpoint core = softsand::Checkpoint::load(out / "run_F0_Ch2" / "checkpoint_core.h5");
-  const auto& x = core.reals("dem/x");
-  REQUIRE(!x.empty());
-  double rmax = 0;
-  for (std::size_t i = 0; i + 2 < x.size(); i += 3) rmax = std::max(rmax, std::hypot(x[i], x[i + 1]));
-  CHECK(rmax < 5e-3 + 0.9e-3);
-  CHECK(x.size() / 3 < 400);
+  // (c) the cut keeps exactly the grains whose centres were inside the 5 mm cylinder.
+  const softsand::Checkpoint before = softsand::Checkpoint::load(out / "run_F0_Ch2" / "checkpoint_unload.h5");
+  const softsand::Checkpoint after = softsand::Checkpoint::load(out / "run_F0_Ch2" / "checkpoint_core.h5");
+  const auto& xb = before.reals("dem/x");
+  std::size_t inside = 0;
+  for (std::size_t i = 0; i + 2 < xb.size(); i += 3) inside += std::hypot(xb[i], xb[i + 1]) <= 5e-3 ? 1 : 0;
+  const std::size_t kept = after.reals("dem/x").size() / 3;
+  CHECK(kept == inside);
+  CHECK(kept < xb.size() / 3);
+  CHECK(kept > 100);
 
   // (d) the stress-strain curve of the cemented sample has a peak: it falls after it.
   const Csv ss = read_csv(out / "run_F0_Ch2" / "stress_strain.csv");
