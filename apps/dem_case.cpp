@@ -249,9 +249,9 @@ DemCase load_dem_case(ConfigNode root) {
                "watchdog: an overlap above this fraction of the smaller radius stops the run (soft grains "
                "such as the paper's Y = 1e7 Pa reach 10-20% physically at 100 kPa)");
   c.time.watchdog_every =
-      t.integer("watchdog_every", 1, Range::closed(1, 1000),
-                "steps between watchdog checks (non-finite values, runaway overlap or motion); above 1 a fast "
-                "impact can pass between two checks unseen");
+      t.integer("watchdog_every", 20, Range::closed(1, 1000),
+                "steps between full watchdog checks (non-finite values, runaway motion); runaway overlaps are "
+                "flagged by the force loops at every step");
   t.finish();
 
   for (ConfigNode s : root.list("stages", "the protocol, run in order")) {

@@ -99,7 +99,7 @@ struct TimeSpec {
   double impact_speed = 0.5;  // largest expected relative speed, for the Hertz time
   double expected_overlap = 0;     // typical overlap / mean radius for the time step (0: auto)
   double max_overlap_ratio = 0.4;
-  long long watchdog_every = 1;   // steps between watchdog checks  // watchdog: overlap / smaller radius that means a blow-up
+  long long watchdog_every = 20;  // steps between full watchdog checks  // watchdog: overlap / smaller radius that means a blow-up
 };
 
 struct DemCase {

@@ -5,6 +5,7 @@
 #include "dem/contact_model.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -476,6 +477,10 @@ void DemSystem::pair_pass(bool update_history) {
   Vec3* shear = L.shear.data();
   PairList::Rec* rec = L.rec.data();
   const Vec3* shifts = shifts_.data();
+  // Runaway overlaps raise an alarm every step (a boolean, so the results stay independent
+  // of scheduling); the full watchdog then names the particle.
+  const Real ovr = settings_.max_overlap_ratio;
+  std::atomic<bool>* alarm = &overlap_alarm_.raised;
   // Capture by value: the loop then keeps the array pointers in registers.
   parallel_for_chunks(n, [=](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
@@ -520,6 +525,7 @@ void DemSystem::pair_pass(bool update_history) {
         Real fn = cf.fn;
         if constexpr (Coh::enabled) fn += Coh::pair(c.cohesion, r, rinv, ri, rj);
         rec[p] = {fn * en + cf.ft, en.cross(cf.ft), deltan};
+        if (deltan > ovr * std::min(ri, rj)) alarm->store(true, std::memory_order_relaxed);
       }
     }
   });
@@ -567,6 +573,7 @@ void DemSystem::wall_pass(bool update_history) {
       W.torque_p[e] = -cr * en.cross(cf.ft);
       W.torque_w[e] = (g.q - wall.origin).cross(-F);
       W.dn[e] = deltan;
+      if (deltan > settings_.max_overlap_ratio * ri) overlap_alarm_.raised.store(true, std::memory_order_relaxed);
     });
     const Sum3 fs = deterministic_sum<Sum3>(cnt, [&](std::size_t k) {
       const std::size_t e = b0 + k;
@@ -698,7 +705,8 @@ void DemSystem::step() {
   integrate_second();
   ++step_;
   time_ += settings_.dt;
-  if (settings_.watchdog_every > 0 && step_ % settings_.watchdog_every == 0) watchdog();
+  if (overlap_alarm_.raised.exchange(false) || (settings_.watchdog_every > 0 && step_ % settings_.watchdog_every == 0))
+    watchdog();
 }
 
 void DemSystem::run(Index nsteps) {

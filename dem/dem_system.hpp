@@ -22,6 +22,7 @@
 #include "dem/wall.hpp"
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -33,8 +34,8 @@ struct DemSettings {
   Real skin = 2e-4;                // Verlet skin, m
   bool gravity = false;            // the paper's tests run without gravity
   Vec3 g = Vec3(0, 0, -9.81);      // m/s^2
-  int watchdog_every = 1;          // steps between watchdog checks (0: off); above 1 a fast impact
-                                   // can reach a runaway overlap between two checks unseen
+  int watchdog_every = 20;         // steps between full watchdog checks (0: off); runaway
+                                   // overlaps are also flagged by the force passes every step
   Real max_overlap_ratio = 0.25;   // watchdog: overlap / smaller radius (soft materials reach 10% at kPa loads)
   Real max_motion_ratio = 0.05;    // watchdog: |v| dt / radius
   // watchdog: kinetic energy growing by more than this factor at each of ke_growth_checks
@@ -216,6 +217,17 @@ class DemSystem {
   int ke_growth_run_ = 0;
   bool rebuild_requested_ = true;
   bool forces_valid_ = false;
+  // Set by a force pass that saw a runaway overlap; copyable so that DemSystem stays a value.
+  struct Alarm {
+    std::atomic<bool> raised{false};
+    Alarm() = default;
+    Alarm(const Alarm& o) : raised(o.raised.load()) {}
+    Alarm& operator=(const Alarm& o) {
+      raised.store(o.raised.load());
+      return *this;
+    }
+  };
+  Alarm overlap_alarm_;
 };
 
 }  // namespace softsand::dem
