@@ -116,7 +116,7 @@ TEST_CASE("config: empty, binary and missing files") {
   }
 }
 
-TEST_CASE("config: top level must be a mapping; duplicate keys are refused") {
+TEST_CASE("config: top level must be a mapping, duplicate keys are refused") {
   CHECK(contains(error_of("- 1\n- 2\n"), "must be a mapping"));
   CHECK(contains(error_of("material:\n  density: 1\n  density: 2\n  young: 1\n"), "given twice"));
 }
