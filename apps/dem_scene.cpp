@@ -8,6 +8,7 @@
 #include "dem/insertion.hpp"
 #include "dem/measure.hpp"
 #include "dem/particle_io.hpp"
+#include "dem/state_io.hpp"
 #include "dem/time_step.hpp"
 
 #include <algorithm>
@@ -40,59 +41,6 @@ std::pair<double, double> radius_range(const DemCase& c) {
     return {0.5 * d.min, 0.5 * (d.distribution == "truncated_normal" ? d.mean : 0.5 * (d.min + d.max))};
   }
   return {0, 0};
-}
-
-// Every field of the DEM state, named once, for saving and loading checkpoints.
-template <class F>
-void visit_state(dem::DemState& s, F&& f) {
-  f("step", s.step);
-  f("time", s.time);
-  f("id", s.id);
-  f("type", s.type);
-  f("radius", s.radius);
-  f("mass", s.mass);
-  f("inertia", s.inertia);
-  f("x", s.x);
-  f("v", s.v);
-  f("omega", s.omega);
-  f("f", s.f);
-  f("torque", s.torque);
-  f("x_ref", s.x_ref);
-  f("contact_ids", s.contact_ids);
-  f("contact_shear", s.contact_shear);
-  f("contact_force", s.contact_force);
-  f("contact_tor", s.contact_tor);
-  f("contact_dn", s.contact_dn);
-  f("wall_contact_ids", s.wall_contact_ids);
-  f("wall_contact_shear", s.wall_contact_shear);
-  f("wall_contact_force", s.wall_contact_force);
-  f("wall_contact_torque_p", s.wall_contact_torque_p);
-  f("wall_contact_torque_w", s.wall_contact_torque_w);
-  f("wall_contact_dn", s.wall_contact_dn);
-  f("wall_ids", s.wall_ids);
-  f("wall_origin", s.wall_origin);
-  f("wall_velocity", s.wall_velocity);
-  f("wall_moved", s.wall_moved);
-  f("wall_force", s.wall_force);
-  f("wall_torque", s.wall_torque);
-  f("lost_ids", s.lost_ids);
-  f("next_id", s.next_id);
-}
-
-void put_field(Checkpoint& ck, const std::string& k, const Index& v) { ck.put_scalar_int(k, v); }
-void put_field(Checkpoint& ck, const std::string& k, const Real& v) { ck.put_scalar(k, v); }
-void put_field(Checkpoint& ck, const std::string& k, const std::vector<Real>& v) { ck.put(k, v); }
-template <class I>
-void put_field(Checkpoint& ck, const std::string& k, const std::vector<I>& v) {
-  ck.put(k, std::vector<std::int64_t>(v.begin(), v.end()));
-}
-void get_field(const Checkpoint& ck, const std::string& k, Index& v) { v = ck.scalar_int(k); }
-void get_field(const Checkpoint& ck, const std::string& k, Real& v) { v = ck.scalar(k); }
-void get_field(const Checkpoint& ck, const std::string& k, std::vector<Real>& v) { v = ck.reals(k); }
-template <class I>
-void get_field(const Checkpoint& ck, const std::string& k, std::vector<I>& v) {
-  const auto& src = ck.ints(k);
-  v.assign(src.begin(), src.end());
 }
 
 }  // namespace
@@ -661,8 +609,7 @@ std::string DemScene::check_report(int threads) const {
 }
 
 void DemScene::save(Checkpoint& ck) const {
-  dem::DemState st = sys_->state();
-  visit_state(st, [&](const std::string& name, auto& field) { put_field(ck, "dem/" + name, field); });
+  dem::put_dem_state(ck, "dem/", sys_->state());
   // Scene bookkeeping: which walls still exist (by name), their motion laws, cohesion.
   std::vector<std::int64_t> motion, alive;
   std::vector<double> servo;
@@ -755,9 +702,7 @@ void DemScene::load(const Checkpoint& ck) {
   cut_axis_ = static_cast<int>(cut.at(4));
   vtk_count_ = static_cast<int>(ck.scalar_int("scene/vtk_count"));
 
-  dem::DemState st;
-  visit_state(st, [&](const std::string& name, auto& field) { get_field(ck, "dem/" + name, field); });
-  sys_->set_state(st);
+  sys_->set_state(dem::get_dem_state(ck, "dem/"));
 
   progress_ = StageProgress{};
   ramps_.clear();

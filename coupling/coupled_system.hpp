@@ -26,6 +26,7 @@
 #include "coupling/particle_map.hpp"
 #include "coupling/subcycling.hpp"
 #include "dem/dem_system.hpp"
+#include "dem/state_io.hpp"
 #include "lbm/collision.hpp"
 #include "lbm/lattice.hpp"
 #include "lbm/solver.hpp"
@@ -122,8 +123,8 @@ class CoupledSystem {
   StepTimes times_;
 };
 
-// DemState <-> checkpoint entries under a prefix (e.g. "dem.").
-void put_dem_state(Checkpoint& cp, const std::string& prefix, const dem::DemState& s);
-dem::DemState get_dem_state(const Checkpoint& cp, const std::string& prefix);
+// DemState <-> checkpoint entries under a prefix (e.g. "dem."): see dem/state_io.hpp.
+using dem::get_dem_state;
+using dem::put_dem_state;
 
 }  // namespace softsand::coupling

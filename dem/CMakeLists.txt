@@ -2,6 +2,7 @@
 add_library(softsand_dem STATIC
   bench_dem.cpp
   dem_system.cpp
+  state_io.cpp
   fields.cpp
   insertion.cpp
   measure.cpp
