@@ -406,7 +406,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   std::string reason;
   Index& n = pr.steps;
   const Index n_start = n;
-  if (!resuming) write_vtk(ctx, s.name + "_start");
+  if (!resuming) write_vtk(ctx);
   while (true) {
     // Servo ramps: target moves linearly to its final value.
     for (const auto& [id, r] : ramps_) {
@@ -436,7 +436,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
       pr.rows.push_back(row);
       if (csv.rows() % 50 == 0) csv.flush();
     }
-    if (vtk_every > 0 && n % vtk_every == 0) write_vtk(ctx, s.name);
+    if (vtk_every > 0 && n % vtk_every == 0) write_vtk(ctx);
     if (n % check_every == 0) {
       if (interrupt_requested()) {
         csv.flush();
@@ -468,7 +468,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   }
   log.end_progress();
   csv.flush();
-  write_vtk(ctx, s.name + "_end");
+  write_vtk(ctx);
 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   nlohmann::json entry = pr.entry;  // copied after the loop: holds what the loop added
@@ -519,7 +519,7 @@ PolyData DemScene::particle_polydata() const {
   return p;
 }
 
-void DemScene::write_vtk(RunContext& ctx, const std::string& tag) {
+void DemScene::write_vtk(RunContext& ctx) {
   if (ctx.dry) return;
   const PolyData p = particle_polydata();
   const std::string file = "particles_" + std::to_string(vtk_count_) + ".vtp";
@@ -535,7 +535,6 @@ void DemScene::write_vtk(RunContext& ctx, const std::string& tag) {
     write_vtp(ctx.dir / wf, w);
     ctx.pvd("walls").add(sys_->time(), wf);
   }
-  (void)tag;
   ++vtk_count_;
 }
 

@@ -35,7 +35,7 @@ class DemScene {
   void load(const Checkpoint& ck);
 
   // Writes particles and walls to the VTK series at the current time.
-  void write_vtk(RunContext& ctx, const std::string& tag);
+  void write_vtk(RunContext& ctx);
   PolyData particle_polydata() const;
 
   dem::DemSystem& system() { return *sys_; }
