@@ -82,6 +82,9 @@ TEST_CASE("cli: --version, --help and usage errors") {
   CHECK(run("check --help").code == 0);
   CHECK(run("frobnicate").code == 2);
   CHECK(run("run").code == 2);
+  Result io = run("run " + quote(kMini.string()) + " --out /dev/null/run");
+  CHECK(io.code == 4);  // I/O failure: the folder cannot be created
+  CHECK(has(io.output, "/dev/null/run"));
   Result bad = run("run " + quote(kMini.string()) + " --threads zero");
   CHECK(bad.code == 2);
   CHECK(has(bad.output, "--threads"));
