@@ -6,13 +6,16 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <unistd.h>
 
 using namespace softsand;
 
 namespace {
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "softsand_test_config";
+  // One folder per process: ctest runs the test cases of this file in parallel processes.
+  const auto dir = std::filesystem::temp_directory_path() / ("softsand_test_config_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto path = dir / name;
   std::ofstream(path, std::ios::binary) << text;
