@@ -443,36 +443,31 @@ std::string ConfigNode::choice(std::string_view key, const std::vector<std::stri
 }
 
 // --- structure ---------------------------------------------------------------------------
-static ConfigNode make_child(const std::shared_ptr<ConfigDocument>& doc, const std::string& path,
-                             const std::string& pattern, YAML::Node node, YAML::Node resolved) {
+ConfigNode ConfigNode::make(const std::shared_ptr<ConfigDocument>& doc, const std::string& path,
+                            const std::string& pattern, const YAML::Node& node, const YAML::Node& resolved) {
   ConfigNode c(doc, path, std::make_shared<YAML::Node>(node), std::make_shared<YAML::Node>(resolved));
-  // The pattern differs from the path inside lists; keep it for the key reference.
-  (void)pattern;
+  c.impl_->pattern = pattern;  // differs from the path inside lists ("stages[]" vs "stages[2]")
   return c;
+}
+
+ConfigNode ConfigNode::sub_section(std::string_view key, const YAML::Node& v) {
+  if (!v.IsMap() && !v.IsNull()) fail(key, "expected a mapping of keys, got " + node_kind(v));
+  impl_->resolved[std::string(key)] = YAML::Node(YAML::NodeType::Map);
+  return make(impl_->doc, impl_->key_path(key), impl_->key_pattern(key), v, impl_->resolved[std::string(key)]);
 }
 
 ConfigNode ConfigNode::child(std::string_view key, std::string_view doc) {
   impl_->ask(key, "section", "required", "", doc);
   YAML::Node v = impl_->get(key);
   if (!v.IsDefined()) impl_->missing(*this, key, "a section");
-  if (!v.IsMap() && !v.IsNull()) fail(key, "expected a mapping of keys, got " + node_kind(v));
-  impl_->resolved[std::string(key)] = YAML::Node(YAML::NodeType::Map);
-  ConfigNode c = make_child(impl_->doc, impl_->key_path(key), impl_->key_pattern(key), v,
-                            impl_->resolved[std::string(key)]);
-  c.impl_->pattern = impl_->key_pattern(key);
-  return c;
+  return sub_section(key, v);
 }
 
 std::optional<ConfigNode> ConfigNode::optional_child(std::string_view key, std::string_view doc) {
   impl_->ask(key, "section", "optional", "", doc);
   YAML::Node v = impl_->get(key);
   if (!v.IsDefined()) return std::nullopt;
-  if (!v.IsMap() && !v.IsNull()) fail(key, "expected a mapping of keys, got " + node_kind(v));
-  impl_->resolved[std::string(key)] = YAML::Node(YAML::NodeType::Map);
-  ConfigNode c = make_child(impl_->doc, impl_->key_path(key), impl_->key_pattern(key), v,
-                            impl_->resolved[std::string(key)]);
-  c.impl_->pattern = impl_->key_pattern(key);
-  return c;
+  return sub_section(key, v);
 }
 
 std::vector<ConfigNode> ConfigNode::optional_list(std::string_view key, std::string_view doc) {
@@ -491,9 +486,7 @@ std::vector<ConfigNode> ConfigNode::optional_list(std::string_view key, std::str
       throw InputError(impl_->location(key) + ": " + p + ": expected a mapping, got " + node_kind(e));
     }
     res.push_back(YAML::Node(YAML::NodeType::Map));
-    ConfigNode c = make_child(impl_->doc, p, impl_->key_pattern(key) + "[]", e, res[i]);
-    c.impl_->pattern = impl_->key_pattern(key) + "[]";
-    out.push_back(c);
+    out.push_back(make(impl_->doc, p, impl_->key_pattern(key) + "[]", e, res[i]));
   }
   return out;
 }

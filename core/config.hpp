@@ -104,6 +104,9 @@ class ConfigNode {
   ~ConfigNode();
 
  private:
+  static ConfigNode make(const std::shared_ptr<ConfigDocument>& doc, const std::string& path,
+                         const std::string& pattern, const YAML::Node& node, const YAML::Node& resolved);
+  ConfigNode sub_section(std::string_view key, const YAML::Node& value);  // a mapping under key
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
