@@ -6,10 +6,12 @@
 #include "core/error.hpp"
 #include "core/json_output.hpp"
 #include "dem/contact_model.hpp"
+#include "dem/collision_recorder.hpp"
 #include "dem/dem_system.hpp"
 #include "dem/time_step.hpp"
 #include "lbm/fields.hpp"
 #include "lbm/solver.hpp"
+#include "lbm/taylor_green.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -53,22 +55,7 @@ dem::Domain box(double half) {
 double sphere_mass(double r) { return kRho * 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 double ystar(double young, double nu = 0.15) { return young / (2 * (1 - nu * nu)); }
 
-// Zero crossings of the overlap by linear interpolation between steps; maximum overlap.
-struct CollisionRecorder {
-  double prev_t = 0, prev_d = 0;
-  bool started = false;
-  double t_in = -1, t_out = -1, max_d = 0;
-  void record(double t, double d) {
-    if (started) {
-      if (prev_d <= 0 && d > 0 && t_in < 0) t_in = prev_t + (0 - prev_d) / (d - prev_d) * (t - prev_t);
-      if (prev_d > 0 && d <= 0 && t_in >= 0 && t_out < 0) t_out = prev_t + (0 - prev_d) / (d - prev_d) * (t - prev_t);
-    }
-    started = true;
-    prev_t = t;
-    prev_d = d;
-    max_d = std::max(max_d, d);
-  }
-};
+using dem::CollisionRecorder;
 
 struct ImpactOut {
   double contact_time = -1, max_overlap = 0, restitution = 0;
@@ -137,13 +124,6 @@ long run_to_steady(lbm::Solver& s, double tol, int chunk, long max_steps) {
                          " steps");
 }
 
-double tg_kinetic_energy(const lbm::Lattice& lat) {
-  const auto m = lbm::lattice_moments(lat, {0, 0, 0});
-  double e = 0;
-  for (std::size_t c = 0; c < m.ux.size(); ++c)
-    e += m.rho[c] * (m.ux[c] * m.ux[c] + m.uy[c] * m.uy[c] + m.uz[c] * m.uz[c]);
-  return 0.5 * e;
-}
 
 }  // namespace
 
@@ -310,30 +290,14 @@ Benchmark taylor_green(bool quick) {
   std::vector<int> ns = quick ? std::vector<int>{16, 32, 64, 128} : std::vector<int>{16, 32, 64, 128, 256};
   const lbm::CollisionParams p{lbm::CollisionKind::bgk, 0.8, 3.0 / 16.0};
   for (int N : ns) {
-    lbm::Lattice lat({N, N, 1});
-    const double k = 2.0 * std::numbers::pi / N, u0 = 0.01;
-    lat.set_equilibrium(
-        [&](int i, int j, int) {
-          const double x = k * (i + 0.5), y = k * (j + 0.5);
-          return 1.0 - 3.0 * u0 * u0 / 4.0 * (std::cos(2 * x) + std::cos(2 * y));
-        },
-        [&](int i, int j, int) {
-          const double x = k * (i + 0.5), y = k * (j + 0.5);
-          return std::array<double, 3>{-u0 * std::cos(x) * std::sin(y), u0 * std::sin(x) * std::cos(y), 0.0};
-        });
-    lbm::Solver s(lat, p);
     const double nu = (p.tau - 0.5) / 3.0;
-    const int t0s = 10, T = int(std::lround(1.0 / (4.0 * nu * k * k)));
     const auto t0 = Clock::now();
-    s.run(t0s);
-    const double e0 = tg_kinetic_energy(lat);
-    s.run(T);
-    const double e1 = tg_kinetic_energy(lat);
+    const lbm::TaylorGreenDecay d = lbm::measure_taylor_green_decay(p, N);
     RunResult r;
     r.wall_s = seconds_since(t0);
     r.h = N;
-    r.steps = double(t0s + T);
-    const double nu_m = std::log(e0 / e1) / (4.0 * k * k * T);
+    r.steps = double(d.steps);
+    const double nu_m = d.viscosity;
     r.error = std::abs(nu_m / nu - 1);
     r.extra = {{"cell_updates_per_s", r.steps * N * N / std::max(r.wall_s, 1e-9)}};
     b.runs.push_back(r);

@@ -5,6 +5,7 @@ add_library(softsand_lbm STATIC
   units.cpp
   stability.cpp
   fields.cpp
+  taylor_green.cpp
   bench_lbm.cpp
 )
 target_link_libraries(softsand_lbm PUBLIC softsand_core PRIVATE softsand_flags)

@@ -1,5 +1,6 @@
 #pragma once
 // Shared helpers of the DEM tests: the LIGGGHTS reference numbers and small scenes.
+#include "dem/collision_recorder.hpp"
 #include "dem/dem_system.hpp"
 
 #include <cstdlib>
@@ -64,23 +65,6 @@ inline Domain box_domain(double half) {
   return d;
 }
 
-// Overlap history of a collision: zero crossings by linear interpolation between steps
-// (as tests/dem/reference/extract.py), maximum overlap.
-struct CollisionRecorder {
-  double prev_t = 0, prev_d = 0;
-  bool started = false;
-  double t_in = -1, t_out = -1, max_d = 0;
-  void record(double t, double d) {
-    if (started) {
-      if (prev_d <= 0 && d > 0 && t_in < 0) t_in = prev_t + (0 - prev_d) / (d - prev_d) * (t - prev_t);
-      if (prev_d > 0 && d <= 0 && t_in >= 0 && t_out < 0) t_out = prev_t + (0 - prev_d) / (d - prev_d) * (t - prev_t);
-    }
-    started = true;
-    prev_t = t;
-    prev_d = d;
-    max_d = std::max(max_d, d);
-  }
-  double contact_time() const { return t_out - t_in; }
-};
+using softsand::dem::CollisionRecorder;
 
 }  // namespace softsand::dem::test

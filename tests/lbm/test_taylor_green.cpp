@@ -11,44 +11,15 @@
 #include "core/error.hpp"
 #include "lbm/fields.hpp"
 #include "lbm/solver.hpp"
+#include "lbm/taylor_green.hpp"
 
 using namespace softsand;
 using namespace softsand::lbm;
 
 namespace {
 
-double kinetic_energy(const Lattice& lat) {
-  const auto m = lattice_moments(lat, {0, 0, 0});
-  double e = 0;
-  for (std::size_t c = 0; c < m.ux.size(); ++c)
-    e += m.rho[c] * (m.ux[c] * m.ux[c] + m.uy[c] * m.uy[c] + m.uz[c] * m.uz[c]);
-  return 0.5 * e;
-}
-
-// Measured viscosity from the energy decay E ~ exp(-4 nu k^2 t) of the 2-D vortex
-// u = -u0 cos(kx) sin(ky), v = u0 sin(kx) cos(ky) on an N x N x 1 periodic lattice.
-double measured_viscosity(CollisionParams p, int N) {
-  Lattice lat({N, N, 1});
-  const double k = 2.0 * M_PI / N, u0 = 0.01;
-  lat.set_equilibrium(
-      [&](int i, int j, int) {
-        const double x = k * (i + 0.5), y = k * (j + 0.5);
-        return 1.0 - 3.0 * u0 * u0 / 4.0 * (std::cos(2 * x) + std::cos(2 * y));
-      },
-      [&](int i, int j, int) {
-        const double x = k * (i + 0.5), y = k * (j + 0.5);
-        return std::array<double, 3>{-u0 * std::cos(x) * std::sin(y),
-                                     u0 * std::sin(x) * std::cos(y), 0.0};
-      });
-  Solver s(lat, p);
-  const double nu = (p.tau - 0.5) / 3.0;
-  const int t0 = 10, T = int(std::lround(1.0 / (4.0 * nu * k * k)));  // one e-folding
-  s.run(t0);
-  const double e0 = kinetic_energy(lat);
-  s.run(T);
-  const double e1 = kinetic_energy(lat);
-  return std::log(e0 / e1) / (4.0 * k * k * T);
-}
+// Measured viscosity from the energy decay of the 2-D vortex (lbm/taylor_green.hpp).
+double measured_viscosity(CollisionParams p, int N) { return measure_taylor_green_decay(p, N).viscosity; }
 
 }  // namespace
 
