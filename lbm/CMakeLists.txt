@@ -6,6 +6,7 @@ add_library(softsand_lbm STATIC
   stability.cpp
   fields.cpp
   taylor_green.cpp
+  flux.cpp
   bench_lbm.cpp
 )
 target_link_libraries(softsand_lbm PUBLIC softsand_core PRIVATE softsand_flags)

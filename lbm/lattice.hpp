@@ -156,6 +156,10 @@ class Lattice {
   const double* f(int i) const { return src_[i]; }
   double* f(int i) { return src_[i]; }
   double* f_next(int i) { return dst_[i]; }
+  // After a step (and its swap): the populations the step read, i.e. the previous
+  // post-collision state with the boundary slots as the boundaries filled them. Valid
+  // until the next step; lbm/flux.hpp uses it for exact boundary mass fluxes.
+  const double* f_step_input(int i) const { return dst_[i]; }
   void swap() { std::swap(src_, dst_); }
 
   // Checkpoint: interior cells only, layout [i][k][j][x] (x fastest), Q * cells values.

@@ -5,6 +5,7 @@ softsand_add_test_exe(test_lbm
   test_poiseuille.cpp
   test_taylor_green.cpp
   test_input.cpp
+  test_flux.cpp
 )
 target_link_libraries(test_lbm PRIVATE softsand_lbm)
 
