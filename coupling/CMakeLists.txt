@@ -6,5 +6,6 @@ add_library(softsand_coupling STATIC
   coupled_system.cpp
   verify_coupled.cpp
   bench_coupled.cpp
+  fracture_area.cpp
 )
-target_link_libraries(softsand_coupling PUBLIC softsand_dem softsand_lbm PRIVATE softsand_flags)
+target_link_libraries(softsand_coupling PUBLIC softsand_dem softsand_lbm PRIVATE softsand_flags VTK::IOImage)

@@ -9,3 +9,7 @@ target_link_libraries(test_coupling PRIVATE softsand_coupling)
 # Not a test: the verify-level studies by hand until `softsand verify` exists.
 add_executable(verify_coupled_run verify_coupled_run.cpp)
 target_link_libraries(verify_coupled_run PRIVATE softsand_coupling softsand_flags)
+
+# The paper's fracture-area measurement (coupling/fracture_area.hpp); reads its PNG back.
+softsand_add_test_exe(test_fracture_area test_fracture_area.cpp)
+target_link_libraries(test_fracture_area PRIVATE softsand_coupling VTK::IOImage)
