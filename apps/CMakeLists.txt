@@ -11,6 +11,9 @@ add_library(softsand_app STATIC
   cli.cpp
   dem_case.cpp
   dem_scene.cpp
+  fluid_case.cpp
+  fluid_stage.cpp
+  fluid_scene_stage.cpp
   runner.cpp
   bench.cpp
   plot.cpp

@@ -14,6 +14,8 @@ int read_axis(ConfigNode& n, std::string_view key, std::string_view def) {
   return a == "x" ? 0 : a == "y" ? 1 : 2;
 }
 
+}  // namespace
+
 RegionSpec read_region(ConfigNode& parent, std::string_view key, std::string_view doc) {
   ConfigNode r = parent.child(key, doc);
   RegionSpec s;
@@ -37,6 +39,8 @@ RegionSpec read_region(ConfigNode& parent, std::string_view key, std::string_vie
   r.finish();
   return s;
 }
+
+namespace {
 
 DiameterSpec read_diameter(ConfigNode n) {
   DiameterSpec d;
@@ -155,7 +159,7 @@ UntilSpec read_until(ConfigNode u) {
   return s;
 }
 
-StageSpec read_stage(ConfigNode s, const std::vector<WallSpec>& walls) {
+StageSpec read_stage(ConfigNode s, const std::vector<WallSpec>& walls, const std::optional<FluidSpec>& fluid) {
   StageSpec st;
   st.name = s.text("name", "stage name (output files and summary keys)");
   st.cohesion_pp = s.optional_quantity("cohesion", dim::pressure, Range::non_negative(),
@@ -176,6 +180,9 @@ StageSpec read_stage(ConfigNode s, const std::vector<WallSpec>& walls) {
   st.record_every = s.quantity("record_every", dim::time, 0.0, Range::non_negative(),
                                "simulated time between rows of the stage's CSV time series (0: 200 rows)");
   st.checkpoint = s.boolean("checkpoint", true, "write an HDF5 checkpoint at the end of the stage");
+  st.fluid = read_fluid_stage(s, fluid);
+  if (st.fluid.on && st.until.kind == "static")
+    s.fail("until", "a fluid stage ends after a time or a strain, not when static");
   s.finish();
   return st;
 }
@@ -217,6 +224,8 @@ DemCase load_dem_case(ConfigNode root) {
     is.type = static_cast<int>(ins.integer("material", 0, Range::closed(0, double(c.materials.size()) - 1),
                                            "material type of the grains"));
     is.region = read_region(ins, "region", "where the grains are inserted");
+    if (ins.has("exclude")) is.exclude = read_region(ins, "exclude", "grains must not touch this region (e.g. an inlet)");
+    else ins.optional_child("exclude", "grains must not touch this region (e.g. an inlet)");
     is.diameter = read_diameter(ins.child("diameter", "grain diameters"));
     ins.finish();
     c.particles.insert = is;
@@ -254,8 +263,11 @@ DemCase load_dem_case(ConfigNode root) {
                 "flagged by the force loops at every step");
   t.finish();
 
+  std::vector<std::string> wall_names;
+  for (const WallSpec& w : c.walls) wall_names.push_back(w.name);
+  c.fluid = load_fluid_spec(root, c.domain_lo, c.domain_hi, wall_names);
   for (ConfigNode s : root.list("stages", "the protocol, run in order")) {
-    c.stages.push_back(read_stage(s, c.walls));
+    c.stages.push_back(read_stage(s, c.walls, c.fluid));
   }
   return c;
 }

@@ -2,6 +2,8 @@
 // The DEM part of a case file as plain structs: materials, domain, particles, walls, time
 // settings and the list of stages. Loaded strictly from YAML (core/config.hpp); every key
 // is documented in docs/case_reference.md, generated from this loader.
+#include "apps/fluid_case.hpp"
+#include "apps/region_spec.hpp"
 #include "core/config.hpp"
 #include "core/types.hpp"
 #include "dem/material.hpp"
@@ -14,16 +16,6 @@
 
 namespace softsand::app {
 
-struct RegionSpec {
-  std::string kind;  // box, cylinder, octagon
-  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  // box
-  Vec3 centre = Vec3::Zero();
-  int axis = 2;
-  double radius = 0;        // cylinder radius / octagon inradius
-  double from = 0, to = 0;  // extent along the axis
-  dem::Region build() const;
-};
-
 struct DiameterSpec {
   std::string distribution;  // truncated_normal, uniform, fixed
   double mean = 0, sd = 0, min = 0, max = 0, value = 0;
@@ -33,6 +25,7 @@ struct InsertSpec {
   long long count = 0;
   int type = 0;
   RegionSpec region;
+  std::optional<RegionSpec> exclude;  // grains must not touch it
   DiameterSpec diameter;
   double max_packing = 0.3;  // refuse insertions denser than this (they would not fit loosely)
 };
@@ -88,6 +81,7 @@ struct StageSpec {
   double output_every = 0;   // s of simulated time between VTK snapshots (0: stage end only)
   double record_every = 0;   // s between CSV rows
   bool checkpoint = true;    // write a checkpoint at the end of the stage
+  FluidStageSpec fluid;      // fluid stages: coupled LBM-DEM (apps/fluid_case.hpp)
 };
 
 struct TimeSpec {
@@ -112,6 +106,7 @@ struct DemCase {
   std::vector<WallSpec> walls;
   TimeSpec time;
   std::vector<StageSpec> stages;
+  std::optional<FluidSpec> fluid;  // the `fluid:` section, if any
 };
 
 // Reads the whole DEM case and refuses anything unknown or inconsistent.

@@ -1,5 +1,7 @@
 #include "apps/dem_scene.hpp"
 
+#include "apps/fluid_stage.hpp"
+
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/signals.hpp"
@@ -46,6 +48,7 @@ std::pair<double, double> radius_range(const DemCase& c) {
 }  // namespace
 
 DemScene::DemScene(DemCase c) : case_(std::move(c)), materials_(case_.materials) {}
+DemScene::~DemScene() = default;
 
 void DemScene::create_system() {
   dem::Domain domain;
@@ -151,6 +154,7 @@ void DemScene::build() {
     const InsertSpec& is = *case_.particles.insert;
     dem::InsertionSpec spec;
     spec.region = is.region.build();
+    if (is.exclude) spec.exclude = is.exclude->build();
     spec.count = is.count;
     spec.size = size_distribution(is.diameter);
     spec.type = is.type;
@@ -365,6 +369,7 @@ void DemScene::begin_stage(std::size_t k) {
 
 nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   const StageSpec& s = case_.stages.at(k);
+  if (s.fluid.on) return run_fluid_stage(k, ctx);
   Log& log = Log::get();
   const auto wall_start = std::chrono::steady_clock::now();
   const bool resuming = progress_.active && progress_.stage == static_cast<std::int64_t>(k);
@@ -604,6 +609,7 @@ std::string DemScene::check_report(int threads) const {
      << "far sooner (ucs_small: compaction ~0.2 s, cementation ~0.05 s, relaxation ~0.1 s of simulated time). "
      << "Cost model: " << ns_per_grain_step << " ns per grain-step on one thread, " << fmt("%.1f", speedup)
      << "x on " << th << " threads\n";
+  os << fluid_check_report(threads);
   return os.str();
 }
 
@@ -634,6 +640,9 @@ void DemScene::save(Checkpoint& ck) const {
   ck.put("scene/cut", std::vector<double>{cut_radius_, cut_centre_.x(), cut_centre_.y(), cut_centre_.z(),
                                           static_cast<double>(cut_axis_)});
   ck.put_scalar_int("scene/vtk_count", vtk_count_);
+  ck.put_scalar_int("scene/fluid_vtk_count", fluid_vtk_count_);
+  ck.put_scalar_int("fluid/active", fluid_ ? 1 : 0);
+  if (fluid_) fluid_->save(ck);  // populations, solid fractions, hydrodynamic forces, pressures
   // A stage in progress (checkpoint on SIGINT).
   const StageProgress& pr = progress_;
   ck.put_scalar_int("stage/active", pr.active ? 1 : 0);
@@ -702,6 +711,13 @@ void DemScene::load(const Checkpoint& ck) {
   vtk_count_ = static_cast<int>(ck.scalar_int("scene/vtk_count"));
 
   sys_->set_state(dem::get_dem_state(ck, "dem/"));
+  fluid_.reset();
+  fluid_vtk_count_ = static_cast<int>(ck.scalar_int("scene/fluid_vtk_count"));
+  if (ck.scalar_int("fluid/active") == 1) {
+    if (!case_.fluid) throw InputError("the checkpoint has a fluid but the case has no fluid section");
+    ensure_fluid();  // the same lattice and boundaries (walls are where they were saved)
+    fluid_->restore(ck);
+  }
 
   progress_ = StageProgress{};
   ramps_.clear();

@@ -17,9 +17,12 @@ namespace softsand::app {
 // Thrown out of a stage when SIGINT/SIGTERM arrived; the runner checkpoints and exits 130.
 struct Interrupted {};
 
+class FluidStage;  // apps/fluid_stage.hpp
+
 class DemScene {
  public:
   explicit DemScene(DemCase c);
+  ~DemScene();
 
   // Inserts or reads the grains and creates the walls.
   void build();
@@ -44,6 +47,13 @@ class DemScene {
 
  private:
   void create_system();
+  // Fluid stages (apps/fluid_scene_stage.cpp): the coupled LBM-DEM run of stage k, the
+  // fluid built on first use, and the fluid part of `check`.
+  nlohmann::json run_fluid_stage(std::size_t k, RunContext& ctx);
+  void ensure_fluid();
+  std::string fluid_check_report(int threads) const;
+  std::vector<double> stage_pressures() const;
+  void write_fluid_vtk(RunContext& ctx);
   double expected_overlap_ratio() const;  // typical overlap / mean radius, for the time step  // the DemSystem with the case's walls, no grains
   void apply_stage_settings(const StageSpec& s, nlohmann::json& entry);
   void apply_cohesion(std::optional<double> pp, std::optional<double> pw);
@@ -89,6 +99,8 @@ class DemScene {
   };
   StageProgress progress_;
   void begin_stage(std::size_t k);
+  std::unique_ptr<FluidStage> fluid_;  // built when the first fluid stage starts
+  int fluid_vtk_count_ = 0;
 };
 
 }  // namespace softsand::app

@@ -47,7 +47,16 @@ std::vector<Vec3> unflat(const std::vector<double>& v) {
 
 CoupledSystem::CoupledSystem(dem::DemSystem dem, lbm::LatticeSize size, const lbm::LbmUnits& units,
                              lbm::CollisionParams collision, CouplingOptions options)
-    : dem_(std::move(dem)),
+    : CoupledSystem(std::make_unique<dem::DemSystem>(std::move(dem)), nullptr, size, units, collision, options) {}
+
+CoupledSystem::CoupledSystem(dem::DemSystem& dem, Borrow, lbm::LatticeSize size, const lbm::LbmUnits& units,
+                             lbm::CollisionParams collision, CouplingOptions options)
+    : CoupledSystem(nullptr, &dem, size, units, collision, options) {}
+
+CoupledSystem::CoupledSystem(std::unique_ptr<dem::DemSystem> owned, dem::DemSystem* borrowed, lbm::LatticeSize size,
+                             const lbm::LbmUnits& units, lbm::CollisionParams collision, CouplingOptions options)
+    : owned_(std::move(owned)),
+      dem_(owned_ ? owned_.get() : borrowed),
       lat_(std::make_unique<lbm::Lattice>(size)),
       units_(units),
       collision_(collision),
@@ -67,7 +76,7 @@ CoupledSystem::CoupledSystem(dem::DemSystem dem, lbm::LatticeSize size, const lb
   in.dt_lbm = units.dt();
   in.dx = units.dx();
   in.substeps = opt_.dem_substeps;
-  const auto& p = dem_.particles();
+  const auto& p = dem_->particles();
   if (!p.empty()) {
     double rmin = p.radius[0], rsum = 0;
     for (double r : p.radius) {
@@ -77,7 +86,7 @@ CoupledSystem::CoupledSystem(dem::DemSystem dem, lbm::LatticeSize size, const lb
     // The material-based estimate (the system-based one refuses equal radii whose mean
     // rounds below the minimum: dem bug reported); rmean >= rmin by construction here.
     const double rmean = std::max(rmin, rsum / double(p.size()));
-    const dem::TimeStepReport ts = dem::recommend_time_step(dem_.materials(), rmin, rmean);
+    const dem::TimeStepReport ts = dem::recommend_time_step(dem_->materials(), rmin, rmean);
     in.dt_dem_recommended = ts.recommended;
     in.dt_dem_limit = ts.limit;
     in.min_diameter = 2 * rmin;
@@ -87,8 +96,8 @@ CoupledSystem::CoupledSystem(dem::DemSystem dem, lbm::LatticeSize size, const lb
     in.mean_diameter = units.dx() * 6;  // no particles: nothing to resolve
   }
   sub_ = plan_subcycling(in);
-  dem_.set_time_step(sub_.dt_dem);
-  dem_.particles_mut().enable_external_forces();
+  dem_->set_time_step(sub_.dt_dem);
+  dem_->particles_mut().enable_external_forces();
 }
 
 void CoupledSystem::lbm_step() {
@@ -116,8 +125,8 @@ void CoupledSystem::lbm_step() {
 
 void CoupledSystem::step() {
   auto t0 = Clock::now();
-  map_.update(dem_.particles(), collision_.tau);       // 1. solid fractions where moved
-  map_.set_solid_velocities(dem_.particles(), units_.dt());  // 2. v + omega x r
+  map_.update(dem_->particles(), collision_.tau);       // 1. solid fractions where moved
+  map_.set_solid_velocities(dem_->particles(), units_.dt());  // 2. v + omega x r
   times_.solid_fraction += seconds_since(t0);
 
   t0 = Clock::now();
@@ -127,14 +136,14 @@ void CoupledSystem::step() {
   t0 = Clock::now();                                   // 4. forces to the DEM
   const double scale = units_.rho() * std::pow(units_.dx(), 4) / (units_.dt() * units_.dt());
   map_.sum_forces(scale, force_, torque_);
-  dem::ParticleStore& p = dem_.particles_mut();
+  dem::ParticleStore& p = dem_->particles_mut();
   p.enable_external_forces();
   p.ext_f = force_;
   p.ext_torque = torque_;
   times_.forces += seconds_since(t0);
 
   t0 = Clock::now();                                   // 5. DEM sub-steps, forces held
-  if (!opt_.freeze_particles) dem_.run(sub_.substeps);
+  if (!opt_.freeze_particles) dem_->run(sub_.substeps);
   times_.dem += seconds_since(t0);
   ++steps_;
 }
@@ -191,20 +200,20 @@ void CoupledSystem::save(Checkpoint& cp) const {
   cp.put_scalar_int("coupling.steps", steps_);
   cp.put_scalar_int("coupling.lbm_steps", solver_->steps_done());
   cp.put("coupling.mapped_positions", flat(map_.mapped_positions()));
-  const auto& p = dem_.particles();
+  const auto& p = dem_->particles();
   cp.put("coupling.ext_f", flat(p.ext_f));
   cp.put("coupling.ext_torque", flat(p.ext_torque));
   cp.put("coupling.hydro_force", flat(force_));
   cp.put("coupling.hydro_torque", flat(torque_));
-  put_dem_state(cp, "dem.", dem_.state());
+  put_dem_state(cp, "dem.", dem_->state());
 }
 
 void CoupledSystem::restore(const Checkpoint& cp) {
   lat_->load_populations(cp.reals("coupling.populations"));
   steps_ = cp.scalar_int("coupling.steps");
   solver_->set_steps_done(cp.scalar_int("coupling.lbm_steps"));
-  dem_.set_state(get_dem_state(cp, "dem."));
-  dem::ParticleStore& p = dem_.particles_mut();
+  dem_->set_state(get_dem_state(cp, "dem."));
+  dem::ParticleStore& p = dem_->particles_mut();
   p.enable_external_forces();
   const auto ef = unflat(cp.reals("coupling.ext_f")), et = unflat(cp.reals("coupling.ext_torque"));
   if (ef.size() != p.size() || et.size() != p.size())

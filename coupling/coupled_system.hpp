@@ -58,15 +58,23 @@ class CoupledSystem {
   // DEM domain and the lattice disagree on periodic axes.
   CoupledSystem(dem::DemSystem dem, lbm::LatticeSize size, const lbm::LbmUnits& units,
                 lbm::CollisionParams collision, CouplingOptions options);
+  // The same on a DemSystem owned by the caller (a case's scene, whose walls and stages
+  // go on after the fluid stage); it must outlive this object. Its time step is changed
+  // to dt_lbm / N as above.
+  struct Borrow {};
+  CoupledSystem(dem::DemSystem& dem, Borrow, lbm::LatticeSize size, const lbm::LbmUnits& units,
+                lbm::CollisionParams collision, CouplingOptions options);
 
   lbm::Lattice& lattice() { return *lat_; }
   const lbm::Lattice& lattice() const { return *lat_; }
-  dem::DemSystem& dem() { return dem_; }
-  const dem::DemSystem& dem() const { return dem_; }
+  dem::DemSystem& dem() { return *dem_; }
+  const dem::DemSystem& dem() const { return *dem_; }
   const lbm::LbmUnits& units() const { return units_; }
   const SubcyclingReport& subcycling() const { return sub_; }
   const ParticleMap& map() const { return map_; }
   const CouplingOptions& options() const { return opt_; }
+  // Grains held still (fluid forces still summed) or free, from the next step on.
+  void set_freeze_particles(bool freeze) { opt_.freeze_particles = freeze; }
 
   // After changing lattice flags or faces during a run (finalizes the lattice again and
   // remaps every particle: entries exist only on fluid cells).
@@ -107,9 +115,12 @@ class CoupledSystem {
   std::string report() const;
 
  private:
+  CoupledSystem(std::unique_ptr<dem::DemSystem> owned, dem::DemSystem* borrowed, lbm::LatticeSize size,
+                const lbm::LbmUnits& units, lbm::CollisionParams collision, CouplingOptions options);
   void lbm_step();
 
-  dem::DemSystem dem_;
+  std::unique_ptr<dem::DemSystem> owned_;  // null when borrowed
+  dem::DemSystem* dem_;
   std::unique_ptr<lbm::Lattice> lat_;
   lbm::LbmUnits units_;
   lbm::CollisionParams collision_;

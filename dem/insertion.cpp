@@ -129,6 +129,7 @@ std::vector<Index> insert_particles(DemSystem& s, const InsertionSpec& spec) {
       const Vec3 x(blo.x() + (bhi.x() - blo.x()) * rng.uniform(c), blo.y() + (bhi.y() - blo.y()) * rng.uniform(c + 1),
                    blo.z() + (bhi.z() - blo.z()) * rng.uniform(c + 2));
       if (spec.region.signed_distance(x) < r) continue;
+      if (spec.exclude && spec.exclude->signed_distance(x) > -r) continue;
       bool in_domain = true;
       for (int ax = 0; ax < 3; ++ax)
         if (!dom.periodic[ax] && (x[ax] - r < dom.lo[ax] || x[ax] + r > dom.hi[ax])) in_domain = false;

@@ -11,6 +11,7 @@
 #include "dem/region.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace softsand::dem {
@@ -46,6 +47,9 @@ struct InsertionSpec {
   int max_attempts = 5000;     // positions tried per particle
   Vec3 velocity = Vec3::Zero();
   Real min_gap = 0;            // extra clearance between surfaces, m
+  // Spheres must not touch this region (e.g. a central inlet kept free by a cylinder wall:
+  // insertion does not test walls, so a grain placed across one would start deep in it).
+  std::optional<Region> exclude;
 };
 
 // Inserts spec.count particles; returns their ids.

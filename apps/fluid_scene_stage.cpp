@@ -1,0 +1,265 @@
+// DemScene's fluid stages: the resolved LBM-DEM coupling run on the scene's grains, with
+// the fluid's time series, slice images and the paper's measurements (inflow, fracture).
+#include "apps/dem_scene.hpp"
+#include "apps/fluid_stage.hpp"
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "core/signals.hpp"
+#include "core/table.hpp"
+#include "dem/measure.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace softsand::app {
+
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+struct Diameters {
+  double min = 0, mean = 0;
+};
+Diameters diameters(const dem::DemSystem& sys, const DemCase& c) {
+  const auto& r = sys.particles().radius;
+  Diameters d;
+  if (!r.empty()) {
+    d.min = 2 * *std::min_element(r.begin(), r.end());
+    double s = 0;
+    for (double x : r) s += x;
+    d.mean = 2 * s / double(r.size());
+  } else if (c.particles.insert) {
+    d.min = c.particles.insert->diameter.min;
+    d.mean = c.particles.insert->diameter.mean;
+  }
+  return d;
+}
+
+}  // namespace
+
+std::vector<double> DemScene::stage_pressures() const {
+  std::vector<double> p;
+  for (const StageSpec& s : case_.stages)
+    for (const PressureControl& c : s.fluid.pressures) p.push_back(c.pressure);
+  return p;
+}
+
+void DemScene::ensure_fluid() {
+  if (fluid_) return;
+  const FluidSpec& spec = *case_.fluid;
+  const Diameters d = diameters(*sys_, case_);
+  const FluidPlan plan = plan_fluid(spec, dt_, d.min, d.mean, sys_->particles().size(), stage_pressures());
+  Log::get().info(plan.text);
+  auto lookup = [this](const std::string& name) {
+    std::vector<const dem::Wall*> out;
+    for (Index id : wall_group(name)) out.push_back(&sys_->wall(id));
+    return out;
+  };
+  fluid_ = std::make_unique<FluidStage>(spec, plan, *sys_, lookup);
+}
+
+std::string DemScene::fluid_check_report(int threads) const {
+  if (!case_.fluid) return {};
+  const FluidSpec& spec = *case_.fluid;
+  const Diameters d = diameters(*sys_, case_);
+  const FluidPlan plan = plan_fluid(spec, dt_, d.min, d.mean, sys_->particles().size(), stage_pressures());
+  std::ostringstream os;
+  os << plan.text;
+  // Cost model of a coupled step: the LBM at ~20 million cell updates per second per
+  // thread with PSM (`softsand bench coupled` on this machine kind: about 3x the pure LBM
+  // step's cost), plus the DEM sub-steps at 150 ns per grain-step.
+  const int th = threads > 0 ? threads : 2;
+  const double cells = double(spec.cells[0]) * spec.cells[1] * spec.cells[2];
+  const double lbm_s = cells / (20e6 * 0.9 * th);
+  const double dem_s = double(sys_->particles().size()) * plan.subcycling.substeps * 150e-9 / (0.9 * th);
+  double steps = 0;
+  for (const StageSpec& s : case_.stages)
+    if (s.fluid.on) steps += (s.until.kind == "time" ? s.until.time : s.until.max_time) / plan.units.dt();
+  os << "fluid stages: " << fmt("%.4g", steps) << " coupled steps of " << fmt("%.3g", plan.units.dt()) << " s, about "
+     << fmt("%.3g", (lbm_s + dem_s) * 1e3) << " ms each on " << th << " thread(s): " << fmt("%.3g", steps * (lbm_s + dem_s))
+     << " s (" << fmt("%.2g", steps * (lbm_s + dem_s) / 3600) << " h)\n";
+  return os.str();
+}
+
+void DemScene::write_fluid_vtk(RunContext& ctx) {
+  if (ctx.dry || !fluid_) return;
+  const FluidSpec& spec = fluid_->spec();
+  const int k = spec.fracture ? std::min(spec.fracture->slice, spec.cells[2] - 1) : spec.cells[2] / 2;
+  const FluidStage::Slice sl = fluid_->slice(k);
+  ImageData img;
+  img.cells = {spec.cells[0], spec.cells[1], 1};
+  img.origin = {spec.lo.x(), spec.lo.y(), spec.lo.z() + k * spec.dx};
+  img.spacing = {spec.dx, spec.dx, spec.dx};
+  DataArray p{"pressure", 1, sl.pressure}, e{"solid_fraction", 1, sl.solid}, v{"velocity", 3, {}};
+  v.values.reserve(3 * sl.velocity.size());
+  for (const auto& u : sl.velocity) v.values.insert(v.values.end(), u.begin(), u.end());
+  img.cell_data = {p, v, e};
+  const std::string file = "fluid_slice_" + std::to_string(fluid_vtk_count_) + ".vti";
+  write_vti(ctx.dir / file, img);
+  ctx.pvd("fluid_slice").add(sys_->time(), file);
+  ++fluid_vtk_count_;
+}
+
+nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
+  const StageSpec& s = case_.stages.at(k);
+  Log& log = Log::get();
+  const auto wall_start = std::chrono::steady_clock::now();
+  const bool resuming = progress_.active && progress_.stage == static_cast<std::int64_t>(k);
+  if (!resuming) begin_stage(k);
+  ensure_fluid();
+  FluidStage& fl = *fluid_;
+  coupling::CoupledSystem& cs = fl.system();
+  cs.set_freeze_particles(s.fluid.freeze_grains);
+  StageProgress& pr = progress_;
+  if (!resuming)
+    for (const PressureControl& c : s.fluid.pressures) fl.start_ramp(c.boundary, c.pressure, sys_->time(), c.ramp_time);
+
+  std::vector<std::string> cols = {"time_s"};
+  for (const std::string& n : fl.pressure_names()) cols.push_back("pressure_" + n + "_pa");
+  for (const std::string& n : fl.pressure_names()) cols.push_back("inflow_" + n + "_m3s");
+  cols.insert(cols.end(), {"storage_m3s", "kinetic_energy_j", "grains"});
+  if (fl.measures_fracture()) cols.insert(cols.end(), {"fracture_area_cells", "fracture_area_m2", "open_clusters"});
+  CsvSeries csv(ctx.dir / ("fluid_" + s.name + ".csv"), cols);
+  for (const auto& row : pr.rows) csv.add(row);
+
+  const double dt = cs.units().dt();
+  const double t0 = pr.t0;
+  const double t_end = t0 + (s.until.kind == "time" ? s.until.time : s.until.max_time);
+  const double record_dt = s.record_every > 0 ? s.record_every : (t_end - t0) / 200.0;
+  const Index record_every = std::max<Index>(1, static_cast<Index>(std::llround(record_dt / dt)));
+  const Index vtk_every = s.output_every > 0 ? std::max<Index>(1, static_cast<Index>(std::llround(s.output_every / dt))) : 0;
+  const Index check_every = std::max<Index>(1, static_cast<Index>(fl.spec().check_every));
+  Index& n = pr.steps;
+  const Index n_start = n;
+  if (!resuming) {
+    write_vtk(ctx);
+    write_fluid_vtk(ctx);
+  }
+  std::map<std::string, double> last_inflow;
+  double last_storage = 0;
+  while (true) {
+    fl.apply_ramps(sys_->time());
+    const bool record = (n + 1) % record_every == 0;
+    const double mass_before = record ? fl.fluid_mass() : 0.0;
+    cs.step();
+    ++n;
+    const double t = sys_->time();
+    if (n % check_every == 0) {
+      cs.check_fluid();
+      if (interrupt_requested()) {
+        csv.flush();
+        throw Interrupted{};
+      }
+      log.progress(s.name, t - t0, t_end - t0, n);
+    }
+    if (record) {
+      last_inflow = fl.inflow();
+      last_storage = fl.storage_rate(mass_before);
+      std::vector<double> row = {t - t0};
+      for (const std::string& nm : fl.pressure_names()) row.push_back(fl.pressure(nm));
+      for (const std::string& nm : fl.pressure_names()) row.push_back(last_inflow.at(nm));
+      row.insert(row.end(), {last_storage, kinetic_energy(), double(sys_->particles().size())});
+      if (fl.measures_fracture()) {
+        const coupling::FractureArea a = fl.fracture_area();
+        row.insert(row.end(), {double(a.cells), a.m2, double(a.clusters_after)});
+      }
+      csv.add(row);
+      pr.rows.push_back(row);
+      if (csv.rows() % 50 == 0) csv.flush();
+    }
+    if (vtk_every > 0 && n % vtk_every == 0) {
+      write_vtk(ctx);
+      write_fluid_vtk(ctx);
+    }
+    if (t >= t_end - 0.5 * dt) break;
+  }
+  cs.check_fluid();
+  log.end_progress();
+  csv.flush();
+  write_vtk(ctx);
+  write_fluid_vtk(ctx);
+
+  // After the fluid: plain DEM stages go on at the scene's step without fluid forces.
+  sys_->set_time_step(dt_);
+  auto& P = sys_->particles_mut();
+  std::fill(P.ext_f.begin(), P.ext_f.end(), Vec3::Zero());
+  std::fill(P.ext_torque.begin(), P.ext_torque.end(), Vec3::Zero());
+
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  nlohmann::json entry = pr.entry;
+  entry["end_reason"] = "time reached";
+  entry["steps"] = n;
+  entry["coupled_steps"] = n;
+  entry["dem_substeps"] = cs.subcycling().substeps;
+  entry["lbm_dt_s"] = dt;
+  entry["tau"] = cs.units().tau();
+  entry["simulated_time_s"] = sys_->time() - t0;
+  entry["wall_time_s"] = wall_s;
+  entry["steps_per_s"] = wall_s > 0 ? (n - n_start) / wall_s : 0.0;
+  const coupling::StepTimes& st = cs.times();
+  entry["time_split_s"] = {{"solid_fraction", st.solid_fraction}, {"lbm", st.lbm}, {"forces", st.forces}, {"dem", st.dem}};
+  nlohmann::json pj = nlohmann::json::object(), qj = nlohmann::json::object();
+  double p_in = 0, q_in = 0, q_out = 0;
+  std::string inlet;
+  for (const std::string& nm : fl.pressure_names()) {
+    pj[nm] = fl.pressure(nm);
+    qj[nm] = last_inflow.count(nm) ? last_inflow.at(nm) : 0.0;
+    if (inlet.empty() || fl.pressure(nm) > p_in) p_in = fl.pressure(nm), inlet = nm;
+  }
+  for (const std::string& nm : fl.pressure_names()) {
+    const double q = last_inflow.count(nm) ? last_inflow.at(nm) : 0.0;
+    if (nm == inlet) q_in = q;
+    else q_out -= q;
+  }
+  entry["pressures_pa"] = pj;
+  entry["inflow_m3s"] = qj;
+  entry["inlet"] = inlet;
+  entry["inlet_pressure_pa"] = p_in;
+  entry["inflow_rate_m3s"] = q_in;
+  entry["outflow_rate_m3s"] = q_out;
+  entry["storage_rate_m3s"] = last_storage;
+  // Relative imbalance inflow - outflow - storage (round-off by construction: a check of
+  // the bookkeeping) and the steadiness (outflow against inflow).
+  entry["mass_balance_error"] = q_in != 0 ? std::fabs(q_in - q_out - last_storage) / std::fabs(q_in) : 0.0;
+  entry["outflow_over_inflow"] = q_in != 0 ? q_out / q_in : 0.0;
+  entry["measurements"] = measure();
+  if (fl.measures_fracture()) {
+    const coupling::FractureSlice after = fl.fracture_slice();
+    const coupling::FractureArea a = coupling::fracture_area(fl.fracture_baseline(), after);
+    entry["fracture_area_cells"] = a.cells;
+    entry["fracture_area_m2"] = a.m2;
+    entry["fracture_new_open_cells"] = a.new_open_cells;
+    entry["open_clusters_before"] = a.clusters_before;
+    entry["open_clusters_after"] = a.clusters_after;
+    entry["largest_open_cluster_cells"] = a.largest_after;
+    if (!ctx.dry) {
+      const std::string png = "fracture_" + s.name + ".png";
+      coupling::write_fracture_png(ctx.dir / png, after, &fl.fracture_baseline(), fl.spec().fracture->image_scale);
+      entry["fracture_image"] = png;
+    }
+  }
+  // The paper's figures of the last fluid stage, at the top of summary.json.
+  if (ctx.summary) {
+    nlohmann::json& top = *ctx.summary;
+    for (const char* key : {"inlet_pressure_pa", "inflow_rate_m3s", "outflow_rate_m3s", "fracture_area_cells",
+                            "fracture_area_m2"})
+      if (entry.contains(key)) top[key] = entry[key];
+    top["sigma_pa"] = entry["measurements"]["sigma_pa"];
+  }
+  entry["grains_lost_total"] = sys_->lost_particles().size();
+  log.info("stage " + s.name + ": " + std::to_string(n) + " coupled steps (" + fmt("%.4g", sys_->time() - t0) +
+           " s simulated, " + fmt("%.1f", wall_s) + " s wall), inflow " + fmt("%.4g", q_in) + " m^3/s at " +
+           fmt("%.4g", p_in) + " Pa");
+  progress_ = StageProgress{};
+  return entry;
+}
+
+}  // namespace softsand::app
