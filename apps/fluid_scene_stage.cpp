@@ -119,6 +119,7 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   coupling::CoupledSystem& cs = fl.system();
   cs.set_freeze_particles(s.fluid.freeze_grains);
   StageProgress& pr = progress_;
+  if (!resuming) pr.entry["sigma_pa_before"] = dem::mean_stress_trace(*sys_);  // the paper's Sigma
   if (!resuming)
     for (const PressureControl& c : s.fluid.pressures) fl.start_ramp(c.boundary, c.pressure, sys_->time(), c.ramp_time);
 
@@ -219,6 +220,13 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
     if (nm == inlet) q_in = q;
     else q_out -= q;
   }
+  // The fluid's real largest speed and cell Reynolds number (the stability report before
+  // the run can only use the Bernoulli bound, far above a porous flow's speeds).
+  double u_max = 0;
+  for (const auto& u : cs.velocity()) u_max = std::max(u_max, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+  entry["max_fluid_speed_m_s"] = u_max;
+  entry["max_mach"] = cs.units().velocity_to_lattice(u_max) / std::sqrt(lbm::cs2);
+  entry["max_cell_reynolds"] = u_max * cs.units().dx() / cs.units().nu();
   entry["pressures_pa"] = pj;
   entry["inflow_m3s"] = qj;
   entry["inlet"] = inlet;
@@ -252,7 +260,7 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
     for (const char* key : {"inlet_pressure_pa", "inflow_rate_m3s", "outflow_rate_m3s", "fracture_area_cells",
                             "fracture_area_m2"})
       if (entry.contains(key)) top[key] = entry[key];
-    top["sigma_pa"] = entry["measurements"]["sigma_pa"];
+    top["sigma_pa"] = entry["sigma_pa_before"];
   }
   entry["grains_lost_total"] = sys_->lost_particles().size();
   log.info("stage " + s.name + ": " + std::to_string(n) + " coupled steps (" + fmt("%.4g", sys_->time() - t0) +

@@ -1,0 +1,130 @@
+// The paper's fluid-injection test in miniature (tests/cases/heleshaw_mini.yaml, 300
+// grains, 84 x 84 x 4 lattice), through the executable: one preparation, then injection
+// at a low and a high inlet pressure restarted from it. Checks: no grain leaves through the
+// screens (octagon pistons, inlet), the fluid mass balances once steady, the fracture area
+// is zero at low pressure and positive well above it, and bad fluid input exits with 2.
+#include "core/checkpoint.hpp"
+#include "dem/state_io.hpp"
+
+#include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using softsand::Checkpoint;
+
+namespace {
+
+std::string exe() { return std::string("'") + SOFTSAND_EXE + "'"; }
+std::string mini() { return std::string("'") + SOFTSAND_SOURCE + "/tests/cases/heleshaw_mini.yaml'"; }
+
+int run(const std::string& args) {
+  const std::string cmd = exe() + " " + args + " >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+nlohmann::json summary(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  REQUIRE_MESSAGE(in.good(), "no summary in " << dir);
+  return nlohmann::json::parse(in);
+}
+
+// Grains in a checkpoint: every centre inside all 8 pistons (walls whose origin lies off
+// the axis; their inward normal points to the axis) and outside the inlet screen.
+struct Containment {
+  std::size_t grains = 0, outside_pistons = 0, inside_inlet = 0;
+};
+Containment containment(const fs::path& h5, const std::string& prefix) {
+  const Checkpoint ck = Checkpoint::load(h5.string());
+  const softsand::dem::DemState s = softsand::dem::get_dem_state(ck, prefix);
+  Containment c;
+  c.grains = s.id.size();
+  for (std::size_t i = 0; i < c.grains; ++i) {
+    const double x = s.x[3 * i], y = s.x[3 * i + 1];
+    if (std::hypot(x, y) < 3.5e-3) ++c.inside_inlet;
+    for (std::size_t w = 0; w < s.wall_ids.size(); ++w) {
+      const double ox = s.wall_origin[3 * w], oy = s.wall_origin[3 * w + 1], r = std::hypot(ox, oy);
+      if (r < 5e-3) continue;  // plates and the inlet cylinder
+      if ((x - ox) * (-ox / r) + (y - oy) * (-oy / r) < 0) {
+        ++c.outside_pistons;
+        break;
+      }
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("heleshaw: miniature injection keeps grains in, balances mass, fractures only at high pressure") {
+  const fs::path out = fs::temp_directory_path() / ("softsand_heleshaw_" + std::to_string(getpid()));
+  fs::remove_all(out);
+  REQUIRE(run("run " + mini() + " --until-stage fix --threads 2 --out '" + (out / "prep").string() + "'") == 0);
+  const fs::path prep = out / "prep" / "checkpoint_fix.h5";
+  REQUIRE(fs::exists(prep));
+
+  auto inject = [&](const std::string& name, const std::string& pressure) {
+    const fs::path dir = out / name;
+    REQUIRE(run("run " + mini() + " --restart '" + prep.string() + "' --set stages.3.pressures.0.value=" + pressure +
+                " --threads 2 --out '" + dir.string() + "'") == 0);
+    return dir;
+  };
+  const fs::path low = inject("low", "1kPa"), high = inject("high", "10kPa");
+
+  const Containment before = containment(prep, "dem/");
+  REQUIRE(before.grains == 300);
+  CHECK(before.outside_pistons == 0);
+  CHECK(before.inside_inlet == 0);
+  for (const fs::path& dir : {low, high}) {
+    const nlohmann::json s = summary(dir);
+    REQUIRE(s["status"] == "completed");
+    const nlohmann::json& st = s["stages"].back();
+    // No grain leaves through the fluid-transparent screens.
+    const Containment after = containment(dir / "checkpoint_inject.h5", "dem/");
+    CHECK(after.grains == before.grains);
+    CHECK(after.outside_pistons == 0);
+    CHECK(after.inside_inlet == 0);
+    CHECK(st["grains_lost_total"] == 0);
+    // Mass balance once steady: inflow = outflow + storage within 1%, and the bookkeeping
+    // identity (exact boundary fluxes) to round-off.
+    const double q_in = st["inflow_rate_m3s"], q_out = st["outflow_rate_m3s"], q_st = st["storage_rate_m3s"];
+    CHECK(q_in > 0);
+    CHECK(std::abs(q_in - q_out - q_st) < 1e-9 * q_in);
+    CHECK(std::abs(q_out / q_in - 1) < 0.01);
+    // The paper's figures in summary.json.
+    for (const char* k : {"fracture_area_cells", "fracture_area_m2", "sigma_pa", "inlet_pressure_pa", "inflow_rate_m3s"})
+      CHECK_MESSAGE(s.contains(k), "summary lacks " << k);
+    CHECK(fs::exists(dir / "fracture_inject.png"));
+    CHECK(fs::exists(dir / "fluid_slice.pvd"));
+  }
+  const double p_low = summary(low)["inlet_pressure_pa"], p_high = summary(high)["inlet_pressure_pa"];
+  CHECK(p_low == doctest::Approx(1000));
+  CHECK(p_high == doctest::Approx(10000));
+  const long long a_low = summary(low)["fracture_area_cells"], a_high = summary(high)["fracture_area_cells"];
+  MESSAGE("fracture area: " << a_low << " cells at 1 kPa, " << a_high << " cells at 10 kPa");
+  CHECK(a_low == 0);
+  CHECK(a_high > 10);
+  // Darcy below fracture: the inflow is proportional to the pressure; at 10 kPa the pack
+  // has opened, so the inflow grows at least in proportion.
+  const double q_low = summary(low)["inflow_rate_m3s"], q_high = summary(high)["inflow_rate_m3s"];
+  CHECK(q_high / q_low > 9.0);
+  fs::remove_all(out);
+}
+
+TEST_CASE("heleshaw: bad fluid input exits with code 2") {
+  // tau at 1/2, a fluid stage without a fluid section, an unknown boundary, a refused stiff
+  // setup (the paper's 0.1 cP at this lattice: tau - 1/2 ~ 1e-4 and Mach far above 1).
+  const std::string base = "check " + mini() + " --set ";
+  CHECK(run(base + "fluid.tau=0.5") == 2);
+  CHECK(run(base + "stages.3.pressures.0.boundary=nowhere") == 2);
+  CHECK(run(base + "fluid.lattice.spacing=0.4mm") == 2);  // not a whole number of cells
+  CHECK(run(base + "fluid.viscosity=0.1cP") == 2);
+  CHECK(run(base + "stages.2.fluid=true --set stages.2.until.time=0.001s") == 0);
+}
