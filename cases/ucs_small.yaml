@@ -17,7 +17,7 @@ name: ucs_small
 seed: 1
 materials:
   - {density: 2650 kg/m^3, young: 1e7 Pa, poisson: 0.15, friction: 0.7, restitution: 0.055}
-domain: {lo: [-25 mm, -25 mm, -2 mm], hi: [25 mm, 25 mm, 42 mm], periodic: {x: false, y: false, z: false}}
+domain: {lo: [-25 mm, -25 mm, -2 mm], hi: [25 mm, 25 mm, 70 mm], periodic: {x: false, y: false, z: false}}
 particles:
   insert:
     count: 8800
@@ -26,8 +26,16 @@ particles:
 walls:
   - {name: bottom, plane: {point: [0, 0, 0], normal: [0, 0, 1]}}
   - {name: top, plane: {point: [0, 0, 40 mm], normal: [0, 0, -1]}}
-  - {name: pistons, octagon: {inradius: 18.4 mm, from: 0, to: 40 mm}}
-time: {mode: auto}
+  # Pistons reach well above the top plate: in (b) the plate retreats to F_v while the pistons
+  # keep F_lat, and at high F_lat a weakly cemented pack extrudes upwards. Pistons only as tall
+  # as the initial gap let grains squeeze out between their top edges and the plate (seen on
+  # the miniature: 300 of 400 grains lost, the rest crushed past the overlap watchdog).
+  - {name: pistons, octagon: {inradius: 18.4 mm, from: -2 mm, to: 66 mm}}
+# expected_overlap pins the automatic step to the one of 40 mm pistons (the estimate takes the
+# piston height as the loaded height). Watchdog at 60% overlap (default 40%): at the highest
+# scaled F_lat (65 kPa) with Ch = 5e5 Pa the static Hertz + SJKR equilibrium reaches 55%
+# (miniature, same at half the step): deep, but the model's physics, not an instability.
+time: {mode: auto, expected_overlap: 0.2242, max_overlap_ratio: 0.6}
 stages:
   - name: compact          # (a) cohesionless grains pushed by 8 force-controlled pistons
     cohesion: 0 Pa
@@ -39,13 +47,15 @@ stages:
     walls:
       - {wall: top, servo: {force: 1.3 N, max_speed: 0.01 m/s}}
     until: {static: {kinetic_energy_per_grain: 1e-12 J, min_time: 0.02 s}, max_time: 2 s}
-  - name: unload           # pistons' force ramped to zero before they are removed
-    walls:
-      - {wall: pistons, servo: {force: 0 N, max_speed: 0.01 m/s, ramp_time: 0.05 s}}
-    until: {time: 0.1 s}
+  - name: unload           # pistons' force ramped to zero before they are removed; ramp and speed
+    walls:                 # (the miniature's 0.01 m/s scaled with the sample size) let them reach
+                           # zero load: pistons still pushing when removed burst weak samples at
+                           # high F_lat (miniature)
+      - {wall: pistons, servo: {force: 0 N, max_speed: 0.02 m/s, ramp_time: 0.1 s}}
+    until: {time: 0.15 s}
   - name: core             # (c) walls removed, a cylinder of diameter D cut out, relaxed
     remove_walls: [pistons]
-    keep_inside: {cylinder: {radius: 11 mm, from: -2 mm, to: 42 mm}}
+    keep_inside: {cylinder: {radius: 11 mm, from: -2 mm, to: 70 mm}}
     walls:
       - {wall: top, fixed: true}
     until: {static: {kinetic_energy_per_grain: 1e-12 J}, max_time: 2 s}
