@@ -10,8 +10,11 @@
 #include "core/log.hpp"
 #include "core/table.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <sstream>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -37,6 +40,40 @@ PowerLaw fit_power_law(const std::vector<double>& x, const std::vector<double>& 
   p.exponent = (n * sxy - sx * sy) / d;
   p.prefactor = std::exp((sy - p.exponent * sx) / n);
   return p;
+}
+
+PostPeak post_peak(const std::vector<double>& strain, const std::vector<double>& stress, double delta) {
+  PostPeak r;
+  const std::size_t n = std::min(strain.size(), stress.size());
+  if (n == 0 || !(delta > 0)) return r;
+  std::size_t ip = 0;
+  for (std::size_t i = 1; i < n; ++i)
+    if (stress[i] > stress[ip]) ip = i;
+  r.peak = stress[ip];
+  r.strain_at_peak = strain[ip];
+  if (!(r.peak > 0)) return r;
+  const double e0 = r.strain_at_peak + 0.75 * delta, e1 = r.strain_at_peak + 1.25 * delta;
+  if (strain[n - 1] >= e1) {
+    double sum = 0;
+    int cnt = 0;
+    for (std::size_t i = ip; i < n; ++i)
+      if (strain[i] >= e0 && strain[i] <= e1) sum += stress[i], ++cnt;
+    if (cnt > 0) r.drop = 1.0 - sum / cnt / r.peak;
+  }
+  // Running mean over a strain window of delta / 4 ending at each point after the peak.
+  const double w = 0.25 * delta;
+  std::size_t lo = ip;
+  double sum = 0;
+  for (std::size_t i = ip; i < n; ++i) {
+    sum += stress[i];
+    while (strain[i] - strain[lo] > w) sum -= stress[lo++];
+    if (strain[i] - strain[ip] < w) continue;  // a full window past the peak
+    if (sum / static_cast<double>(i - lo + 1) <= 0.5 * r.peak) {
+      r.strain_to_half = strain[i] - r.strain_at_peak;
+      break;
+    }
+  }
+  return r;
 }
 
 SweepSpec load_sweep(const std::string& file) {
@@ -75,6 +112,29 @@ const nlohmann::json* find_stage(const nlohmann::json& summary, const std::strin
   for (const auto& st : summary["stages"])
     if (st.value("name", "") == name) return &st;
   return nullptr;
+}
+
+// The strain and axial stress columns of a run's stress_strain.csv (empty when absent).
+void read_curve(const fs::path& p, std::vector<double>& strain, std::vector<double>& stress) {
+  strain.clear(), stress.clear();
+  std::ifstream in(p);
+  std::string line;
+  if (!in || !std::getline(in, line)) return;
+  std::vector<std::string> cols;
+  {
+    std::stringstream h(line);
+    for (std::string x; std::getline(h, x, ',');) cols.push_back(x);
+  }
+  const auto at = [&](const std::string& n) { return std::find(cols.begin(), cols.end(), n) - cols.begin(); };
+  const std::size_t ie = at("strain"), is = at("axial_stress_pa");
+  if (ie >= cols.size() || is >= cols.size()) return;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::vector<double> r;
+    for (std::string x; std::getline(ss, x, ',');) r.push_back(std::strtod(x.c_str(), nullptr));
+    if (r.size() <= std::max(ie, is)) continue;
+    strain.push_back(r[ie]), stress.push_back(r[is]);
+  }
 }
 
 nlohmann::json read_json(const fs::path& p) {
@@ -116,7 +176,10 @@ int run_sweep(const Options& o, int threads) {
   Log& log = Log::get();
 
   CsvSeries table(dir / "sweep.csv", {"lateral_force_n", "cohesion_pa", "phi", "z_c", "Phi_c", "sigma_pa", "ucs_pa",
-                                      "strain_at_peak", "ok"});
+                                      "strain_at_peak", "drop_1pct", "strain_peak_to_half", "ok"});
+  // Post-peak measures at this strain increment after the peak (see post_peak()).
+  constexpr double post_delta = 0.01;
+  std::vector<std::vector<PlotSeries>> curves_by_force(s.forces.size());
   nlohmann::json runs = nlohmann::json::array();
   std::vector<std::vector<double>> ch_by_force(s.forces.size()), ucs_by_force(s.forces.size()),
       chphi_by_force(s.forces.size());
@@ -164,10 +227,19 @@ int run_sweep(const Options& o, int threads) {
       }
       if (u) ucs = u->value("ucs_pa", 0.0), eps = u->value("strain_at_peak", 0.0);
       const bool ok = status == "ok" && u != nullptr;
+      std::vector<double> ce, cs;
+      if (ok) read_curve(fs::path(r.out_dir) / "stress_strain.csv", ce, cs);
+      const PostPeak pp = post_peak(ce, cs, post_delta);
       row.update({{"phi", phi}, {"z_c", zc}, {"Phi_c", phic}, {"sigma_pa", sigma}, {"ucs_pa", ucs},
-                  {"strain_at_peak", eps}});
+                  {"strain_at_peak", eps}, {"drop_1pct", pp.drop}, {"strain_peak_to_half", pp.strain_to_half}});
       runs.push_back(row);
-      table.add({s.forces[fi], s.cohesions[ci], phi, zc, phic, sigma, ucs, eps, ok ? 1.0 : 0.0});
+      table.add({s.forces[fi], s.cohesions[ci], phi, zc, phic, sigma, ucs, eps, pp.drop, pp.strain_to_half,
+                 ok ? 1.0 : 0.0});
+      if (!ce.empty()) {
+        PlotSeries c{"Ch = " + fmt(1e-3 * s.cohesions[ci]) + " kPa", {}, {}, "lines"};
+        for (std::size_t k = 0; k < ce.size(); ++k) c.x.push_back(100 * ce[k]), c.y.push_back(1e-3 * cs[k]);
+        curves_by_force[fi].push_back(std::move(c));
+      }
       table.flush();
       if (ok) {
         ch_by_force[fi].push_back(s.cohesions[ci]);
@@ -225,6 +297,14 @@ int run_sweep(const Options& o, int threads) {
     p2.series.push_back(line);
   }
   std::string why;
+  // One overlay of the stress-strain curves of all cohesions per lateral force (log stress:
+  // the strengths span orders of magnitude).
+  for (std::size_t fi = 0; fi < s.forces.size(); ++fi) {
+    if (curves_by_force[fi].empty()) continue;
+    PlotSpec pc{"Stress-strain curves, F_lat = " + fmt(s.forces[fi]) + " N", "axial strain (%)", "axial stress (kPa)",
+                false, true, curves_by_force[fi]};
+    if (!write_png_plot(dir / ("stress_strain_F" + std::to_string(fi) + ".png"), pc, &why)) log.warn(why);
+  }
   if (!write_png_plot(dir / "ucs_vs_ch.png", p1, &why)) log.warn(why);
   if (!write_png_plot(dir / "ucs_vs_ch_phic.png", p2, &why)) log.warn(why);
   log.info("sweep finished: " + std::to_string(all_ucs.size()) + " runs with a UCS; fit exponent " +

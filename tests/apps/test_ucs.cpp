@@ -1,6 +1,7 @@
 // The paper's UCS protocol in miniature (400 grains, all stages), through the executable:
 // the pistons reach F_lat, grains outside the cut cylinder are gone, the stress-strain
 // curve has a peak, the strength is nil without cohesion and grows with it.
+#include "apps/sweep.hpp"
 #include "core/checkpoint.hpp"
 
 #include <doctest/doctest.h>
@@ -92,4 +93,45 @@ TEST_CASE("ucs: miniature protocol over Ch = 0, 1e5, 3e5 Pa") {
   CHECK(u1 > u0);
   CHECK(u3 > 5 * u1);
   CHECK(fs::exists(out / "sweep.json"));
+}
+
+TEST_CASE("ucs: post-peak measures of a stress-strain curve") {
+  std::vector<double> e, s;
+  // Brittle: rises linearly to 100 at 1%, then falls to 10 within 0.2% and stays there.
+  for (int i = 0; i <= 400; ++i) {
+    const double x = 1e-4 * i;
+    e.push_back(x);
+    s.push_back(x <= 0.01 ? 1e4 * x : std::max(10.0, 100 - 4.5e5 * (x - 0.01)));
+  }
+  softsand::app::PostPeak b = softsand::app::post_peak(e, s, 0.01);
+  CHECK(b.peak == doctest::Approx(100));
+  CHECK(b.strain_at_peak == doctest::Approx(0.01));
+  CHECK(b.drop == doctest::Approx(0.9).epsilon(0.01));
+  CHECK(b.strain_to_half > 0);
+  CHECK(b.strain_to_half < 0.004);
+  // Softening: loses 20% per 1% strain after the peak; half the peak 2.5% after it.
+  for (std::size_t i = 0; i < e.size(); ++i) s[i] = e[i] <= 0.01 ? 1e4 * e[i] : 100 - 2e3 * (e[i] - 0.01);
+  softsand::app::PostPeak f = softsand::app::post_peak(e, s, 0.01);
+  CHECK(f.drop == doctest::Approx(0.2).epsilon(0.01));
+  CHECK(f.strain_to_half == doctest::Approx(0.025 + 0.00125).epsilon(0.05));
+  // Peak at the end of the curve: nothing measurable after it.
+  for (std::size_t i = 0; i < e.size(); ++i) s[i] = 1e4 * e[i];
+  softsand::app::PostPeak h = softsand::app::post_peak(e, s, 0.01);
+  CHECK(h.drop == -1);
+  CHECK(h.strain_to_half == -1);
+}
+
+// The highest scaled lateral force (the paper's 333 N, 65 kPa here) with the strongest cement:
+// the static Hertz + SJKR equilibrium has overlaps up to ~55% of the smaller radius. With the
+// old 40% watchdog this stopped every such run (exit 3) although nothing was unstable.
+TEST_CASE("ucs: miniature sample cements at F_lat = 2.67 N, Ch = 5e5 Pa without a watchdog stop") {
+  const fs::path out = fs::temp_directory_path() / "softsand_ucs_mini_highF";
+  fs::remove_all(out);
+  std::string cmd = "'";
+  cmd.append(SOFTSAND_EXE).append("' run '").append(SOFTSAND_SOURCE);
+  cmd.append("/tests/cases/ucs_mini.yaml' --set stages.0.walls.0.servo.force=2.67N --set stages.1.cohesion=5e5Pa");
+  cmd.append(" --until-stage cement --out '").append(out.string()).append("' >/dev/null 2>&1");
+  CHECK(std::system(cmd.c_str()) == 0);
+  const Csv cement = read_csv(out / "stage_cement.csv");
+  CHECK(cement.rows.back()[cement.col("load_pistons_n")] == doctest::Approx(8 * 2.67).epsilon(0.02));
 }
