@@ -73,12 +73,13 @@ std::string DemScene::fluid_check_report(int threads) const {
   const FluidPlan plan = plan_fluid(spec, dt_, d.min, d.mean, sys_->particles().size(), stage_pressures());
   std::ostringstream os;
   os << plan.text;
-  // Cost model of a coupled step: the LBM at ~20 million cell updates per second per
-  // thread with PSM (`softsand bench coupled` on this machine kind: about 3x the pure LBM
-  // step's cost), plus the DEM sub-steps at 150 ns per grain-step.
+  // Cost model of a coupled step: ~15 million lattice cells (boundary cells included) per
+  // second per thread with PSM, from the CPU time of cases/heleshaw_small.yaml (53 ms of CPU
+  // per coupled step on 819k cells, 1,500 grains, 3 DEM sub-steps), plus the DEM sub-steps
+  // at 150 ns per grain-step.
   const int th = threads > 0 ? threads : 2;
   const double cells = double(spec.cells[0]) * spec.cells[1] * spec.cells[2];
-  const double lbm_s = cells / (20e6 * 0.9 * th);
+  const double lbm_s = cells / (15e6 * 0.9 * th);
   const double dem_s = double(sys_->particles().size()) * plan.subcycling.substeps * 150e-9 / (0.9 * th);
   double steps = 0;
   for (const StageSpec& s : case_.stages)

@@ -1,0 +1,141 @@
+#!/usr/bin/env python3
+"""The paper's fracture-area study (Fig. "fracture area against inlet pressure").
+
+For each cohesion Ch, one preparation (compaction, cementation, fixing the walls) is run up
+to the stage before injection; every inlet pressure then restarts from that checkpoint.
+Writes <out>/fracture_sweep.csv, <out>/fracture_sweep.json and (with gnuplot)
+<out>/fracture_area.png: fracture area against p_i, one curve per Ch, labelled with the
+UCS from the UCS sweep's power law UCS = k (Ch Phi_c)^n (--ucs-k in MPa form, --ucs-n).
+
+  scripts/heleshaw_sweep.py cases/heleshaw_small.yaml --cohesions 1e5 3e5 5e5 \
+      --pressures 1e3 3e3 6e3 1e4 --out runs/heleshaw_sweep
+
+Needs python3 and the built softsand (build/apps/softsand, or --exe).
+"""
+import argparse
+import csv
+import json
+import os
+import subprocess
+import sys
+import time
+
+
+def run(cmd, log):
+    with open(log, "w") as f:
+        rc = subprocess.call(cmd, stdout=f, stderr=subprocess.STDOUT)
+    return rc
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("case")
+    ap.add_argument("--cohesions", type=float, nargs="+", default=[], help="Ch values, Pa")
+    ap.add_argument("--pressures", type=float, nargs="+", default=[], help="inlet pressures, Pa")
+    ap.add_argument("--merge", nargs="+", default=[], help="combine the tables of earlier sweep folders (run "
+                    "in parallel, e.g. one per Ch) into --out instead of running")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--exe", default="build/apps/softsand")
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--cohesion-key", default="stages.1.cohesion")
+    ap.add_argument("--pressure-key", default="stages.3.pressures.0.value")
+    ap.add_argument("--prepared-stage", default="fix", help="last stage of the preparation")
+    ap.add_argument("--set", action="append", default=[], help="extra --set for every run")
+    ap.add_argument("--ucs-k", type=float, default=None, help="UCS[MPa] = k (Ch Phi_c [MPa])^n: k")
+    ap.add_argument("--ucs-n", type=float, default=3.0, help="... and n")
+    a = ap.parse_args()
+
+    if not a.merge and (not a.cohesions or not a.pressures):
+        sys.exit("heleshaw_sweep: give --cohesions and --pressures (or --merge)")
+    if os.path.exists(a.out) and os.listdir(a.out):
+        sys.exit(f"heleshaw_sweep: {a.out} exists and is not empty; choose another --out (earlier results are kept)")
+    os.makedirs(a.out)
+    extra = []
+    for s in a.set:
+        extra += ["--set", s]
+    rows = []
+    t_start = time.time()
+    for d in a.merge:
+        rows += json.load(open(os.path.join(d, "fracture_sweep.json")))["rows"]
+    if a.merge:
+        a.cohesions = sorted({r["Ch_pa"] for r in rows})
+    for ch in ([] if a.merge else a.cohesions):
+        prep = os.path.join(a.out, f"prep_Ch{ch:g}")
+        cmd = [a.exe, "run", a.case, "--until-stage", a.prepared_stage, "--threads", str(a.threads), "--out", prep,
+               "--set", f"{a.cohesion_key}={ch:g}Pa"] + extra
+        t0 = time.time()
+        if run(cmd, prep + ".log") != 0:
+            print(f"preparation at Ch = {ch:g} Pa failed: see {prep}.log", file=sys.stderr)
+            continue
+        prep_s = time.time() - t0
+        ps = json.load(open(os.path.join(prep, "summary.json")))
+        m = ps["stages"][-1]["measurements"]
+        sigma, phi, zc, Phic = m["sigma_pa"], m.get("phi"), m["z_c"], m.get("Phi_c")
+        ucs = None
+        if a.ucs_k is not None and Phic:
+            ucs = 1e6 * a.ucs_k * (ch * Phic / 1e6) ** a.ucs_n
+        print(f"Ch = {ch:g} Pa: Sigma = {sigma:.4g} Pa, phi = {phi:.3f}, z_c = {zc:.2f}, Phi_c = {Phic:.3f}"
+              + (f", UCS (fit) = {ucs:.4g} Pa" if ucs is not None else "") + f" ({prep_s:.0f} s)", flush=True)
+        ck = os.path.join(prep, f"checkpoint_{a.prepared_stage}.h5")
+        for p in a.pressures:
+            d = os.path.join(a.out, f"inject_Ch{ch:g}_p{p:g}")
+            cmd = [a.exe, "run", a.case, "--restart", ck, "--threads", str(a.threads), "--out", d,
+                   "--set", f"{a.cohesion_key}={ch:g}Pa", "--set", f"{a.pressure_key}={p:g}Pa"] + extra
+            t0 = time.time()
+            rc = run(cmd, d + ".log")
+            wall = time.time() - t0
+            row = {"Ch_pa": ch, "ucs_fit_pa": ucs, "sigma_pa": sigma, "phi": phi, "z_c": zc, "Phi_c": Phic,
+                   "inlet_pressure_pa": p, "status": "failed", "wall_time_s": wall}
+            if rc == 0:
+                s = json.load(open(os.path.join(d, "summary.json")))
+                st = s["stages"][-1]
+                row.update({"status": s["status"], "fracture_area_cells": st.get("fracture_area_cells"),
+                            "fracture_area_m2": st.get("fracture_area_m2"),
+                            "open_clusters_after": st.get("open_clusters_after"),
+                            "largest_open_cluster_cells": st.get("largest_open_cluster_cells"),
+                            "inflow_rate_m3s": st.get("inflow_rate_m3s"),
+                            "outflow_over_inflow": st.get("outflow_over_inflow"),
+                            "max_fluid_speed_m_s": st.get("max_fluid_speed_m_s")})
+            else:
+                row["status"] = f"exit {rc} (see {d}.log)"
+            rows.append(row)
+            print(f"  p_i = {p:g} Pa: {row['status']}, fracture area {row.get('fracture_area_cells')} cells, "
+                  f"{wall:.0f} s", flush=True)
+    keys = ["Ch_pa", "ucs_fit_pa", "sigma_pa", "phi", "z_c", "Phi_c", "inlet_pressure_pa", "fracture_area_cells",
+            "fracture_area_m2", "open_clusters_after", "largest_open_cluster_cells", "inflow_rate_m3s",
+            "outflow_over_inflow", "max_fluid_speed_m_s", "status", "wall_time_s"]
+    with open(os.path.join(a.out, "fracture_sweep.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow(r)
+    json.dump({"case": a.case, "rows": rows, "wall_time_s": time.time() - t_start},
+              open(os.path.join(a.out, "fracture_sweep.json"), "w"), indent=1)
+
+    # Plot: one curve per Ch (gnuplot, as the rest of softsand's figures).
+    plot = ["set terminal pngcairo size 900,650", f"set output '{os.path.join(a.out, 'fracture_area.png')}'",
+            "set xlabel 'inlet pressure p_i (kPa)'", "set ylabel 'fracture area (grid cells of the slice)'",
+            "set title 'Fracture area against inlet pressure (" + os.path.basename(a.case) + ")' noenhanced",
+            "set key left top", "set grid"]
+    series = []
+    for ch in a.cohesions:
+        pts = [r for r in rows if r["Ch_pa"] == ch and r.get("fracture_area_cells") is not None]
+        if not pts:
+            continue
+        ucs = pts[0]["ucs_fit_pa"]
+        label = f"Ch = {ch / 1e3:g} kPa, Sigma = {pts[0]['sigma_pa'] / 1e3:.3g} kPa" + \
+            (f", UCS = {ucs / 1e3:.3g} kPa" if ucs is not None else "")
+        series.append((label, [(r["inlet_pressure_pa"] / 1e3, r["fracture_area_cells"]) for r in pts]))
+    if series:
+        plot.append("plot " + ", ".join(f"'-' using 1:2 with linespoints lw 2 title '{l}'" for l, _ in series))
+        for _, pts in series:
+            plot += [f"{x} {y}" for x, y in pts] + ["e"]
+        try:
+            subprocess.run(["gnuplot"], input="\n".join(plot) + "\n", text=True, check=True)
+        except (OSError, subprocess.CalledProcessError) as e:
+            print(f"no PNG: gnuplot failed ({e}); the table is in fracture_sweep.csv", file=sys.stderr)
+    print(f"sweep done in {time.time() - t_start:.0f} s: {a.out}/fracture_sweep.csv")
+
+
+if __name__ == "__main__":
+    main()
