@@ -20,6 +20,7 @@ add_library(softsand_app STATIC
   sweep.cpp
   verify.cpp
   verify_stability.cpp
+  verify_coupled_studies.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
 )
 add_dependencies(softsand_app softsand_version)

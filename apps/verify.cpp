@@ -144,6 +144,19 @@ std::optional<double> observed_order(const std::vector<RunResult>& runs, bool re
   return sxy / sxx;
 }
 
+bool order_ok(const Benchmark& b) {
+  if (!b.expected_order) return true;
+  return b.observed_order && std::abs(*b.observed_order - *b.expected_order) <= 0.3 * *b.expected_order;
+}
+
+bool benchmark_ok(const Benchmark& b) {
+  if (!order_ok(b)) return false;
+  if (!b.max_error) return true;
+  if (b.runs.empty()) return false;
+  const double e = b.runs.back().error;
+  return std::isfinite(e) && e <= *b.max_error;
+}
+
 Benchmark hertz_impact(bool quick) {
   Benchmark b;
   b.name = "hertz_impact";
@@ -352,21 +365,42 @@ std::string fmtg(double v) {
   return buf;
 }
 
-bool bench_ok(const verify::Benchmark& b) {
-  if (!b.expected_order) return true;
-  return b.observed_order && std::abs(*b.observed_order - *b.expected_order) <= 0.3 * *b.expected_order;
+bool bench_ok(const verify::Benchmark& b) { return verify::benchmark_ok(b); }
+
+double extra_of(const verify::RunResult& r, const std::string& key) {
+  for (const auto& kv : r.extra)
+    if (kv.first == key) return kv.second;
+  return NAN;
 }
 
-void output_benchmark(const fs::path& dir, const verify::Benchmark& b, json& doc, std::string& md) {
-  {
+// What output_benchmark writes besides verify.json and the console table (the coupled drag
+// study writes one table, CSV and plot for all its solid fractions instead).
+struct OutputParts {
+  bool md = true, csv = true, png = true;
+};
+
+void output_benchmark(const fs::path& dir, const verify::Benchmark& b, json& doc, std::string& md,
+                      OutputParts parts = {}) {
+  if (parts.md) {
     std::ostringstream m;
     m << "\n### " << b.name << "\n\n" << b.reference << ".\n\nExpected order: "
       << (b.expected_order ? fmtg(*b.expected_order) : std::string("none")) << "; observed: "
       << (b.observed_order ? fmtg(*b.observed_order) : std::string("none")) << (b.note.empty() ? "" : " (" + b.note + ")")
-      << ".\n\n| " << b.parameter << " | error | wall time (s) | steps | steps/s |\n|---|---|---|---|---|\n";
-    for (const auto& r : b.runs)
+      << ".";
+    if (b.max_error)
+      m << " Pass: error of the finest run below " << fmtg(*b.max_error) << " ("
+        << (bench_ok(b) ? "passed" : "FAILED") << ").";
+    m << "\n\n| " << b.parameter << " | error | wall time (s) | steps | steps/s |";
+    for (const auto& k : b.show) m << ' ' << k << " |";
+    m << "\n|---|---|---|---|---|";
+    for (std::size_t i = 0; i < b.show.size(); ++i) m << "---|";
+    m << '\n';
+    for (const auto& r : b.runs) {
       m << "| " << fmtg(r.h) << " | " << fmtg(r.error) << " | " << fmtg(r.wall_s) << " | " << fmtg(r.steps) << " | "
-        << fmtg(r.steps / std::max(r.wall_s, 1e-9)) << " |\n";
+        << fmtg(r.steps / std::max(r.wall_s, 1e-9)) << " |";
+      for (const auto& k : b.show) m << ' ' << fmtg(extra_of(r, k)) << " |";
+      m << '\n';
+    }
     md += m.str();
   }
   // Table.
@@ -396,7 +430,7 @@ void output_benchmark(const fs::path& dir, const verify::Benchmark& b, json& doc
   std::printf("  expected order %s, observed %s%s%s\n",
               b.expected_order ? fmtg(*b.expected_order).c_str() : "none",
               b.observed_order ? fmtg(*b.observed_order).c_str() : "none", b.note.empty() ? "" : "; ", b.note.c_str());
-  write_text_atomic(dir / (b.name + ".csv"), csv.str());
+  if (parts.csv) write_text_atomic(dir / (b.name + ".csv"), csv.str());
   // Plot: error against wall time.
   app::PlotSpec spec;
   spec.title = b.name + ": error against wall time";
@@ -410,7 +444,7 @@ void output_benchmark(const fs::path& dir, const verify::Benchmark& b, json& doc
     if (r.error > 0 && r.wall_s > 0) s.x.push_back(r.wall_s), s.y.push_back(r.error);
   spec.series.push_back(s);
   std::string why;
-  if (!s.x.empty() && !app::write_png_plot(dir / (b.name + ".png"), spec, &why))
+  if (parts.png && !s.x.empty() && !app::write_png_plot(dir / (b.name + ".png"), spec, &why))
     std::printf("  (no plot: %s)\n", why.c_str());
   json jb;
   jb["name"] = b.name;
@@ -419,7 +453,9 @@ void output_benchmark(const fs::path& dir, const verify::Benchmark& b, json& doc
   jb["expected_order"] = opt_num(b.expected_order);
   jb["observed_order"] = opt_num(b.observed_order);
   jb["note"] = b.note;
-  jb["order_ok"] = bench_ok(b);
+  jb["order_ok"] = verify::order_ok(b);
+  jb["ok"] = bench_ok(b);
+  jb["max_error"] = opt_num(b.max_error);
   // Orders between successive runs (the fit above is over all of them).
   json local = json::array();
   for (std::size_t i = 1; i < b.runs.size(); ++i) {
@@ -509,6 +545,151 @@ void output_stability(const fs::path& dir, const std::vector<verify::StabilityCa
   write_text_atomic(dir / "stability.csv", csv.str());
 }
 
+// The drag study: one verify.json benchmark per solid fraction, and one table (signed
+// error and wall time by solid fraction and resolution), CSV and error-against-wall-time
+// plot for all of them.
+void output_drag(const fs::path& dir, const std::vector<verify::Benchmark>& bs, json& doc, std::string& md) {
+  for (const auto& b : bs) output_benchmark(dir, b, doc, md, {false, false, false});
+  std::vector<double> ds;
+  for (const auto& b : bs)
+    for (const auto& r : b.runs)
+      if (std::find(ds.begin(), ds.end(), r.h) == ds.end()) ds.push_back(r.h);
+  std::sort(ds.begin(), ds.end());
+  std::ostringstream m;
+  m << "\n### coupled_drag\n\nZick & Homsy (1982) dimensionless drag K = F / (6 pi mu a U) of a simple cubic array "
+       "of spheres at solid fraction c: one fixed sphere in a periodic cube, Stokes flow (Re ~ 1e-3) driven by a "
+       "body force, PSM Noble-Torczynski with TRT, tau = 1, run to a steady force. Each cell: signed error "
+       "K/K_ZH - 1 and wall time (s) of the run; columns: cells per sphere diameter. Pass: |error| of the finest run "
+       "below the bound. verify.json: benchmarks coupled_drag_c*; error against wall time: coupled_drag.png.\n\n"
+       "| c (K_ZH) |";
+  for (double d : ds) m << ' ' << fmtg(d) << " |";
+  m << " observed order | bound | pass |\n|---|";
+  for (std::size_t i = 0; i < ds.size(); ++i) m << "---|";
+  m << "---|---|---|\n";
+  std::ostringstream csv;
+  csv << "c,resolution,error,signed_error,K,K_ref,wall_s,steps,period_cells,reynolds,converged\n";
+  app::PlotSpec spec;
+  spec.title = "coupled_drag: simple cubic array vs Zick & Homsy, error against wall time";
+  spec.xlabel = "wall time (s)";
+  spec.ylabel = "|K/K_ZH - 1| (-)";
+  spec.logx = spec.logy = true;
+  for (const auto& b : bs) {
+    const double c = std::stod(b.name.substr(b.name.find("_c") + 2));
+    char head[64];
+    std::snprintf(head, sizeof head, "%.3f (%.3f)", c, b.runs.empty() ? NAN : extra_of(b.runs.front(), "K_ref"));
+    m << "| " << head << " |";
+    app::PlotSeries ps;
+    ps.title = "c = " + fmtg(c) + " (" + fmtg(b.runs.empty() ? 0 : b.runs.front().h) + " to " +
+               fmtg(b.runs.empty() ? 0 : b.runs.back().h) + " cells/d)";
+    ps.style = "linespoints";
+    for (double d : ds) {
+      const auto it = std::find_if(b.runs.begin(), b.runs.end(), [&](const auto& r) { return r.h == d; });
+      if (it == b.runs.end()) {
+        m << " |";
+        continue;
+      }
+      const double se = extra_of(*it, "signed_error");
+      char cell[64];
+      std::snprintf(cell, sizeof cell, " %+.1f%% (%.2g s)%s |", 100 * se, it->wall_s,
+                    std::isfinite(it->error) ? "" : " not converged");
+      m << cell;
+      csv << fmtg(c) << ',' << fmtg(d) << ',' << fmtg(it->error) << ',' << fmtg(se) << ','
+          << fmtg(extra_of(*it, "K")) << ',' << fmtg(extra_of(*it, "K_ref")) << ',' << fmtg(it->wall_s) << ','
+          << fmtg(it->steps) << ',' << fmtg(extra_of(*it, "period_cells")) << ',' << fmtg(extra_of(*it, "reynolds"))
+          << ',' << fmtg(extra_of(*it, "converged")) << '\n';
+      if (it->error > 0 && it->wall_s > 0) ps.x.push_back(it->wall_s), ps.y.push_back(it->error);
+    }
+    m << ' ' << (b.observed_order ? fmtg(*b.observed_order) : std::string("none")) << " | "
+      << (b.max_error ? fmtg(*b.max_error) : std::string("-")) << " | " << (bench_ok(b) ? "yes" : "**no**") << " |\n";
+    if (!ps.x.empty()) spec.series.push_back(ps);
+  }
+  m << "\n" << (bs.empty() ? std::string() : bs.front().note) << ".\n";
+  md += m.str();
+  write_text_atomic(dir / "coupled_drag.csv", csv.str());
+  std::string why;
+  if (!spec.series.empty() && !app::write_png_plot(dir / "coupled_drag.png", spec, &why))
+    std::printf("  (no plot: %s)\n", why.c_str());
+}
+
+// ten Cate settling: the benchmark, plus the trajectories (CSV) and the settling speed
+// against time (PNG) with the measured terminal speed.
+void output_settling(const fs::path& dir, const verify::SettlingStudy& st, json& doc, std::string& md) {
+  const verify::Benchmark& b = st.bench;
+  output_benchmark(dir, b, doc, md);
+  std::ostringstream csv;
+  csv << "resolution,time_s,height_m,speed_m_per_s\n";
+  app::PlotSpec spec;
+  spec.title = b.name + ": settling speed against time";
+  spec.xlabel = "time (s)";
+  spec.ylabel = "settling speed (m/s)";
+  double t_end = 0;
+  for (const auto& tr : st.trajectories) {
+    app::PlotSeries ps;
+    ps.title = fmtg(tr.cells_per_diameter) + " cells per diameter";
+    for (std::size_t i = 0; i < tr.time.size(); ++i) {
+      csv << fmtg(tr.cells_per_diameter) << ',' << fmtg(tr.time[i]) << ',' << fmtg(tr.height[i]) << ','
+          << fmtg(tr.speed[i]) << '\n';
+      ps.x.push_back(tr.time[i]);
+      ps.y.push_back(tr.speed[i]);
+      t_end = std::max(t_end, tr.time[i]);
+    }
+    spec.series.push_back(ps);
+  }
+  if (!b.runs.empty() && t_end > 0) {
+    app::PlotSeries ref;
+    ref.title = "ten Cate et al. (2002), measured terminal speed";
+    const double u = extra_of(b.runs.front(), "u_reference");
+    ref.x = {0, t_end};
+    ref.y = {u, u};
+    spec.series.push_back(ref);
+  }
+  write_text_atomic(dir / (b.name + "_trajectory.csv"), csv.str());
+  std::string why;
+  if (t_end > 0 && !app::write_png_plot(dir / (b.name + "_speed.png"), spec, &why))
+    std::printf("  (no plot: %s)\n", why.c_str());
+  md += "\nSettling speed against time: " + b.name + "_speed.png (data: " + b.name + "_trajectory.csv).\n";
+}
+
+void output_stiff(const std::vector<verify::StiffVerdict>& vs, json& doc, std::string& md) {
+  std::ostringstream m;
+  m << "\n### coupled_stiff\n\nThe paper's fluid (1000 kg/m^3, 0.1 cP) at 6 cells per mean grain diameter "
+       "(1.15 mm) with a Hele-Shaw inlet pressure, in acoustic scaling at Mach 0.1 of the Bernoulli speed "
+       "(coupling::stiff_case). Pass: refused up front with the reason and the resolution or viscosity that would "
+       "be needed; an accepted unstable setup is a failure.\n\n"
+       "| operator | inlet (Pa) | tau - 1/2 | cell Reynolds | verdict | stable at | pass |\n"
+       "|---|---|---|---|---|---|---|\n";
+  std::printf("\ncoupled_stiff  (0.1 cP at 6 cells per diameter, Hele-Shaw inlet pressure)\n");
+  for (const auto& v : vs) {
+    m << "| " << v.collision << " | " << fmtg(v.pressure) << " | " << fmtg(v.tau - 0.5) << " | "
+      << fmtg(v.cell_reynolds) << " | " << (v.refused ? "refused: " + v.reason : std::string("accepted")) << " | dx <= "
+      << fmtg(v.dx_for_stability) << " m (" << fmtg(v.cells_per_diameter_for_stability)
+      << " cells per diameter) or mu >= " << fmtg(v.viscosity_for_stability) << " Pa s | "
+      << (v.ok ? "yes" : "**no**") << " |\n";
+    std::printf("  %s: %s%s\n", v.collision.c_str(), v.refused ? "refused: " : "ACCEPTED", v.reason.c_str());
+    json j;
+    j["collision"] = v.collision;
+    j["pressure_pa"] = num(v.pressure);
+    j["viscosity_pa_s"] = num(v.viscosity);
+    j["cells_per_diameter"] = num(v.cells_per_diameter);
+    j["tau"] = num(v.tau);
+    j["mach"] = num(v.mach);
+    j["cell_reynolds"] = num(v.cell_reynolds);
+    j["refused"] = v.refused;
+    j["reason"] = v.reason;
+    j["dx_for_stability_m"] = num(v.dx_for_stability);
+    j["cells_per_diameter_for_stability"] = num(v.cells_per_diameter_for_stability);
+    j["viscosity_for_stability_pa_s"] = num(v.viscosity_for_stability);
+    j["text"] = v.text;
+    j["ok"] = v.ok;
+    j["wall_s"] = num(v.wall_s);
+    doc["coupled_stiff"].push_back(j);
+  }
+  m << "\nThe full reports:\n\n```\n";
+  for (const auto& v : vs) m << v.text;
+  m << "```\n";
+  md += m.str();
+}
+
 }  // namespace
 
 int run_verify(const Options& o, int threads) {
@@ -518,15 +699,18 @@ int run_verify(const Options& o, int threads) {
   fs::create_directories(dir, ec);
   if (ec) throw IoError("verify: cannot create " + dir.string() + ": " + ec.message());
 
-  const std::vector<std::string> names = {"hertz_impact", "cohesive_pair", "poiseuille_bgk", "poiseuille_trt",
-                                          "taylor_green",  "stability_dem", "stability_lbm"};
+  const std::vector<std::string> names = {"hertz_impact",         "cohesive_pair",    "poiseuille_bgk",
+                                          "poiseuille_trt",       "taylor_green",     "coupled_drag",
+                                          "coupled_permeability", "coupled_settling", "coupled_stiff",
+                                          "stability_dem",        "stability_lbm"};
   const std::string only = o.positional.empty() ? std::string() : o.positional[0];
   auto selected = [&](const std::string& n) { return only.empty() || n.rfind(only, 0) == 0; };
   if (!only.empty() && std::none_of(names.begin(), names.end(), selected)) {
     std::string list;
     for (const auto& n : names) list += " " + n;
     throw InputError("verify: unknown benchmark '" + only + "'; known (a prefix selects several):" + list +
-                     " (stability: both stability studies, poiseuille: both operators)");
+                     " (stability: both stability studies, poiseuille: both operators, coupled: the four coupled "
+                     "studies)");
   }
   std::printf("softsand verify%s: %d threads, output in %s\n", o.quick ? " --quick" : "", threads, dir.string().c_str());
 
@@ -535,6 +719,7 @@ int run_verify(const Options& o, int threads) {
   doc["threads"] = threads;
   doc["benchmarks"] = json::array();
   doc["stability"] = json::array();
+  doc["coupled_stiff"] = json::array();
   bool ok = true;
   std::string md = std::string("# softsand verify") + (o.quick ? " --quick" : "") + "\n";
   std::vector<verify::Benchmark> benches;
@@ -549,6 +734,42 @@ int run_verify(const Options& o, int threads) {
       ok = false;
       std::printf("  ** %s: observed order does not match the expected one\n", b.name.c_str());
     }
+  }
+
+  // Coupled LBM-DEM studies.
+  std::vector<verify::Benchmark> coupled;
+  if (selected("coupled_drag")) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto drag = verify::coupled_drag(o.quick);
+    output_drag(dir, drag, doc, md);
+    coupled.insert(coupled.end(), drag.begin(), drag.end());
+    std::printf("  coupled_drag: %.1f s\n",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  if (selected("coupled_permeability")) {
+    coupled.push_back(verify::coupled_permeability(o.quick));
+    output_benchmark(dir, coupled.back(), doc, md);
+  }
+  if (selected("coupled_settling"))
+    for (const auto& st : verify::coupled_settling(o.quick)) {
+      output_settling(dir, st, doc, md);
+      coupled.push_back(st.bench);
+    }
+  for (const auto& b : coupled)
+    if (!bench_ok(b)) {
+      ok = false;
+      std::printf("  ** %s: the finest run's error %s exceeds its bound %s\n", b.name.c_str(),
+                  b.runs.empty() ? "(none)" : fmtg(b.runs.back().error).c_str(),
+                  b.max_error ? fmtg(*b.max_error).c_str() : "-");
+    }
+  if (selected("coupled_stiff")) {
+    const auto vs = verify::coupled_stiff();
+    output_stiff(vs, doc, md);
+    for (const auto& v : vs)
+      if (!v.ok) {
+        ok = false;
+        std::printf("  ** coupled_stiff (%s): not refused with a reason\n", v.collision.c_str());
+      }
   }
 
   std::vector<verify::StabilityCase> cases;
@@ -583,6 +804,12 @@ int run_verify(const Options& o, int threads) {
   doc["ok"] = ok;
   doc["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   write_json_atomic(dir / "verify.json", doc);
+  {
+    char line[160];
+    std::snprintf(line, sizeof line, "\nWall time of this verify: %.1f s on %d threads.\n", doc["wall_s"].get<double>(),
+                  threads);
+    md += line;
+  }
   write_text_atomic(dir / "summary.md", md);
   std::printf("\nverify: %s in %.1f s; %s\n", ok ? "all checks passed" : "CHECKS FAILED", doc["wall_s"].get<double>(),
               (dir / "verify.json").string().c_str());

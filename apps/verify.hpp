@@ -14,6 +14,21 @@
 //   poiseuille_bgk  body-force Poiseuille channel, BGK tau = 0.9, over H; expected order 2.
 //   poiseuille_trt  the same with TRT Lambda = 3/16: exact to round-off, no order fitted.
 //   taylor_green    2-D Taylor-Green decay rate (BGK tau = 0.8) over N; expected order 2.
+// Coupled LBM-DEM studies (coupling/verify_coupled.hpp; --only coupled selects all four):
+//   coupled_drag    drag K on a fixed sphere in a periodic simple cubic array in Stokes flow
+//                   (PSM Noble-Torczynski, TRT tau = 1) against Zick & Homsy (1982), one
+//                   benchmark per solid fraction c = 0.064 (full only), 0.125, 0.216, 0.343
+//                   over 6, 8, 12, 16 cells per diameter (quick: 6, 8); error = |K/K_ZH - 1|,
+//                   the signed value alongside. Pass: the finest run within max_error.
+//   coupled_permeability  a fixed jittered-FCC pack at porosity 0.4 against Kozeny-Carman
+//                   over 8, 12, 16 cells per diameter (quick: 8); error = |k/k_KC - 1|.
+//   coupled_settling  ten Cate et al. (2002) settling sphere, terminal speed against the
+//                   measured one: fluid E2 over 6, 8, 12 cells per diameter, E1, E3 and E4
+//                   at 8 (quick: E2 at 6); pass: |error| of the finest run below 10%.
+//   coupled_stiff   the paper's 0.1 cP fluid at 6 cells per diameter with a Hele-Shaw inlet
+//                   pressure of 3 kPa (regularized and TRT): passes when it is refused with
+//                   a reason and the resolution/viscosity that would be needed; an accepted
+//                   unstable setup fails.
 // Stability envelope (--only stability, stability_dem, stability_lbm): DEM pair impacts and
 // a small dense cohesive pack over Young 1e6..1e10 Pa, Ch 0..3e7 Pa, e 0.01..1,
 // dt 0.05..1 t_R and the automatic dt, impact speeds 0.1..10 m/s; LBM 3-D Taylor-Green
@@ -53,8 +68,15 @@ struct Benchmark {
   std::optional<double> expected_order;
   std::optional<double> observed_order;
   std::string note;                 // e.g. "exact to round-off"
+  std::optional<double> max_error;  // pass criterion on the error of the finest (last) run
+  std::vector<std::string> show;    // keys of RunResult::extra shown in summary.md too
   std::vector<RunResult> runs;
 };
+
+// True when the observed order meets the expected one (within 30%) and the last run's
+// error is within max_error (each only when set).
+bool benchmark_ok(const Benchmark& b);
+bool order_ok(const Benchmark& b);  // the order part alone
 
 // Least-squares slope of log(error) against log(h_eff), h_eff = h for dt and 1/h for a
 // resolution; nullopt with fewer than two errors above `floor`.
@@ -87,6 +109,41 @@ StabilityCase lbm_case(int kind /* 0 bgk, 1 trt, 2 regularized */, double tau, d
 
 std::vector<StabilityCase> stability_dem(bool quick);
 std::vector<StabilityCase> stability_lbm(bool quick);
+
+// --- coupled studies (verify_coupled_studies.cpp) -----------------------------------------
+
+// Drag on a simple cubic array: one benchmark per solid fraction (name coupled_drag_c<c>),
+// h = cells per diameter; extra: signed_error, K, K_ref, period_cells, reynolds, converged.
+// A run that does not reach a steady force has error NaN (null in verify.json) and fails.
+std::vector<Benchmark> coupled_drag(bool quick);
+// Permeability against Kozeny-Carman; h = cells per diameter; extra: ratio (k/k_KC),
+// porosity, spheres, period_cells, converged.
+Benchmark coupled_permeability(bool quick);
+
+struct SettlingRun {
+  double cells_per_diameter = 0;
+  std::vector<double> time, height, speed;  // trajectory (s, m above the bottom, m/s)
+};
+struct SettlingStudy {
+  Benchmark bench;                  // name coupled_settling_E<fluid>; extra: signed_error,
+                                    // u_terminal, u_reference, tau, dt
+  std::vector<SettlingRun> trajectories;
+};
+// ten Cate et al. (2002): one study per fluid.
+std::vector<SettlingStudy> coupled_settling(bool quick);
+
+struct StiffVerdict {
+  std::string collision;
+  double pressure = 0, viscosity = 0, cells_per_diameter = 0;
+  double tau = 0, mach = 0, cell_reynolds = 0;
+  bool refused = false;
+  double dx_for_stability = 0, cells_per_diameter_for_stability = 0, viscosity_for_stability = 0;
+  std::string reason;               // the refusal (first error issue) or "accepted"
+  std::string text;                 // the full report of coupling::stiff_case
+  bool ok = false;                  // refused with a reason (an accepted unstable setup fails)
+  double wall_s = 0;
+};
+std::vector<StiffVerdict> coupled_stiff();
 
 }  // namespace verify
 }  // namespace softsand::app

@@ -1,11 +1,17 @@
 // `softsand verify` at library level (apps/verify.hpp): the quick Hertz convergence order,
 // the exact TRT Poiseuille, the order fit, and stability runs that must be stopped by the
-// watchdog (exit code 3 semantics) with a cause, or be stable at the automatic time step.
+// watchdog (exit code 3 semantics) with a cause, or be stable at the automatic time step;
+// the quick coupled studies through run_verify (verify.json).
 #include "apps/verify.hpp"
 
 #include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
 
 using namespace softsand::app::verify;
 
@@ -72,4 +78,60 @@ TEST_CASE("verify: LBM BGK at tau = 0.5 + 1e-5, Mach 0.3 is stopped; tau = 0.5 i
   const StabilityCase s = lbm_case(2, 0.6, 0.1, true);
   CHECK(s.outcome == "stable");
   CHECK_FALSE(s.silent_failure);
+}
+
+TEST_CASE("verify --quick --only coupled: the coupled studies in verify.json") {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / ("softsand_verify_coupled_" + std::to_string(getpid()));
+  fs::remove_all(out);
+  softsand::app::Options o;
+  o.command = "verify";
+  o.quick = true;
+  o.out_dir = out.string();
+  o.positional = {"coupled"};
+  const int rc = softsand::app::run_verify(o, 2);
+  CHECK(rc == 0);
+  std::ifstream in(out / "verify.json");
+  REQUIRE(in);
+  const nlohmann::json doc = nlohmann::json::parse(in);
+  auto bench = [&](const std::string& name) -> const nlohmann::json* {
+    for (const auto& b : doc["benchmarks"])
+      if (b["name"] == name) return &b;
+    return nullptr;
+  };
+  for (const char* name : {"coupled_drag_c0.125", "coupled_drag_c0.216", "coupled_drag_c0.343",
+                           "coupled_permeability", "coupled_settling_E2"}) {
+    CAPTURE(name);
+    const nlohmann::json* b = bench(name);
+    REQUIRE(b != nullptr);
+    REQUIRE_FALSE((*b)["runs"].empty());
+    for (const auto& r : (*b)["runs"]) {
+      REQUIRE(r["error"].is_number());  // null when not finite or not converged
+      CHECK(std::isfinite(r["error"].get<double>()));
+      CHECK(r["wall_s"].get<double>() > 0);
+    }
+    CHECK((*b)["ok"].get<bool>());
+  }
+  // Drag at c = 0.125 and 8 cells per diameter: K/K_ZH - 1 = -13.6% (PSM, TRT tau = 1;
+  // coupling/README.md); the bound fails if the drag degrades by a few percent.
+  const nlohmann::json* d = bench("coupled_drag_c0.125");
+  REQUIRE(d != nullptr);
+  bool found = false;
+  for (const auto& r : (*d)["runs"])
+    if (r["resolution"].get<double>() == 8) {
+      found = true;
+      CHECK(std::abs(r["signed_error"].get<double>()) < 0.16);
+      CHECK(r["signed_error"].get<double>() < 0);  // PSM penetration: below Zick & Homsy
+    }
+  CHECK(found);
+  // The stiff 0.1 cP case is refused with a reason and the needed resolution.
+  REQUIRE(doc["coupled_stiff"].size() == 2);
+  for (const auto& v : doc["coupled_stiff"]) {
+    CHECK(v["refused"].get<bool>());
+    CHECK(v["ok"].get<bool>());
+    CHECK_FALSE(v["reason"].get<std::string>().empty());
+    CHECK(v["cells_per_diameter_for_stability"].get<double>() > 6);
+  }
+  CHECK(fs::exists(out / "coupled_drag.png") == fs::exists(out / "coupled_settling_E2.png"));
+  fs::remove_all(out);
 }
