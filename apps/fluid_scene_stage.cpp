@@ -253,6 +253,24 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
       const std::string png = "fracture_" + s.name + ".png";
       coupling::write_fracture_png(ctx.dir / png, after, &fl.fracture_baseline(), fl.spec().fracture->image_scale);
       entry["fracture_image"] = png;
+      // The same slice for ParaView, on the fracture grid: coverage, and the class of each
+      // cell (0 grain, 1 fluid in pores, 2 open before injection, 3 opened by it).
+      const FractureSpec& fs = *fl.spec().fracture;
+      ImageData img;
+      img.cells = {after.nx, after.ny, 1};
+      const Vec3 h = (fs.hi - fs.lo).cwiseQuotient(Vec3(fs.cells[0], fs.cells[1], fs.cells[2]));
+      img.origin = {fs.lo.x(), fs.lo.y(), fs.lo.z() + fs.slice * h.z()};
+      img.spacing = {h.x(), h.y(), h.z()};
+      img.cell_data = {DataArray{"coverage", 1, after.coverage}};
+      IntArray cls{"fracture_class", {}};
+      const auto& before = fl.fracture_baseline().cls;
+      for (std::size_t c = 0; c < after.cls.size(); ++c) {
+        const bool open = after.cls[c] == coupling::CellClass::open_fluid;
+        const bool was_open = before[c] == coupling::CellClass::open_fluid;
+        cls.values.push_back(open ? (was_open ? 2 : 3) : after.cls[c] == coupling::CellClass::fluid ? 1 : 0);
+      }
+      img.cell_ints = {cls};
+      write_vti(ctx.dir / ("fracture_" + s.name + ".vti"), img);
     }
   }
   // The paper's figures of the last fluid stage, at the top of summary.json.

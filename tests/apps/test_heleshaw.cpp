@@ -103,6 +103,7 @@ TEST_CASE("heleshaw: miniature injection keeps grains in, balances mass, fractur
     for (const char* k : {"fracture_area_cells", "fracture_area_m2", "sigma_pa", "inlet_pressure_pa", "inflow_rate_m3s"})
       CHECK_MESSAGE(s.contains(k), "summary lacks " << k);
     CHECK(fs::exists(dir / "fracture_inject.png"));
+    CHECK(fs::exists(dir / "fracture_inject.vti"));
     CHECK(fs::exists(dir / "fluid_slice.pvd"));
   }
   const double p_low = summary(low)["inlet_pressure_pa"], p_high = summary(high)["inlet_pressure_pa"];
