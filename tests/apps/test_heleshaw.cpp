@@ -118,28 +118,32 @@ TEST_CASE("heleshaw: miniature injection keeps grains in, balances mass, fractur
   const double q_low = summary(low)["inflow_rate_m3s"], q_high = summary(high)["inflow_rate_m3s"];
   CHECK(q_high / q_low > 9.0);
 
-  // SIGINT in the middle of the injection: the checkpoint holds the coupled state
-  // (populations, solid fractions, hydrodynamic forces, pressures, fracture baseline), and
-  // the restarted run ends with the same fluid time series, byte for byte.
+  // SIGINT in the middle of the injection, run on 1 thread: the checkpoint holds the coupled
+  // state (populations, solid fractions, hydrodynamic forces, pressures, fracture
+  // baseline), and the run restarted on 2 threads ends with the same fluid time series,
+  // byte for byte, as the uninterrupted 2-thread run.
   const fs::path cut = out / "cut";
   const std::string cmd = "timeout --preserve-status -s INT 3 " + exe() + " run " + mini() + " --restart '" +
-                          prep.string() + "' --set stages.3.pressures.0.value=10kPa --threads 2 --out '" +
+                          prep.string() + "' --set stages.3.pressures.0.value=10kPa --threads 1 --out '" +
                           cut.string() + "' >/dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   REQUIRE(WIFEXITED(status));
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
   if (WEXITSTATUS(status) == 130) {
     REQUIRE(fs::exists(cut / "checkpoint_interrupted.h5"));
     REQUIRE(run("run " + mini() + " --restart '" + (cut / "checkpoint_interrupted.h5").string() +
                 "' --set stages.3.pressures.0.value=10kPa --threads 2 --out '" + (out / "resumed").string() + "'") == 0);
-    auto slurp = [](const fs::path& p) {
-      std::ifstream in(p);
-      return std::string(std::istreambuf_iterator<char>(in), {});
-    };
     CHECK(slurp(out / "resumed" / "fluid_inject.csv") == slurp(high / "fluid_inject.csv"));
     CHECK(summary(out / "resumed")["fracture_area_cells"] == summary(high)["fracture_area_cells"]);
   } else {
-    // The whole injection took less than 3 s: nothing to interrupt on this machine.
-    MESSAGE("injection finished before the interrupt (exit " << WEXITSTATUS(status) << "): restart not checked");
+    // The whole injection took less than 3 s: nothing was interrupted; 1 and 2 threads
+    // must still agree.
+    REQUIRE(WEXITSTATUS(status) == 0);
+    MESSAGE("injection finished before the interrupt: restart not checked, thread independence is");
+    CHECK(slurp(cut / "fluid_inject.csv") == slurp(high / "fluid_inject.csv"));
   }
   fs::remove_all(out);
 }
