@@ -27,6 +27,47 @@ def run(cmd, log):
     return rc
 
 
+KEYS = ["Ch_pa", "ucs_fit_pa", "sigma_pa", "phi", "z_c", "Phi_c", "inlet_pressure_pa", "fracture_area_cells",
+        "fracture_area_m2", "fracture_new_open_cells", "open_clusters_after", "largest_open_cluster_cells",
+        "inflow_rate_m3s", "outflow_over_inflow", "max_fluid_speed_m_s", "status", "wall_time_s"]
+
+
+def write_table(out, rows, case=None, wall=None):
+    """The table so far (rewritten after every run: an interrupted sweep keeps what finished)."""
+    with open(os.path.join(out, "fracture_sweep.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=KEYS, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow(r)
+    with open(os.path.join(out, "fracture_sweep.json"), "w") as f:
+        json.dump({"case": case, "rows": rows, "wall_time_s": wall}, f, indent=1)
+
+
+def prep_figures(prep, ch, a):
+    m = json.load(open(os.path.join(prep, "summary.json")))["stages"][-1]["measurements"]
+    ucs = 1e6 * a.ucs_k * (ch * m["Phi_c"] / 1e6) ** a.ucs_n if a.ucs_k is not None and m.get("Phi_c") else None
+    return m["sigma_pa"], m.get("phi"), m["z_c"], m.get("Phi_c"), ucs
+
+
+def collect(d, a):
+    """Rows of the finished injections in sweep folder d."""
+    rows = []
+    for name in sorted(os.listdir(d)):
+        if not name.startswith("inject_Ch") or not os.path.exists(os.path.join(d, name, "summary.json")):
+            continue
+        ch_s, p_s = name[len("inject_Ch"):].split("_p")
+        ch, p = float(ch_s), float(p_s)
+        s = json.load(open(os.path.join(d, name, "summary.json")))
+        if s["status"] != "completed":
+            continue
+        sigma, phi, zc, Phic, ucs = prep_figures(os.path.join(d, f"prep_Ch{ch_s}"), ch, a)
+        st = s["stages"][-1]
+        rows.append({"Ch_pa": ch, "ucs_fit_pa": ucs, "sigma_pa": sigma, "phi": phi, "z_c": zc, "Phi_c": Phic,
+                     "inlet_pressure_pa": p, "status": s["status"], "wall_time_s": st.get("wall_time_s"),
+                     **{k: st.get(k) for k in KEYS if k in st}})
+    return rows
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("case")
@@ -35,6 +76,8 @@ def main():
     ap.add_argument("--merge", nargs="+", default=[], help="combine the tables of earlier sweep folders (run "
                     "in parallel, e.g. one per Ch) into --out instead of running")
     ap.add_argument("--out", required=True)
+    ap.add_argument("--collect", nargs="+", default=[], help="rebuild the table from the run folders of earlier "
+                    "sweeps (prep_Ch*/, inject_Ch*_p*/), e.g. of an interrupted one, into --out")
     ap.add_argument("--exe", default="build/apps/softsand")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--cohesion-key", default="stages.1.cohesion")
@@ -45,7 +88,9 @@ def main():
     ap.add_argument("--ucs-n", type=float, default=3.0, help="... and n")
     a = ap.parse_args()
 
-    if not a.merge and (not a.cohesions or not a.pressures):
+    if a.collect:
+        a.merge = a.merge or []
+    if not a.merge and not a.collect and (not a.cohesions or not a.pressures):
         sys.exit("heleshaw_sweep: give --cohesions and --pressures (or --merge)")
     if os.path.exists(a.out) and os.listdir(a.out):
         sys.exit(f"heleshaw_sweep: {a.out} exists and is not empty; choose another --out (earlier results are kept)")
@@ -57,9 +102,11 @@ def main():
     t_start = time.time()
     for d in a.merge:
         rows += json.load(open(os.path.join(d, "fracture_sweep.json")))["rows"]
-    if a.merge:
+    for d in a.collect:
+        rows += collect(d, a)
+    if a.merge or a.collect:
         a.cohesions = sorted({r["Ch_pa"] for r in rows})
-    for ch in ([] if a.merge else a.cohesions):
+    for ch in ([] if (a.merge or a.collect) else a.cohesions):
         prep = os.path.join(a.out, f"prep_Ch{ch:g}")
         cmd = [a.exe, "run", a.case, "--until-stage", a.prepared_stage, "--threads", str(a.threads), "--out", prep,
                "--set", f"{a.cohesion_key}={ch:g}Pa"] + extra
@@ -91,6 +138,7 @@ def main():
                 st = s["stages"][-1]
                 row.update({"status": s["status"], "fracture_area_cells": st.get("fracture_area_cells"),
                             "fracture_area_m2": st.get("fracture_area_m2"),
+                            "fracture_new_open_cells": st.get("fracture_new_open_cells"),
                             "open_clusters_after": st.get("open_clusters_after"),
                             "largest_open_cluster_cells": st.get("largest_open_cluster_cells"),
                             "inflow_rate_m3s": st.get("inflow_rate_m3s"),
@@ -99,18 +147,10 @@ def main():
             else:
                 row["status"] = f"exit {rc} (see {d}.log)"
             rows.append(row)
+            write_table(a.out, rows)
             print(f"  p_i = {p:g} Pa: {row['status']}, fracture area {row.get('fracture_area_cells')} cells, "
                   f"{wall:.0f} s", flush=True)
-    keys = ["Ch_pa", "ucs_fit_pa", "sigma_pa", "phi", "z_c", "Phi_c", "inlet_pressure_pa", "fracture_area_cells",
-            "fracture_area_m2", "open_clusters_after", "largest_open_cluster_cells", "inflow_rate_m3s",
-            "outflow_over_inflow", "max_fluid_speed_m_s", "status", "wall_time_s"]
-    with open(os.path.join(a.out, "fracture_sweep.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
-        w.writeheader()
-        for r in rows:
-            w.writerow(r)
-    json.dump({"case": a.case, "rows": rows, "wall_time_s": time.time() - t_start},
-              open(os.path.join(a.out, "fracture_sweep.json"), "w"), indent=1)
+    write_table(a.out, rows, a.case, time.time() - t_start)
 
     # Plot: one curve per Ch (gnuplot, as the rest of softsand's figures).
     plot = ["set terminal pngcairo size 900,650", f"set output '{os.path.join(a.out, 'fracture_area.png')}'",
