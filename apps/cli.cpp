@@ -25,12 +25,16 @@ refused unless --overwrite is given. --restart continues from a checkpoint of th
 
 The verification suite: error against wall time for references with known answers (Hertz
 impact over time steps, cohesive pair equilibrium, Poiseuille and Taylor-Green over
-resolutions) with the observed order of convergence, and the stability envelope (stiff,
+resolutions; the coupled studies: drag on a simple cubic array against Zick & Homsy over
+solid fractions and 6-16 cells per diameter, permeability against Kozeny-Carman, the
+settling sphere of ten Cate et al. 2002, and the verdict on the paper's stiff 0.1 cP fluid)
+with the observed order of convergence, and the stability envelope (stiff,
 strongly damped, strongly cohesive, fast DEM cases; lattice tau down to 0.5 + 1e-5 and Mach
 up to 0.3): every run must be stable or stopped by the watchdog, never silently wrong.
 Writes per benchmark a CSV and a PNG of error against wall time, stability.csv, verify.json
 and summary.md into DIR (default runs/verify). --only takes a benchmark name or prefix
-(hertz_impact, cohesive_pair, poiseuille, taylor_green, stability_dem, stability_lbm).
+(hertz_impact, cohesive_pair, poiseuille, taylor_green, coupled or coupled_drag,
+coupled_permeability, coupled_settling, coupled_stiff, stability_dem, stability_lbm).
 Exit code 1 when an order misses its expected value or a silent failure was found.
 )";
   if (topic == "sweep")
