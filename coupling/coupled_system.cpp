@@ -101,17 +101,27 @@ CoupledSystem::CoupledSystem(std::unique_ptr<dem::DemSystem> owned, dem::DemSyst
 }
 
 void CoupledSystem::lbm_step() {
+  // lbm::step with the PSM kernels (psm_stream_collide: the branch-free dense one, the
+  // exact per-entry one for cells with two or more entries), then the swap.
   const PsmTables tables = map_.tables();
+  const PsmDenseTables dense = map_.dense_tables();
   const bool forced = force_lattice_[0] != 0 || force_lattice_[1] != 0 || force_lattice_[2] != 0;
+  if (!lat_->finalized()) lat_->finalize();
   std::visit(
       [&](const auto& base) {
         using Base = std::decay_t<decltype(base)>;
-        const Psm<Base> op{base, tables};
+        const PsmDense<Base> op{base, dense};
+        const Psm<Base> exact{base, tables};
         const auto run = [&](auto stores) {
+          const auto go = [&](const auto& force) {
+            lbm::apply_boundaries(*lat_, force);
+            psm_stream_collide(*lat_, op, exact, force, stores);
+            lat_->swap();
+          };
           if (forced)
-            lbm::step(*lat_, op, lbm::UniformForce{force_lattice_[0], force_lattice_[1], force_lattice_[2]}, stores);
+            go(lbm::UniformForce{force_lattice_[0], force_lattice_[1], force_lattice_[2]});
           else
-            lbm::step(*lat_, op, lbm::NoForce{}, stores);
+            go(lbm::NoForce{});
         };
 #if defined(__AVX512F__)
         run(lbm::StreamingStores{});

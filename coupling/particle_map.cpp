@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "core/error.hpp"
@@ -21,6 +22,9 @@ ParticleMap::ParticleMap(const lbm::Lattice& lattice, MapOptions options) : lat_
   grid_.n = {s.nx, s.ny, s.nz};
   for (int a = 0; a < 3; ++a) grid_.periodic[a] = lattice.periodic(a);
   start_.assign(std::size_t(lattice.padded_cells()) + 1, 0);
+  padded_ = lattice.padded_cells();
+  s_b_.assign(std::size_t(padded_), -1.0);
+  for (auto* v : {&s_usx_, &s_usy_, &s_usz_, &s_fx_, &s_fy_, &s_fz_}) v->assign(std::size_t(padded_), 0.0);
 }
 
 void ParticleMap::map_particle(std::size_t, const Vec3& x, double radius, std::vector<CellCover>& out) const {
@@ -120,7 +124,21 @@ void ParticleMap::rebuild_tables(double tau) {
   cursor_.assign(start_.begin(), start_.end() - 1);
   std::vector<std::int32_t>& cursor = cursor_;
   c_particle_.resize(m);
-  c_b_.resize(m);
+  c_slot_.resize(m);
+  // kernel slots: the dense slots of the previous single-entry cells back to "no entry"
+  for (const Index slot : p_slot_)
+    if (slot < padded_) {
+      const std::size_t c = std::size_t(slot);
+      s_b_[c] = -1.0;
+      s_usx_[c] = s_usy_[c] = s_usz_[c] = 0.0;
+    }
+  for (const Index c : multi_) s_b_[std::size_t(c)] = -1.0;
+  p_slot_.resize(m);
+  const std::size_t P = std::size_t(padded_);
+  for (auto* v : {&s_b_, &s_usx_, &s_usy_, &s_usz_, &s_fx_, &s_fy_, &s_fz_}) {
+    v->resize(P + m);
+    std::fill(v->begin() + std::ptrdiff_t(P), v->end(), 0.0);
+  }
   for (std::size_t i = 0; i < n; ++i)
     for (std::int32_t k = p_start_[i]; k < p_start_[i + 1]; ++k) {
       const std::size_t cell = std::size_t(p_cell_[std::size_t(k)]);
@@ -129,28 +147,53 @@ void ParticleMap::rebuild_tables(double tau) {
       c_particle_[std::size_t(pos)] = std::int32_t(i);
       const double sum = eps_sum[cell];
       const double b = psm_weight(std::min(1.0, sum), tau, opt_.weighting);
-      c_b_[std::size_t(pos)] = b * p_eps_[std::size_t(k)] / sum;
+      const Index slot = start_[cell + 1] - start_[cell] == 1 ? Index(cell) : padded_ + Index(pos);
+      p_slot_[std::size_t(k)] = slot;
+      c_slot_[std::size_t(pos)] = slot;
+      s_b_[std::size_t(slot)] = b * p_eps_[std::size_t(k)] / sum;
     }
-  for (auto* v : {&c_usx_, &c_usy_, &c_usz_, &c_fx_, &c_fy_, &c_fz_}) v->assign(m, 0.0);
+  multi_.clear();
+  for (std::size_t c = 0; c < cells; ++c)
+    if (start_[c + 1] - start_[c] > 1) {
+      multi_.push_back(Index(c));
+      s_b_[c] = -2.0;  // the dense kernel hands these cells to the exact per-entry code
+    }
+  velocities_valid_ = false;
 }
 
 void ParticleMap::set_solid_velocities(const dem::ParticleStore& p, double dt) {
   const double s = dt / opt_.dx;
+  const std::size_t n = covers_.size();
+  if (!velocities_valid_ || dt != dt_set_ || v_set_.size() != n) {
+    velocities_valid_ = false;
+    v_set_.assign(n, Vec3::Zero());
+    w_set_.assign(n, Vec3::Zero());
+  }
+  const bool valid = velocities_valid_;
   parallel_for(
-      covers_.size(),
+      n,
       [&](std::size_t i) {
+        // The same inputs give the same bits: a particle whose v and omega did not change
+        // (fixed beds) keeps what its slots hold.
+        if (valid && std::memcmp(p.v[i].data(), v_set_[i].data(), sizeof(Vec3)) == 0 &&
+            std::memcmp(p.omega[i].data(), w_set_[i].data(), sizeof(Vec3)) == 0)
+          return;
+        v_set_[i] = p.v[i];
+        w_set_[i] = p.omega[i];
         const Vec3 v = p.v[i] * s, w = p.omega[i] * dt;
         for (std::int32_t k = p_start_[i]; k < p_start_[i + 1]; ++k) {
           const std::size_t e = std::size_t(k);
           const Vec3 r(p_rx_[e], p_ry_[e], p_rz_[e]);
           const Vec3 u = v + w.cross(r);
-          const std::size_t pos = std::size_t(p_pos_[e]);
-          c_usx_[pos] = u.x();
-          c_usy_[pos] = u.y();
-          c_usz_[pos] = u.z();
+          const std::size_t slot = std::size_t(p_slot_[e]);
+          s_usx_[slot] = u.x();
+          s_usy_[slot] = u.y();
+          s_usz_[slot] = u.z();
         }
       },
       16);
+  dt_set_ = dt;
+  velocities_valid_ = true;
 }
 
 void ParticleMap::sum_forces(double force_scale, std::vector<Vec3>& force, std::vector<Vec3>& torque) const {
@@ -162,8 +205,8 @@ void ParticleMap::sum_forces(double force_scale, std::vector<Vec3>& force, std::
       [&](std::size_t i) {
         Vec3 F = Vec3::Zero(), T = Vec3::Zero();
         for (std::int32_t k = p_start_[i]; k < p_start_[i + 1]; ++k) {
-          const std::size_t e = std::size_t(k), pos = std::size_t(p_pos_[e]);
-          const Vec3 f(c_fx_[pos], c_fy_[pos], c_fz_[pos]);
+          const std::size_t e = std::size_t(k), slot = std::size_t(p_slot_[e]);
+          const Vec3 f(s_fx_[slot], s_fy_[slot], s_fz_[slot]);
           F += f;
           T += Vec3(p_rx_[e], p_ry_[e], p_rz_[e]).cross(f);
         }
@@ -174,8 +217,13 @@ void ParticleMap::sum_forces(double force_scale, std::vector<Vec3>& force, std::
 }
 
 PsmTables ParticleMap::tables() {
-  return {start_.data(), c_b_.data(),  c_usx_.data(), c_usy_.data(), c_usz_.data(),
-          c_fx_.data(),  c_fy_.data(), c_fz_.data()};
+  const std::ptrdiff_t P = std::ptrdiff_t(padded_);
+  return {start_.data(),      s_b_.data() + P,  s_usx_.data() + P, s_usy_.data() + P, s_usz_.data() + P,
+          s_fx_.data() + P,   s_fy_.data() + P, s_fz_.data() + P};
+}
+
+PsmDenseTables ParticleMap::dense_tables() {
+  return {s_b_.data(), s_usx_.data(), s_usy_.data(), s_usz_.data(), s_fx_.data(), s_fy_.data(), s_fz_.data()};
 }
 
 std::vector<double> ParticleMap::cell_solid_fraction() const {
@@ -199,10 +247,11 @@ std::vector<double> ParticleMap::particle_volumes() const {
 
 std::array<double, 3> ParticleMap::fluid_momentum_gain() const {
   std::array<double, 3> g{0, 0, 0};
-  for (std::size_t k = 0; k < c_fx_.size(); ++k) {
-    g[0] -= c_fx_[k];
-    g[1] -= c_fy_[k];
-    g[2] -= c_fz_[k];
+  for (const Index slot : c_slot_) {  // cell-major entry order
+    const std::size_t k = std::size_t(slot);
+    g[0] -= s_fx_[k];
+    g[1] -= s_fy_[k];
+    g[2] -= s_fz_[k];
   }
   return g;
 }

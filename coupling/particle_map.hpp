@@ -9,6 +9,10 @@
 //    reordered or deleted particles;
 //  * cell-major (entries of padded cell n are [start[n], start[n+1]), in particle order):
 //    a counting sort of the particle-major list, rebuilt when any particle was remapped.
+// The kernel's data (B, u_s, force) live in one slot per entry: for a cell with exactly one
+// entry the slot is the padded cell index itself (the dense per-cell arrays of PsmDense,
+// B < 0 in cells without entries), for cells with two or more entries it is
+// padded_cells + the cell-major position (the per-entry tables of Psm; B = -2 in the dense slot).
 // Cells that are not fluid in the lattice (walls, inlets, plates) get no entry: the fluid
 // there is not simulated. Overlapping (cemented) grains: eps = min(1, sum_s eps_s) and each
 // particle keeps the share B_s = B(eps, tau) eps_s / sum_s eps_s for its force.
@@ -54,7 +58,10 @@ class ParticleMap {
   // force_scale = rho dx^4 / dt^2 (N per lattice force unit).
   void sum_forces(double force_scale, std::vector<Vec3>& force, std::vector<Vec3>& torque) const;
 
-  PsmTables tables();
+  PsmTables tables();             // per entry, cells with two or more entries
+  PsmDenseTables dense_tables();  // per padded cell, cells with at most one entry
+  // Padded indices of the cells with two or more entries, ascending.
+  const std::vector<Index>& multi_cells() const { return multi_; }
   const MapOptions& options() const { return opt_; }
   std::size_t entries() const { return p_cell_.size(); }
   // Capped solid fraction of every interior cell, layout x fastest then y then z.
@@ -85,10 +92,20 @@ class ParticleMap {
   std::vector<Index> p_cell_;       // padded cell index
   std::vector<double> p_eps_, p_rx_, p_ry_, p_rz_;
   std::vector<std::int32_t> p_pos_;  // cell-major slot of each particle-major entry
+  std::vector<Index> p_slot_;        // kernel slot of each particle-major entry
   // cell-major
   std::vector<std::int32_t> start_;
   std::vector<std::int32_t> c_particle_;
-  std::vector<double> c_b_, c_usx_, c_usy_, c_usz_, c_fx_, c_fy_, c_fz_;
+  std::vector<Index> c_slot_;        // kernel slot of each cell-major entry
+  std::vector<Index> multi_;         // cells with two or more entries
+  // kernel slots: [0, padded) dense per cell, [padded, padded + entries) per entry
+  Index padded_ = 0;
+  std::vector<double> s_b_, s_usx_, s_usy_, s_usz_, s_fx_, s_fy_, s_fz_;
+  // inputs of the last set_solid_velocities (a particle whose v, omega and dt are the same
+  // bits and whose entries were not rebuilt keeps its slots' u_s)
+  std::vector<Vec3> v_set_, w_set_;
+  double dt_set_ = -1;
+  bool velocities_valid_ = false;
   double tau_ = -1;
   std::vector<double> eps_sum_;        // scratch of rebuild_tables
   std::vector<std::int32_t> cursor_;   // scratch of rebuild_tables

@@ -23,13 +23,37 @@
 // TRT/regularized the effective wall location in partially covered cells differs slightly
 // (a few % in drag at 6-8 cells per diameter; tests/coupling quantifies it for TRT).
 //
-// The per-cell data are cell-major (CSR over padded cell indices, see ParticleMap): entries
-// [start[n], start[n+1]) belong to cell n, in particle-index order. collide() writes only
-// the force slots of its own cell's entries, so a parallel stream-collide stays
-// deterministic. Cells without particles take the base operator unchanged (one branch).
+// Two kernels, one result (ParticleMap builds the tables of both):
+//  * PsmDense<Op>, the stream-collide kernel for every cell, branch-free so that it
+//    vectorises over the x-runs like the pure kernel: dense per-cell arrays B, u_s
+//    (padded cell index) of the cells with exactly one entry; B < 0 marks a cell without
+//    entries (the base operator's result is selected unchanged). The solid momentum
+//    exchange goes to dense per-cell force arrays.
+//  * Psm<Op>, the exact per-entry code for the cells with two or more entries
+//    (overlapping or touching grains; B < -1.5 in the dense table):
+//    psm_stream_collide_run() recomputes those cells of each 8-cell block with it while
+//    their populations are in cache, before the block is stored. For cells with one entry
+//    both give the same arithmetic (the same operations in the same order), though not
+//    always the same bits: GCC contracts a*b+c into FMAs differently in the vectorised
+//    loop (1 ulp seen against the former scalar kernel; cells without entries and with
+//    two or more are bitwise unchanged).
+// Per-entry data of Psm<Op> are cell-major (CSR over padded cell indices): entries
+// [start[n], start[n+1]) belong to cell n, in particle-index order. Both kernels write
+// only the force slots of their own cell, so a parallel stream-collide stays
+// deterministic.
+#include <algorithm>
+#include <bit>
+#include <type_traits>
 #include <cstdint>
+#include <vector>
 
+#include "core/parallel.hpp"
 #include "lbm/cell.hpp"
+#include "lbm/lattice.hpp"
+#include "lbm/stream_collide.hpp"
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 namespace softsand::coupling {
 
@@ -43,6 +67,67 @@ struct PsmTables {
   double* fx = nullptr;                 // force on the particle from this cell and step
   double* fy = nullptr;
   double* fz = nullptr;
+};
+
+// Per padded cell (see PsmDense).
+struct PsmDenseTables {
+  const double* b = nullptr;  // B of the cell's only entry; -1: no entry; -2: two or more
+                              // entries (the exact per-entry code, Psm<Op>)
+  const double* usx = nullptr;
+  const double* usy = nullptr;
+  const double* usz = nullptr;
+  double* fx = nullptr;  // force on the particle from this cell and step (garbage for
+  double* fy = nullptr;  // cells without exactly one entry: never read)
+  double* fz = nullptr;
+};
+
+// Branch-free PSM for cells with at most one entry: the same operations as Psm<Op> with
+// one entry (f0 + (1 - B)(Op(f) - f0), f0 kept where B >= 1, then + B Omega^s), selected
+// per cell, Op(f) itself where the cell has no entry.
+template <class Op>
+struct PsmDense {
+  Op base;
+  PsmDenseTables t;
+
+  // a if c else b, on the bits: a ternary becomes a branch in GCC's IR, and with trapping
+  // math the arithmetic sunk into it is not if-converted back (the loop would not vectorise).
+  [[gnu::always_inline]] static double select(bool c, double a, double b) {
+    const std::uint64_t m = std::uint64_t(0) - std::uint64_t(c);
+    return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & m) | (std::bit_cast<std::uint64_t>(b) & ~m));
+  }
+
+  template <bool Forced>
+  [[gnu::always_inline]] void collide(lbm::Cell& c) const {
+    using namespace softsand::lbm;
+    const Index n = c.n;
+    const double bs = t.b[n];
+    double f0[Q], feq[Q], feqs[Q];
+    static_for<Q>([&](auto I) { f0[I] = c.f[I]; });
+    equilibrium(c.rho, c.ux, c.uy, c.uz, feq);
+    equilibrium(c.rho, t.usx[n], t.usy[n], t.usz[n], feqs);
+    base.template collide<Forced>(c);  // c.f = Op(f)
+    const double wf = 1.0 - bs;
+    const bool fluid_part = bs < 1.0, none = bs < 0.0;
+    double px = 0, py = 0, pz = 0;
+    static_for<Q>([&](auto I) {
+      constexpr int i = I;
+      constexpr int o = opposite(i);
+      const double blend = f0[i] + wf * (c.f[i] - f0[i]);
+      const double fl = select(fluid_part, blend, f0[i]);
+      const double om = bs * ((f0[o] - feq[o]) - (f0[i] - feqs[i]));
+      const double fs = fl + om;
+      if constexpr (cx[i] > 0) px += om;
+      if constexpr (cx[i] < 0) px -= om;
+      if constexpr (cy[i] > 0) py += om;
+      if constexpr (cy[i] < 0) py -= om;
+      if constexpr (cz[i] > 0) pz += om;
+      if constexpr (cz[i] < 0) pz -= om;
+      c.f[i] = select(none, c.f[i], fs);
+    });
+    t.fx[n] = -px;
+    t.fy[n] = -py;
+    t.fz[n] = -pz;
+  }
 };
 
 template <class Op>
@@ -61,7 +146,6 @@ struct Psm {
     partial<Forced>(c, b, e);
   }
 
- private:
   // Adds B_s Omega^s of entry k to c.f (pre-collision f0, fluid equilibrium feq) and
   // stores minus the momentum it hands to the fluid as the entry's force.
   [[gnu::always_inline]] void solid_part(lbm::Cell& c, const double (&f0)[lbm::Q], const double (&feq)[lbm::Q],
@@ -104,5 +188,93 @@ struct Psm {
     for (std::int32_t k = b; k < e; ++k) solid_part(c, f0, feq, k);
   }
 };
+
+// The exact per-entry code for cell n (two or more entries) into c: pull, moments, Psm.
+template <class Op, class Force>
+[[gnu::noinline]] void psm_exact_cell(const double* const* s, const Index* o, Index n, const Psm<Op>& exact,
+                                      const Force& force, lbm::Cell& c) {
+  lbm::update_cell(s, o, n, exact, force, c);
+}
+
+// lbm::stream_collide_run (StreamingStores where AVX-512 is there) for the PSM: the dense
+// kernel over the run, and the cells with two or more entries (B < -1.5 in the dense
+// table) recomputed with the exact per-entry code while their populations are in cache,
+// before the block is stored. [[gnu::flatten]]: the PSM kernel makes the loop body too
+// large for GCC's inlining limits, and the base operators' static_for bodies would become
+// calls (no vectorisation).
+template <class Op, class Force, class Stores>
+[[gnu::flatten]] void psm_stream_collide_run(const double* const* src, double* const* dst, const Index* off,
+                                             Index begin, Index end, const PsmDense<Op>& op, const Psm<Op>& exact,
+                                             const Force& force, Stores) {
+  using namespace softsand::lbm;
+  const double* s[Q];
+  double* d[Q];
+  Index o[Q];
+  for (int i = 0; i < Q; ++i) {
+    s[i] = src[i];
+    d[i] = dst[i];
+    o[i] = off[i];
+  }
+  const double* b = op.t.b;
+  const auto one = [&](Index n) {
+    Cell c;
+    if (b[n] < -1.5)
+      psm_exact_cell(s, o, n, exact, force, c);
+    else
+      update_cell(s, o, n, op, force, c);
+    static_for<Q>([&](auto I) { d[I][n] = c.f[I]; });
+  };
+  Index n = begin;
+#if defined(__AVX512F__)
+  if constexpr (std::is_same_v<Stores, StreamingStores>) {
+    const auto misalign = [&](Index m) { return (reinterpret_cast<std::uintptr_t>(d[0] + m) & 63u); };
+    for (; n < end && misalign(n) != 0; ++n) one(n);
+    for (; n + 8 <= end; n += 8) {
+      alignas(64) double out[Q][8];
+#pragma GCC ivdep
+      for (int l = 0; l < 8; ++l) {
+        Cell c;
+        update_cell(s, o, n + l, op, force, c);
+        static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
+      }
+      unsigned multi = _mm512_cmp_pd_mask(_mm512_loadu_pd(b + n), _mm512_set1_pd(-1.5), _CMP_LT_OQ);
+      while (multi != 0) {
+        const int l = __builtin_ctz(multi);
+        multi &= multi - 1;
+        Cell c;
+        psm_exact_cell(s, o, n + l, exact, force, c);
+        static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
+      }
+      static_for<Q>([&](auto I) { _mm512_stream_pd(d[I] + n, _mm512_load_pd(out[I])); });
+    }
+    for (; n < end; ++n) one(n);
+    _mm_sfence();
+    return;
+  }
+#endif
+  for (; n < end; ++n) one(n);
+}
+
+// lbm::stream_collide with psm_stream_collide_run (the same runs, grain and slots).
+template <class Op, class Force, class Stores>
+void psm_stream_collide(lbm::Lattice& lat, const PsmDense<Op>& op, const Psm<Op>& exact, const Force& force,
+                        Stores stores) {
+  using namespace softsand::lbm;
+  const double* src[Q];
+  double* dst[Q];
+  Index off[Q];
+  for (int i = 0; i < Q; ++i) {
+    src[i] = lat.f(i);
+    dst[i] = lat.f_next(i);
+    off[i] = lat.offset(i);
+  }
+  const std::vector<Run>& runs = lat.runs();
+  const std::size_t grain = std::max<std::size_t>(1, 8192 / std::size_t(std::max(1, lat.size().nx)));
+  parallel_for(
+      runs.size(),
+      [&](std::size_t r) { psm_stream_collide_run(src, dst, off, runs[r].begin, runs[r].end, op, exact, force, stores);
+      },
+      grain);
+}
 
 }  // namespace softsand::coupling
