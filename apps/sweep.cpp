@@ -179,7 +179,7 @@ int run_sweep(const Options& o, int threads) {
                                       "strain_at_peak", "drop_1pct", "strain_peak_to_half", "ok"});
   // Post-peak measures at this strain increment after the peak (see post_peak()).
   constexpr double post_delta = 0.01;
-  std::vector<std::vector<PlotSeries>> curves_by_force(s.forces.size());
+  std::vector<std::vector<PlotSeries>> curves_by_force(s.forces.size()), norm_by_force(s.forces.size());
   nlohmann::json runs = nlohmann::json::array();
   std::vector<std::vector<double>> ch_by_force(s.forces.size()), ucs_by_force(s.forces.size()),
       chphi_by_force(s.forces.size());
@@ -238,7 +238,11 @@ int run_sweep(const Options& o, int threads) {
       if (!ce.empty()) {
         PlotSeries c{"Ch = " + fmt(1e-3 * s.cohesions[ci]) + " kPa", {}, {}, "lines"};
         for (std::size_t k = 0; k < ce.size(); ++k) c.x.push_back(100 * ce[k]), c.y.push_back(1e-3 * cs[k]);
+        PlotSeries cn = c;
+        if (pp.peak > 0)
+          for (std::size_t k = 0; k < cs.size(); ++k) cn.y[k] = cs[k] / pp.peak;
         curves_by_force[fi].push_back(std::move(c));
+        if (pp.peak > 0) norm_by_force[fi].push_back(std::move(cn));
       }
       table.flush();
       if (ok) {
@@ -304,6 +308,10 @@ int run_sweep(const Options& o, int threads) {
     PlotSpec pc{"Stress-strain curves, F_lat = " + fmt(s.forces[fi]) + " N", "axial strain (%)", "axial stress (kPa)",
                 false, true, curves_by_force[fi]};
     if (!write_png_plot(dir / ("stress_strain_F" + std::to_string(fi) + ".png"), pc, &why)) log.warn(why);
+    // The same curves over their own peak: softening against brittle drops at a glance.
+    PlotSpec pn{"Stress-strain curves over their peak (UCS), F_lat = " + fmt(s.forces[fi]) + " N", "axial strain (%)",
+                "axial stress / UCS", false, false, norm_by_force[fi]};
+    if (!write_png_plot(dir / ("stress_strain_norm_F" + std::to_string(fi) + ".png"), pn, &why)) log.warn(why);
   }
   if (!write_png_plot(dir / "ucs_vs_ch.png", p1, &why)) log.warn(why);
   if (!write_png_plot(dir / "ucs_vs_ch_phic.png", p2, &why)) log.warn(why);
