@@ -52,4 +52,4 @@ stages:
     strain_wall: top
     walls:
       - {wall: top, velocity: [0, 0, -10 mm/s]}
-    until: {strain: 0.05}
+    until: {strain: 0.08}          # 8%: the strongest samples peak near 5%; room to see the drop after it
