@@ -12,7 +12,10 @@
 #     shorter sample (quasi-static check: kinetic energy stays a small fraction of the work).
 # The pistons are unloaded with a force ramp before removal (an abrupt removal can burst
 # weak samples, as seen in LIGGGHTS for Ch = 1e5 Pa); set stages.2.walls.0.servo.ramp_time
-# to 0 for the paper's abrupt removal.
+# to 0 for the paper's abrupt removal. The pistons reach above the plates so that a weak pack
+# that extrudes in (b) at high F_lat stays confined (docs/ucs/results.md).
+# Sweep over the paper's Ch and F_lat at this size: cases/ucs_sweep_small.yaml (results so
+# far in docs/ucs/results.md).
 name: ucs_small
 seed: 1
 materials:
