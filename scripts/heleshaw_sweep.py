@@ -102,8 +102,12 @@ def main():
     t_start = time.time()
     for d in a.merge:
         rows += json.load(open(os.path.join(d, "fracture_sweep.json")))["rows"]
+    if a.merge and a.ucs_k is not None:  # a newer UCS fit: relabel the merged rows
+        for r in rows:
+            r["ucs_fit_pa"] = 1e6 * a.ucs_k * (r["Ch_pa"] * r["Phi_c"] / 1e6) ** a.ucs_n if r.get("Phi_c") else None
     for d in a.collect:
         rows += collect(d, a)
+    rows.sort(key=lambda r: (r["Ch_pa"], r["inlet_pressure_pa"]))
     if a.merge or a.collect:
         a.cohesions = sorted({r["Ch_pa"] for r in rows})
     for ch in ([] if (a.merge or a.collect) else a.cohesions):
@@ -159,7 +163,8 @@ def main():
             "set key left top", "set grid"]
     series = []
     for ch in a.cohesions:
-        pts = [r for r in rows if r["Ch_pa"] == ch and r.get("fracture_area_cells") is not None]
+        pts = sorted((r for r in rows if r["Ch_pa"] == ch and r.get("fracture_area_cells") is not None),
+                     key=lambda r: r["inlet_pressure_pa"])
         if not pts:
             continue
         ucs = pts[0]["ucs_fit_pa"]
