@@ -150,8 +150,9 @@ nlohmann::json read_json(const fs::path& p) {
 // Runs one case invocation, turning its errors into a status so the sweep goes on.
 std::string run_one(Options o, int threads) {
   try {
-    run_case(o, threads);
-    return "ok";
+    const int rc = run_case(o, threads);
+    if (rc == static_cast<int>(ExitCode::interrupted)) return "interrupted";
+    return rc == 0 ? "ok" : "failed";
   } catch (const InstabilityError& e) {
     Log::get().warn(std::string("run became unstable: ") + e.what());
     return "unstable";
@@ -184,7 +185,8 @@ int run_sweep(const Options& o, int threads) {
   std::vector<std::vector<double>> ch_by_force(s.forces.size()), ucs_by_force(s.forces.size()),
       chphi_by_force(s.forces.size());
   std::vector<double> all_chphi, all_ucs;
-  for (std::size_t fi = 0; fi < s.forces.size(); ++fi) {
+  bool interrupted = false;  // SIGINT/SIGTERM: stop after the current run, keep what is done
+  for (std::size_t fi = 0; fi < s.forces.size() && !interrupted; ++fi) {
     const std::string fset = s.force_key + "=" + fmt(s.forces[fi]);
     std::string prep_checkpoint;
     if (s.shared_stages > 0) {
@@ -196,7 +198,12 @@ int run_sweep(const Options& o, int threads) {
       p.overwrite = false;
       p.until_stage = shared_name;
       log.info("sweep: preparation with " + fset);
-      if (run_one(p, threads) != "ok") {
+      const std::string prep_status = run_one(p, threads);
+      if (prep_status == "interrupted") {
+        interrupted = true;
+        break;
+      }
+      if (prep_status != "ok") {
         log.warn("sweep: preparation failed for " + fset + "; its runs are skipped");
         continue;
       }
@@ -245,6 +252,10 @@ int run_sweep(const Options& o, int threads) {
         if (pp.peak > 0) norm_by_force[fi].push_back(std::move(cn));
       }
       table.flush();
+      if (status == "interrupted") {
+        interrupted = true;
+        break;
+      }
       if (ok) {
         ch_by_force[fi].push_back(s.cohesions[ci]);
         ucs_by_force[fi].push_back(ucs);
@@ -315,6 +326,11 @@ int run_sweep(const Options& o, int threads) {
   }
   if (!write_png_plot(dir / "ucs_vs_ch.png", p1, &why)) log.warn(why);
   if (!write_png_plot(dir / "ucs_vs_ch_phic.png", p2, &why)) log.warn(why);
+  if (interrupted) {
+    log.info("sweep interrupted: " + std::to_string(all_ucs.size()) + " runs with a UCS so far; results in " +
+             dir.string());
+    return static_cast<int>(ExitCode::interrupted);
+  }
   log.info("sweep finished: " + std::to_string(all_ucs.size()) + " runs with a UCS; fit exponent " +
            fmt(fit.exponent) + "; results in " + dir.string());
   return 0;
