@@ -2,6 +2,7 @@
 
 #include "apps/fluid_stage.hpp"
 
+#include "apps/text_format.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/signals.hpp"
@@ -24,11 +25,6 @@ namespace softsand::app {
 
 namespace {
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 dem::SizeDistribution size_distribution(const DiameterSpec& d) {
   if (d.distribution == "fixed") return dem::SizeDistribution::fixed_diameter(d.value);

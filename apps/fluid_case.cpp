@@ -42,7 +42,8 @@ FluidBoundarySpec read_boundary(ConfigNode b, const std::vector<std::string>& wa
 }
 
 FractureSpec read_fracture(ConfigNode f, const Vec3& lo, const Vec3& hi) {
-  FractureSpec s;
+  FractureSpec spec;
+  coupling::FractureGrid& s = spec.grid;
   s.lo = vec(f.quantity_vector("lo", 3, dim::length, {lo.x(), lo.y(), lo.z()}, "lower corner of the grid"));
   s.hi = vec(f.quantity_vector("hi", 3, dim::length, {hi.x(), hi.y(), hi.z()}, "upper corner of the grid"));
   for (int a = 0; a < 3; ++a)
@@ -51,18 +52,20 @@ FractureSpec read_fracture(ConfigNode f, const Vec3& lo, const Vec3& hi) {
   for (int a = 0; a < 3; ++a) {
     if (!(n[std::size_t(a)] >= 1 && n[std::size_t(a)] <= 20000 && std::floor(n[std::size_t(a)]) == n[std::size_t(a)]))
       f.fail("cells", "cell counts must be whole numbers from 1 to 20000");
-    s.cells[std::size_t(a)] = int(n[std::size_t(a)]);
+    s.n[std::size_t(a)] = int(n[std::size_t(a)]);
   }
-  s.slice = int(f.integer("slice", s.cells[2] / 2, Range::closed(0, s.cells[2] - 1),
+  s.slice = int(f.integer("slice", s.n[2] / 2, Range::closed(0, s.n[2] - 1),
                           "the z slice measured (the paper: 4 of 8)"));
   s.fluid_below = f.number("fluid_below", 0.2, Range::open(0.0, 1.0), "cells covered less than this are fluid");
   s.min_cluster = int(f.integer("min_cluster", 10, Range::closed(0, 1e9),
                                 "fluid clusters with more cells than this are open space (fracture)"));
-  s.eight_connected = f.choice("connectivity", {"4", "8"}, "4",
-                               "cells of a cluster share an edge (4) or an edge or corner (8)") == "8";
-  s.image_scale = int(f.integer("image_scale", 2, Range::closed(1, 16), "PNG pixels per grid cell"));
+  s.connectivity = f.choice("connectivity", {"4", "8"}, "4",
+                            "cells of a cluster share an edge (4) or an edge or corner (8)") == "8"
+                       ? coupling::Connectivity::eight
+                       : coupling::Connectivity::four;
+  spec.image_scale = int(f.integer("image_scale", 2, Range::closed(1, 16), "PNG pixels per grid cell"));
   f.finish();
-  return s;
+  return spec;
 }
 
 }  // namespace

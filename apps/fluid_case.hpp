@@ -5,6 +5,7 @@
 // resolved LBM-DEM coupling (coupling/coupled_system.hpp) on the scene's grains; every
 // other stage is plain DEM. A case without a `fluid:` section needs none of this.
 #include "apps/region_spec.hpp"
+#include "coupling/fracture_area.hpp"
 #include "core/config.hpp"
 #include "core/types.hpp"
 
@@ -33,13 +34,8 @@ struct FluidBoundarySpec {
 // slice `slice` of it, cells covered less than fluid_below are fluid, clusters of more
 // than min_cluster such cells count as open (fracture).
 struct FractureSpec {
-  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
-  std::array<int, 3> cells{500, 500, 8};
-  int slice = 4;
-  double fluid_below = 0.2;
-  int min_cluster = 10;
-  bool eight_connected = false;
-  int image_scale = 2;  // PNG pixels per cell
+  coupling::FractureGrid grid;  // box, cells, slice, threshold, cluster size, connectivity
+  int image_scale = 2;          // PNG pixels per cell
 };
 
 struct FluidSpec {

@@ -3,6 +3,7 @@
 #include "apps/dem_scene.hpp"
 #include "apps/fluid_stage.hpp"
 
+#include "apps/text_format.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/signals.hpp"
@@ -19,11 +20,6 @@ namespace softsand::app {
 
 namespace {
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 struct Diameters {
   double min = 0, mean = 0;
@@ -93,7 +89,7 @@ std::string DemScene::fluid_check_report(int threads) const {
 void DemScene::write_fluid_vtk(RunContext& ctx) {
   if (ctx.dry || !fluid_) return;
   const FluidSpec& spec = fluid_->spec();
-  const int k = spec.fracture ? std::min(spec.fracture->slice, spec.cells[2] - 1) : spec.cells[2] / 2;
+  const int k = spec.fracture ? std::min(spec.fracture->grid.slice, spec.cells[2] - 1) : spec.cells[2] / 2;
   const FluidStage::Slice sl = fluid_->slice(k);
   ImageData img;
   img.cells = {spec.cells[0], spec.cells[1], 1};
@@ -255,10 +251,10 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
       entry["fracture_image"] = png;
       // The same slice for ParaView, on the fracture grid: coverage, and the class of each
       // cell (0 grain, 1 fluid in pores, 2 open before injection, 3 opened by it).
-      const FractureSpec& fs = *fl.spec().fracture;
+      const coupling::FractureGrid& fs = fl.spec().fracture->grid;
       ImageData img;
       img.cells = {after.nx, after.ny, 1};
-      const Vec3 h = (fs.hi - fs.lo).cwiseQuotient(Vec3(fs.cells[0], fs.cells[1], fs.cells[2]));
+      const Vec3 h = (fs.hi - fs.lo).cwiseQuotient(Vec3(fs.n[0], fs.n[1], fs.n[2]));
       img.origin = {fs.lo.x(), fs.lo.y(), fs.lo.z() + fs.slice * h.z()};
       img.spacing = {h.x(), h.y(), h.z()};
       img.cell_data = {DataArray{"coverage", 1, after.coverage}};

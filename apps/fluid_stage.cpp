@@ -142,16 +142,7 @@ FluidStage::FluidStage(const FluidSpec& spec, const FluidPlan& plan, dem::DemSys
   sys_->geometry_changed();
   lat.set_equilibrium(1.0, {0, 0, 0});
   if (spec.fracture) {
-    const FractureSpec& f = *spec.fracture;
-    coupling::FractureGrid g;
-    g.lo = f.lo;
-    g.hi = f.hi;
-    g.n = f.cells;
-    g.slice = f.slice;
-    g.fluid_below = f.fluid_below;
-    g.min_cluster = f.min_cluster;
-    g.connectivity = f.eight_connected ? coupling::Connectivity::eight : coupling::Connectivity::four;
-    grid_ = g;
+    grid_ = spec.fracture->grid;
     before_ = fracture_slice();
   }
 }
