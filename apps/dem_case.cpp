@@ -181,8 +181,8 @@ StageSpec read_stage(ConfigNode s, const std::vector<WallSpec>& walls, const std
                                "simulated time between rows of the stage's CSV time series (0: 200 rows)");
   st.checkpoint = s.boolean("checkpoint", true, "write an HDF5 checkpoint at the end of the stage");
   st.fluid = read_fluid_stage(s, fluid);
-  if (st.fluid.on && st.until.kind == "static")
-    s.fail("until", "a fluid stage ends after a time or a strain, not when static");
+  if (st.fluid.on && st.until.kind != "time")
+    s.fail("until", "a fluid stage ends after a time (until: {time: ...}), not on '" + st.until.kind + "'");
   s.finish();
   return st;
 }

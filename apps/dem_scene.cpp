@@ -111,10 +111,7 @@ double DemScene::expected_overlap_ratio() const {
   }
   double r = 0;
   if (case_.particles.insert) r = 0.5 * case_.particles.insert->diameter.mean;
-  else if (sys_ && !sys_->particles().empty()) {
-    for (double x : sys_->particles().radius) r += x;
-    r /= static_cast<double>(sys_->particles().size());
-  }
+  else if (sys_) r = dem::radius_stats(sys_->particles().radius).mean;
   double ratio = 0.01;
   if (r <= 0) return ratio;
   for (const dem::Material& m : case_.materials) {
@@ -167,10 +164,10 @@ void DemScene::build() {
   }
 
   // Time step: fixed for the whole run, so that every stage and a restart see the same dt.
-  double r_min = 1e300, r_sum = 0;
-  for (double r : sys_->particles().radius) r_min = std::min(r_min, r), r_sum += r;
-  const double r_mean = sys_->particles().empty() ? radius_range(case_).second : r_sum / sys_->particles().size();
-  if (sys_->particles().empty()) r_min = radius_range(case_).first;
+  const bool none = sys_->particles().empty();
+  const dem::RadiusStats rs = dem::radius_stats(sys_->particles().radius);
+  const double r_min = none ? radius_range(case_).first : rs.min;
+  const double r_mean = none ? radius_range(case_).second : rs.mean;
   dem::TimeStepOptions opt;
   opt.impact_speed = case_.time.impact_speed;
   opt.safety = 0.7 * case_.time.safety;
@@ -305,9 +302,7 @@ nlohmann::json DemScene::measure() const {
   if (!P.empty()) {
     // Shrink the bounding box by one mean radius so that the ragged surface layer does
     // not dilute the bulk value.
-    double rsum = 0;
-    for (double r : P.radius) rsum += r;
-    const double rm = rsum / P.size();
+    const double rm = dem::radius_stats(P.radius).mean;
     const Vec3 pad = Vec3::Constant(rm);
     // After a cylinder cut the bulk is that cylinder (a box would count its empty corners).
     const dem::Region bulk =

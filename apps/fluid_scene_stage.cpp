@@ -25,13 +25,11 @@ struct Diameters {
   double min = 0, mean = 0;
 };
 Diameters diameters(const dem::DemSystem& sys, const DemCase& c) {
-  const auto& r = sys.particles().radius;
   Diameters d;
-  if (!r.empty()) {
-    d.min = 2 * *std::min_element(r.begin(), r.end());
-    double s = 0;
-    for (double x : r) s += x;
-    d.mean = 2 * s / double(r.size());
+  if (!sys.particles().empty()) {
+    const dem::RadiusStats r = dem::radius_stats(sys.particles().radius);
+    d.min = 2 * r.min;
+    d.mean = 2 * r.mean;
   } else if (c.particles.insert) {
     d.min = c.particles.insert->diameter.min;
     d.mean = c.particles.insert->diameter.mean;
@@ -79,7 +77,7 @@ std::string DemScene::fluid_check_report(int threads) const {
   const double dem_s = double(sys_->particles().size()) * plan.subcycling.substeps * 150e-9 / (0.9 * th);
   double steps = 0;
   for (const StageSpec& s : case_.stages)
-    if (s.fluid.on) steps += (s.until.kind == "time" ? s.until.time : s.until.max_time) / plan.units.dt();
+    if (s.fluid.on) steps += s.until.time / plan.units.dt();
   os << "fluid stages: " << fmt("%.4g", steps) << " coupled steps of " << fmt("%.3g", plan.units.dt()) << " s, about "
      << fmt("%.3g", (lbm_s + dem_s) * 1e3) << " ms each on " << th << " thread(s): " << fmt("%.3g", steps * (lbm_s + dem_s))
      << " s (" << fmt("%.2g", steps * (lbm_s + dem_s) / 3600) << " h)\n";
@@ -89,7 +87,13 @@ std::string DemScene::fluid_check_report(int threads) const {
 void DemScene::write_fluid_vtk(RunContext& ctx) {
   if (ctx.dry || !fluid_) return;
   const FluidSpec& spec = fluid_->spec();
-  const int k = spec.fracture ? std::min(spec.fracture->grid.slice, spec.cells[2] - 1) : spec.cells[2] / 2;
+  // The lattice layer at the height of the fracture slice (the two grids may differ).
+  int k = spec.cells[2] / 2;
+  if (spec.fracture) {
+    const coupling::FractureGrid& g = spec.fracture->grid;
+    const double z = g.lo.z() + (g.slice + 0.5) * (g.hi.z() - g.lo.z()) / g.n[2];
+    k = std::clamp(int(std::floor((z - spec.lo.z()) / spec.dx)), 0, spec.cells[2] - 1);
+  }
   const FluidStage::Slice sl = fluid_->slice(k);
   ImageData img;
   img.cells = {spec.cells[0], spec.cells[1], 1};
@@ -130,7 +134,7 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
 
   const double dt = cs.units().dt();
   const double t0 = pr.t0;
-  const double t_end = t0 + (s.until.kind == "time" ? s.until.time : s.until.max_time);
+  const double t_end = t0 + s.until.time;  // fluid stages end on time (dem_case.cpp)
   const double record_dt = s.record_every > 0 ? s.record_every : (t_end - t0) / 200.0;
   const Index record_every = std::max<Index>(1, static_cast<Index>(std::llround(record_dt / dt)));
   const Index vtk_every = s.output_every > 0 ? std::max<Index>(1, static_cast<Index>(std::llround(s.output_every / dt))) : 0;

@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "dem/measure.hpp"
 #include "dem/time_step.hpp"
 #include "lbm/stream_collide.hpp"
 
@@ -78,19 +79,16 @@ CoupledSystem::CoupledSystem(std::unique_ptr<dem::DemSystem> owned, dem::DemSyst
   in.substeps = opt_.dem_substeps;
   const auto& p = dem_->particles();
   if (!p.empty()) {
-    double rmin = p.radius[0], rsum = 0;
-    for (double r : p.radius) {
-      rmin = std::min(rmin, r);
-      rsum += r;
-    }
+    const dem::RadiusStats rs = dem::radius_stats(p.radius);
+    const double rmin = rs.min;
     // The material-based estimate (the system-based one refuses equal radii whose mean
     // rounds below the minimum: dem bug reported); rmean >= rmin by construction here.
-    const double rmean = std::max(rmin, rsum / double(p.size()));
+    const double rmean = std::max(rmin, rs.mean);
     const dem::TimeStepReport ts = dem::recommend_time_step(dem_->materials(), rmin, rmean);
     in.dt_dem_recommended = ts.recommended;
     in.dt_dem_limit = ts.limit;
     in.min_diameter = 2 * rmin;
-    in.mean_diameter = 2 * rsum / double(p.size());
+    in.mean_diameter = 2 * rs.mean;
   } else {
     in.dt_dem_recommended = units.dt();
     in.mean_diameter = units.dx() * 6;  // no particles: nothing to resolve

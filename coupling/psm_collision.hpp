@@ -84,6 +84,19 @@ struct PsmDenseTables {
 // Branch-free PSM for cells with at most one entry: the same operations as Psm<Op> with
 // one entry (f0 + (1 - B)(Op(f) - f0), f0 kept where B >= 1, then + B Omega^s), selected
 // per cell, Op(f) itself where the cell has no entry.
+// p += c_i om, with the zero components skipped at compile time (0 * om would not fold
+// away under IEEE rules, and the sums must stay those of the scalar reference).
+template <int i>
+[[gnu::always_inline]] inline void add_momentum(double om, double& px, double& py, double& pz) {
+  using lbm::cx, lbm::cy, lbm::cz;
+  if constexpr (cx[i] > 0) px += om;
+  if constexpr (cx[i] < 0) px -= om;
+  if constexpr (cy[i] > 0) py += om;
+  if constexpr (cy[i] < 0) py -= om;
+  if constexpr (cz[i] > 0) pz += om;
+  if constexpr (cz[i] < 0) pz -= om;
+}
+
 template <class Op>
 struct PsmDense {
   Op base;
@@ -116,12 +129,7 @@ struct PsmDense {
       const double fl = select(fluid_part, blend, f0[i]);
       const double om = bs * ((f0[o] - feq[o]) - (f0[i] - feqs[i]));
       const double fs = fl + om;
-      if constexpr (cx[i] > 0) px += om;
-      if constexpr (cx[i] < 0) px -= om;
-      if constexpr (cy[i] > 0) py += om;
-      if constexpr (cy[i] < 0) py -= om;
-      if constexpr (cz[i] > 0) pz += om;
-      if constexpr (cz[i] < 0) pz -= om;
+      add_momentum<i>(om, px, py, pz);
       c.f[i] = select(none, c.f[i], fs);
     });
     t.fx[n] = -px;
@@ -160,12 +168,7 @@ struct Psm {
       constexpr int o = opposite(i);
       const double om = bs * ((f0[o] - feq[o]) - (f0[i] - feqs[i]));
       c.f[i] += om;
-      if constexpr (cx[i] > 0) px += om;
-      if constexpr (cx[i] < 0) px -= om;
-      if constexpr (cy[i] > 0) py += om;
-      if constexpr (cy[i] < 0) py -= om;
-      if constexpr (cz[i] > 0) pz += om;
-      if constexpr (cz[i] < 0) pz -= om;
+      add_momentum<i>(om, px, py, pz);
     });
     t.fx[k] = -px;
     t.fy[k] = -py;

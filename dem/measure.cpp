@@ -16,6 +16,19 @@ struct Pair2 {
 };
 }  // namespace
 
+RadiusStats radius_stats(const std::vector<Real>& radius) {
+  RadiusStats r;
+  if (radius.empty()) return r;
+  r.min = radius[0];
+  Real sum = 0;
+  for (Real x : radius) {  // in index order: the same bits wherever it is asked
+    r.min = std::min(r.min, x);
+    sum += x;
+  }
+  r.mean = sum / Real(radius.size());
+  return r;
+}
+
 KineticEnergy kinetic_energy(const DemSystem& s) {
   const ParticleStore& p = s.particles();
   const Pair2 e = deterministic_sum<Pair2>(p.size(), [&](std::size_t i) {

@@ -25,6 +25,12 @@ namespace softsand::dem {
 
 class DemSystem;
 
+// Smallest and mean radius of the particles (0, 0 when there are none).
+struct RadiusStats {
+  Real min = 0, mean = 0;
+};
+RadiusStats radius_stats(const std::vector<Real>& radius);
+
 struct KineticEnergy {
   Real translational = 0;  // J
   Real rotational = 0;     // J
