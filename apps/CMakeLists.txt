@@ -30,3 +30,14 @@ target_link_libraries(softsand_app PUBLIC softsand_coupling softsand_dem softsan
 
 add_executable(softsand main.cpp)
 target_link_libraries(softsand PRIVATE softsand_app softsand_flags)
+
+# `cmake --install build --prefix DIR`: DIR/bin/softsand, the cases in DIR/share/softsand/cases
+# and the docs in DIR/share/doc/softsand. A case's paths are relative to the case file, so
+# the installed cases run from any working directory.
+include(GNUInstallDirs)
+install(TARGETS softsand RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/softsand/cases)
+# The miniature cases, beside cases/ as in the source tree (cases/ucs_sweep_mini.yaml names one).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/tests/cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/softsand/tests/cases)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -1,5 +1,6 @@
 # End-to-end tests of the softsand executable.
-softsand_add_test_exe(test_apps test_cli.cpp test_ucs.cpp test_verify.cpp test_heleshaw.cpp)
+# The miniature runs take minutes on a loaded 2-core machine: a longer timeout.
+softsand_add_test_exe(test_apps TIMEOUT 1200 test_cli.cpp test_ucs.cpp test_verify.cpp test_heleshaw.cpp)
 add_dependencies(test_apps softsand)
 target_link_libraries(test_apps PRIVATE softsand_app)
 target_compile_definitions(test_apps PRIVATE SOFTSAND_EXE="$<TARGET_FILE:softsand>"

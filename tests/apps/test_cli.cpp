@@ -2,6 +2,8 @@
 // run of the miniature UCS case with all its outputs, refusal to overwrite, restart from a
 // checkpoint (bitwise continuation), SIGINT handling, and the generated key reference.
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt): end-to-end runs of the softsand program.
+TEST_SUITE_BEGIN("apps");
 
 #include <array>
 #include <cstdio>
@@ -180,7 +182,7 @@ TEST_CASE("cli: run writes every output, refuses to overwrite, and restarts exac
   CHECK(c.code == 0);
 }
 
-TEST_CASE("cli: SIGINT writes a checkpoint and exits with 130; the restart completes the run") {
+TEST_CASE("cli: SIGINT writes a checkpoint and exits with 130, the restart completes the run") {
   const fs::path d = scratch("sigint");
   const std::string cmd = "timeout --preserve-status -s INT 1.5 " + quote(kExe) + " run " + mini_args() +
                           " --out " + quote((d / "a").string()) + " >/dev/null 2>&1";

@@ -7,6 +7,8 @@
 #include "dem/state_io.hpp"
 
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt): end-to-end runs of the softsand program.
+TEST_SUITE_BEGIN("apps");
 #include <nlohmann/json.hpp>
 
 #include <cmath>

@@ -5,6 +5,8 @@
 #include "core/checkpoint.hpp"
 
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt): end-to-end runs of the softsand program.
+TEST_SUITE_BEGIN("apps");
 
 #include <algorithm>
 #include <cmath>

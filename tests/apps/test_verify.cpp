@@ -5,6 +5,8 @@
 #include "apps/verify.hpp"
 
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt): end-to-end runs of the softsand program.
+TEST_SUITE_BEGIN("apps");
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -67,7 +69,7 @@ TEST_CASE("verify: automatic time step is stable and accurate for a stiff cohesi
   CHECK(c.accuracy < 0.05);
 }
 
-TEST_CASE("verify: LBM BGK at tau = 0.5 + 1e-5, Mach 0.3 is stopped; tau = 0.5 is refused") {
+TEST_CASE("verify: LBM BGK at tau = 0.5 + 1e-5, Mach 0.3 is stopped, tau = 0.5 is refused") {
   const StabilityCase c = lbm_case(0, 0.5 + 1e-5, 0.3, true);
   CHECK(c.outcome == "stopped");
   CHECK(c.exit_code == 3);

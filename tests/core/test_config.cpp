@@ -3,6 +3,8 @@
 #include "core/error.hpp"
 
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
+TEST_SUITE_BEGIN("unit");
 
 #include <filesystem>
 #include <fstream>

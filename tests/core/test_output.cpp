@@ -8,6 +8,8 @@
 #include "core/vtk_output.hpp"
 
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
+TEST_SUITE_BEGIN("unit");
 
 #include <vtkCellData.h>
 #include <vtkDataArray.h>

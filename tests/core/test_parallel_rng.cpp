@@ -3,6 +3,8 @@
 #include "core/rng.hpp"
 
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
+TEST_SUITE_BEGIN("unit");
 #include <tbb/global_control.h>
 
 #include <cmath>

@@ -2,6 +2,8 @@
 #include "core/units.hpp"
 
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
+TEST_SUITE_BEGIN("unit");
 
 using namespace softsand;
 

@@ -1,6 +1,8 @@
 // The paper's fracture-area measurement: coverage of a slice, fluid clusters, the area
 // difference, the PNG. Layouts with answers known without the code under test.
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
+TEST_SUITE_BEGIN("unit");
 
 #include <chrono>
 #include <cmath>

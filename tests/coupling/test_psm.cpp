@@ -2,6 +2,8 @@
 // fraction, Galilean invariance, momentum balance, thread-count determinism, drag on a
 // simple cubic array (coarse), checkpoint restart bitwise.
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
+TEST_SUITE_BEGIN("unit");
 
 #include <cmath>
 #include <cstdio>
@@ -125,7 +127,7 @@ TEST_CASE("coupled forces are the same bits for 1 and 2 threads") {
   CHECK(a.second == b.second);
 }
 
-TEST_CASE("drag on a simple cubic array - c = 0.125 - 8 and 12 cells per diameter - against Zick & Homsy") {
+TEST_CASE("drag on a simple cubic array - c = 0.125 - 8 and 12 cells per diameter - against Zick & Homsy" * doctest::test_suite("physics")) {
   // PSM (Noble-Torczynski, TRT, tau = 1) under-predicts the drag at coarse resolution and
   // converges about second order (measured: -13.6% at d = 8, -6.9% at 12, -3.6% at 16 cells
   // per diameter; verify_coupled_run drag). The bounds below are those figures plus margin.

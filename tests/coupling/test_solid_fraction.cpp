@@ -1,5 +1,7 @@
 // Solid fraction of cells from spheres, the PSM weighting, sub-cycling plan.
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
+TEST_SUITE_BEGIN("unit");
 
 #include <cmath>
 #include <cstdio>

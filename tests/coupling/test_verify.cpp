@@ -1,5 +1,7 @@
 // Fast versions of the verify-level studies: stiff case verdict, packing permeability.
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
+TEST_SUITE_BEGIN("unit");
 
 #include <cstdio>
 
@@ -24,7 +26,7 @@ TEST_CASE("stiff case: the paper's 0.1 cP fluid at 6 cells per diameter and 3 kP
   CHECK(ok.cell_reynolds < 1500);
 }
 
-TEST_CASE("permeability of a fixed jittered FCC pack (porosity 0.38) against Kozeny-Carman - 8 cells per diameter") {
+TEST_CASE("permeability of a fixed jittered FCC pack (porosity 0.38) against Kozeny-Carman - 8 cells per diameter" * doctest::test_suite("physics")) {
   // Measured: k / k_KC = 2.13 at 8, 1.46 at 12, 1.13 at 16 cells per diameter (the PSM
   // drag deficit at coarse resolution, plus an ordered pack). A regression bound.
   const PermeabilityResult r = packing_permeability({});

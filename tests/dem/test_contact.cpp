@@ -5,6 +5,8 @@
 #include "dem_test_util.hpp"
 
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
+TEST_SUITE_BEGIN("unit");
 
 #include <cmath>
 #include <numbers>
@@ -106,10 +108,8 @@ TEST_CASE("normal sphere-wall impact, undamped: contact time and max overlap vs 
 
 TEST_CASE("restitution with damping vs LIGGGHTS 3.8 (same scene, same dt)") {
   const Reference& ref = Reference::get();
-  if (!ref.available()) {
-    MESSAGE("LIGGGHTS reference " << ref.path() << " not found: skipped");
-    return;
-  }
+  // The reference is committed (tests/dem/reference): missing, it is a failure, not a skip.
+  REQUIRE_MESSAGE(ref.available(), "LIGGGHTS reference " << ref.path() << " not found");
   // Identical law and integrator: agreement to rounding (measured ~1e-16 relative).
   {
     const ImpactResult r = pair_impact(0.5, 1e-7, 4500);
@@ -146,10 +146,8 @@ TEST_CASE("Hertz with this damping gives a restitution close to the input e") {
 
 TEST_CASE("oblique wall impact with friction vs LIGGGHTS (10-80 deg, e = 0.5, mu = 0.3)") {
   const Reference& ref = Reference::get();
-  if (!ref.available()) {
-    MESSAGE("LIGGGHTS reference not found: skipped");
-    return;
-  }
+  // The reference is committed (tests/dem/reference): missing, it is a failure, not a skip.
+  REQUIRE_MESSAGE(ref.available(), "LIGGGHTS reference " << ref.path() << " not found");
   for (int th : {10, 30, 45, 60, 80}) {
     const std::string scene = "pw_oblique_" + std::to_string(th) + "deg";
     CAPTURE(scene);
@@ -206,9 +204,8 @@ TEST_CASE("cohesive pair at rest settles where Hertz force = Ch A") {
   CHECK(hertz == doctest::Approx(coh).epsilon(1e-6));
   CHECK(std::abs(p.v[0].x()) < 1e-8);
   const Reference& ref = Reference::get();
-  if (ref.available()) {
-    CHECK(delta == doctest::Approx(*ref.value("cohesive_pair_Ch3e5", "equilibrium_overlap")).epsilon(1e-9));
-  }
+  REQUIRE_MESSAGE(ref.available(), "LIGGGHTS reference " << ref.path() << " not found");
+  CHECK(delta == doctest::Approx(*ref.value("cohesive_pair_Ch3e5", "equilibrium_overlap")).epsilon(1e-9));
 }
 
 TEST_CASE("cohesive sphere on a cohesive wall settles where Hertz force = Ch pi (R^2 - r^2)") {
@@ -224,9 +221,8 @@ TEST_CASE("cohesive sphere on a cohesive wall settles where Hertz force = Ch pi 
   const double hertz = 4.0 / 3.0 * ystar() * std::sqrt(kR) * std::pow(delta, 1.5);
   CHECK(hertz == doctest::Approx(ch * std::numbers::pi * (kR * kR - z * z)).epsilon(1e-6));
   const Reference& ref = Reference::get();
-  if (ref.available()) {
-    CHECK(delta == doctest::Approx(*ref.value("pw_cohesive_Ch3e5", "equilibrium_overlap")).epsilon(1e-9));
-  }
+  REQUIRE_MESSAGE(ref.available(), "LIGGGHTS reference " << ref.path() << " not found");
+  CHECK(delta == doctest::Approx(*ref.value("pw_cohesive_Ch3e5", "equilibrium_overlap")).epsilon(1e-9));
 }
 
 TEST_CASE("Coulomb limit with cohesion sees the repulsive Hertz + damping force (LIGGGHTS default)") {

@@ -6,6 +6,8 @@
 #include "dem_test_util.hpp"
 
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
+TEST_SUITE_BEGIN("unit");
 
 #include <cmath>
 #include <numbers>
@@ -13,7 +15,7 @@
 using namespace softsand;
 using namespace softsand::dem;
 
-TEST_CASE("servo wall holds its target force within 1% on a static packing") {
+TEST_CASE("servo wall holds its target force within 1% on a static packing" * doctest::test_suite("physics")) {
   Domain d;
   d.lo = Vec3(0, 0, -0.001);
   d.hi = Vec3(0.007, 0.007, 0.02);

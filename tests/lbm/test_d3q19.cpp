@@ -1,6 +1,8 @@
 // Unit tests of the velocity set, the equilibrium, the moments and the collision
 // operators' conservation laws.
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
+TEST_SUITE_BEGIN("unit");
 
 #include <cmath>
 
@@ -95,7 +97,7 @@ TEST_CASE("collision operators conserve mass and momentum (Guo: + F)") {
   }
 }
 
-TEST_CASE("TRT with Lambda = (tau - 1/2)^2 equals BGK; regularized at tau = 1 equals BGK") {
+TEST_CASE("TRT with Lambda = (tau - 1/2)^2 equals BGK, regularized at tau = 1 equals BGK") {
   const double tau = 0.9;
   Cell a;
   for (int i = 0; i < Q; ++i) a.f[i] = w[i] * (1.0 + 0.2 * std::cos(3.0 * i));

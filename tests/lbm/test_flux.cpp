@@ -2,6 +2,8 @@
 // boundary inflow in every step, transient included, and a steady channel's inflow equals
 // its outflow and the analytic Poiseuille flux.
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
+TEST_SUITE_BEGIN("unit");
 
 #include <cmath>
 
@@ -54,7 +56,7 @@ TEST_CASE("Boundary inflow closes the mass balance of every step to round-off") 
   CHECK(worst < 1e-11);
 }
 
-TEST_CASE("Steady pressure-driven channel: inflow equals outflow and the Poiseuille flux") {
+TEST_CASE("Steady pressure-driven channel: inflow equals outflow and the Poiseuille flux" * doctest::test_suite("physics")) {
   Lattice lat({40, 10, 1});
   const double tau = 0.9, nu = (tau - 0.5) / 3.0, drho = 0.004;
   const Flag wall = lat.add_boundary({"plates", BoundaryKind::no_slip});

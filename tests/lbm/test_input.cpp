@@ -2,6 +2,8 @@
 // lattice too big for memory (before allocation, with the bytes needed); the stability
 // report on the paper's fluid.
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
+TEST_SUITE_BEGIN("unit");
 
 #include <cstdio>
 #include <string>

@@ -2,6 +2,8 @@
 // moving walls, velocity inlet, and a Hele-Shaw cell with a cylindrical inlet at constant
 // pressure and an open perimeter at p = 0.
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
+TEST_SUITE_BEGIN("unit");
 
 #include <tbb/global_control.h>
 
@@ -188,7 +190,7 @@ TEST_CASE("velocity inlet: the imposed flux goes through the channel") {
   }
 }
 
-TEST_CASE("watchdog: a non-finite cell is caught with its coordinates; fields refuse NaN") {
+TEST_CASE("watchdog: a non-finite cell is caught with its coordinates, fields refuse NaN") {
   Lattice lat({8, 6, 4});
   Solver s(lat, {CollisionKind::trt, 0.8}, {0, 0, 0}, {5, 0.5, 0.4});
   s.run(3);
@@ -267,7 +269,7 @@ HeleShaw hele_shaw(BoundaryKind kind, bool extrapolate, CollisionKind op, double
 
 }  // namespace
 
-TEST_CASE("Hele-Shaw cell: cylindrical inlet at constant pressure, open perimeter at p = 0") {
+TEST_CASE("Hele-Shaw cell: cylindrical inlet at constant pressure, open perimeter at p = 0" * doctest::test_suite("physics")) {
   // r0/h = 1 at tau = 0.8. Measured: 3.6% (pressure, normal velocity extrapolated), 10.4%
   // (pressure, zero-gradient velocity), 4.9% (pressure_abb); at r0 = 8, h = 4 the
   // errors drop several-fold (2.8% and 0.5% for the zero-gradient and abb variants).
@@ -282,7 +284,7 @@ TEST_CASE("Hele-Shaw cell: cylindrical inlet at constant pressure, open perimete
   CHECK(abb.error < 0.06);
 }
 
-TEST_CASE("Hele-Shaw cell at tau = 0.51: which boundary variants stay stable") {
+TEST_CASE("Hele-Shaw cell at tau = 0.51: which boundary variants stay stable" * doctest::test_suite("physics")) {
   // drho = 0.002, regularized bulk. Found: zero-gradient velocity bounded; the
   // extrapolated velocity and plain anti-bounce-back blow up at the staircase cells of
   // the outer perimeter (caught by the watchdog). TRT blows up with every variant.

@@ -3,6 +3,8 @@
 // x = -1/2 and x = L - 1/2). Error against the analytic parabola and observed order over
 // three resolutions at fixed tau and Mach (diffusive scaling).
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
+TEST_SUITE_BEGIN("unit");
 
 #include <cmath>
 #include <cstdio>
@@ -90,7 +92,7 @@ double pressure_driven_error(CollisionParams p, int H, double umax,
 
 }  // namespace
 
-TEST_CASE("Poiseuille, body force, BGK: second order") {
+TEST_CASE("Poiseuille, body force, BGK: second order" * doctest::test_suite("physics")) {
   const CollisionParams p{CollisionKind::bgk, 0.9};
   const double e8 = force_driven_error(p, 8, 0.02), e16 = force_driven_error(p, 16, 0.02),
                e32 = force_driven_error(p, 32, 0.02);
@@ -113,7 +115,7 @@ TEST_CASE("Poiseuille, body force, TRT Lambda = 3/16: exact to machine precision
   }
 }
 
-TEST_CASE("Poiseuille, body force, regularized: second order") {
+TEST_CASE("Poiseuille, body force, regularized: second order" * doctest::test_suite("physics")) {
   const CollisionParams p{CollisionKind::regularized, 0.9};
   const double e8 = force_driven_error(p, 8, 0.02), e16 = force_driven_error(p, 16, 0.02),
                e32 = force_driven_error(p, 32, 0.02);
@@ -124,7 +126,7 @@ TEST_CASE("Poiseuille, body force, regularized: second order") {
   CHECK(o2 > 1.8);
 }
 
-TEST_CASE("Poiseuille, pressure difference, BGK and TRT") {
+TEST_CASE("Poiseuille, pressure difference, BGK and TRT" * doctest::test_suite("physics")) {
   const CollisionParams bgk{CollisionKind::bgk, 0.9};
   const double e8 = pressure_driven_error(bgk, 8, 1e-3), e16 = pressure_driven_error(bgk, 16, 1e-3),
                e32 = pressure_driven_error(bgk, 32, 1e-3);

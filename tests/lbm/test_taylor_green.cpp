@@ -3,6 +3,8 @@
 // the paper's 0.1 cP injection (10^2 .. 10^3): which operators stay bounded, and that the
 // unstable ones are caught by the watchdog with the cell, the step and a cause.
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
+TEST_SUITE_BEGIN("unit");
 
 #include <cmath>
 #include <cstdio>
@@ -23,7 +25,7 @@ double measured_viscosity(CollisionParams p, int N) { return measure_taylor_gree
 
 }  // namespace
 
-TEST_CASE("Taylor-Green 2-D: decay rate matches 2 nu k^2, second order") {
+TEST_CASE("Taylor-Green 2-D: decay rate matches 2 nu k^2, second order" * doctest::test_suite("physics")) {
   for (auto kind : {CollisionKind::bgk, CollisionKind::trt, CollisionKind::regularized}) {
     const CollisionParams p{kind, 0.8, 3.0 / 16.0};
     const double nu = (p.tau - 0.5) / 3.0;
@@ -95,7 +97,7 @@ StiffOutcome stiff_run(CollisionKind kind, double u0, int steps) {
 
 }  // namespace
 
-TEST_CASE("stiff: tau = 0.5 + 1e-4, Re_cell = 1500: only the regularized operator is bounded") {
+TEST_CASE("stiff: tau = 0.5 + 1e-4, Re_cell = 1500: only the regularized operator is bounded" * doctest::test_suite("physics")) {
   const double u0 = 0.05;
   for (auto kind : {CollisionKind::bgk, CollisionKind::trt}) {
     const StiffOutcome o = stiff_run(kind, u0, 2000);
@@ -110,7 +112,7 @@ TEST_CASE("stiff: tau = 0.5 + 1e-4, Re_cell = 1500: only the regularized operato
   CHECK(r.max_speed < u0);
 }
 
-TEST_CASE("stiff: tau = 0.5 + 1e-4, Re_cell = 300: BGK and TRT caught, regularized bounded") {
+TEST_CASE("stiff: tau = 0.5 + 1e-4, Re_cell = 300: BGK and TRT caught, regularized bounded" * doctest::test_suite("physics")) {
   const double u0 = 0.01;
   for (auto kind : {CollisionKind::bgk, CollisionKind::trt}) {
     const StiffOutcome o = stiff_run(kind, u0, 4000);
