@@ -7,5 +7,6 @@ add_library(softsand_coupling STATIC
   verify_coupled.cpp
   bench_coupled.cpp
   fracture_area.cpp
+  fracture_pattern.cpp
 )
 target_link_libraries(softsand_coupling PUBLIC softsand_dem softsand_lbm PRIVATE softsand_flags VTK::IOImage)

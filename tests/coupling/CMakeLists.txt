@@ -11,5 +11,5 @@ add_executable(verify_coupled_run verify_coupled_run.cpp)
 target_link_libraries(verify_coupled_run PRIVATE softsand_coupling softsand_flags)
 
 # The paper's fracture-area measurement (coupling/fracture_area.hpp); reads its PNG back.
-softsand_add_test_exe(test_fracture_area test_fracture_area.cpp)
+softsand_add_test_exe(test_fracture_area test_fracture_area.cpp test_fracture_pattern.cpp)
 target_link_libraries(test_fracture_area PRIVATE softsand_coupling VTK::IOImage)
