@@ -3,7 +3,9 @@
 #include "apps/verify.hpp"
 
 #include "apps/plot.hpp"
+#include "apps/text_format.hpp"
 #include "core/error.hpp"
+#include "core/fileio.hpp"
 #include "core/json_output.hpp"
 #include "dem/contact_model.hpp"
 #include "dem/collision_recorder.hpp"
@@ -336,19 +338,6 @@ using nlohmann::json;
 json opt_num(const std::optional<double>& v) { return v && std::isfinite(*v) ? json(*v) : json(nullptr); }
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-void write_text_atomic(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) throw IoError("verify: cannot write " + tmp.string());
-    f << text;
-    if (!f) throw IoError("verify: cannot write " + tmp.string());
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw IoError("verify: cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message());
-}
-
 std::string csv_quote(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {
@@ -359,13 +348,8 @@ std::string csv_quote(const std::string& s) {
   return o + "\"";
 }
 
-std::string fmtg(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-bool bench_ok(const verify::Benchmark& b) { return verify::benchmark_ok(b); }
+// Numbers in verify's tables, CSV files and messages: six significant digits.
+std::string fmtg(double v) { return fmt("%.6g", v); }
 
 double extra_of(const verify::RunResult& r, const std::string& key) {
   for (const auto& kv : r.extra)
@@ -389,7 +373,7 @@ void output_benchmark(const fs::path& dir, const verify::Benchmark& b, json& doc
       << ".";
     if (b.max_error)
       m << " Pass: error of the finest run below " << fmtg(*b.max_error) << " ("
-        << (bench_ok(b) ? "passed" : "FAILED") << ").";
+        << (verify::benchmark_ok(b) ? "passed" : "FAILED") << ").";
     m << "\n\n| " << b.parameter << " | error | wall time (s) | steps | steps/s |";
     for (const auto& k : b.show) m << ' ' << k << " |";
     m << "\n|---|---|---|---|---|";
@@ -430,7 +414,7 @@ void output_benchmark(const fs::path& dir, const verify::Benchmark& b, json& doc
   std::printf("  expected order %s, observed %s%s%s\n",
               b.expected_order ? fmtg(*b.expected_order).c_str() : "none",
               b.observed_order ? fmtg(*b.observed_order).c_str() : "none", b.note.empty() ? "" : "; ", b.note.c_str());
-  if (parts.csv) write_text_atomic(dir / (b.name + ".csv"), csv.str());
+  if (parts.csv) write_file_atomic(dir / (b.name + ".csv"), csv.str());
   // Plot: error against wall time.
   app::PlotSpec spec;
   spec.title = b.name + ": error against wall time";
@@ -454,7 +438,7 @@ void output_benchmark(const fs::path& dir, const verify::Benchmark& b, json& doc
   jb["observed_order"] = opt_num(b.observed_order);
   jb["note"] = b.note;
   jb["order_ok"] = verify::order_ok(b);
-  jb["ok"] = bench_ok(b);
+  jb["ok"] = verify::benchmark_ok(b);
   jb["max_error"] = opt_num(b.max_error);
   // Orders between successive runs (the fit above is over all of them).
   json local = json::array();
@@ -542,7 +526,7 @@ void output_stability(const fs::path& dir, const std::vector<verify::StabilityCa
     j["params"] = p;
     doc["stability"].push_back(j);
   }
-  write_text_atomic(dir / "stability.csv", csv.str());
+  write_file_atomic(dir / "stability.csv", csv.str());
 }
 
 // The drag study: one verify.json benchmark per solid fraction, and one table (signed
@@ -600,12 +584,12 @@ void output_drag(const fs::path& dir, const std::vector<verify::Benchmark>& bs, 
       if (it->error > 0 && it->wall_s > 0) ps.x.push_back(it->wall_s), ps.y.push_back(it->error);
     }
     m << ' ' << (b.observed_order ? fmtg(*b.observed_order) : std::string("none")) << " | "
-      << (b.max_error ? fmtg(*b.max_error) : std::string("-")) << " | " << (bench_ok(b) ? "yes" : "**no**") << " |\n";
+      << (b.max_error ? fmtg(*b.max_error) : std::string("-")) << " | " << (verify::benchmark_ok(b) ? "yes" : "**no**") << " |\n";
     if (!ps.x.empty()) spec.series.push_back(ps);
   }
   m << "\n" << (bs.empty() ? std::string() : bs.front().note) << ".\n";
   md += m.str();
-  write_text_atomic(dir / "coupled_drag.csv", csv.str());
+  write_file_atomic(dir / "coupled_drag.csv", csv.str());
   std::string why;
   if (!spec.series.empty() && !app::write_png_plot(dir / "coupled_drag.png", spec, &why))
     std::printf("  (no plot: %s)\n", why.c_str());
@@ -643,7 +627,7 @@ void output_settling(const fs::path& dir, const verify::SettlingStudy& st, json&
     ref.y = {u, u};
     spec.series.push_back(ref);
   }
-  write_text_atomic(dir / (b.name + "_trajectory.csv"), csv.str());
+  write_file_atomic(dir / (b.name + "_trajectory.csv"), csv.str());
   std::string why;
   if (t_end > 0 && !app::write_png_plot(dir / (b.name + "_speed.png"), spec, &why))
     std::printf("  (no plot: %s)\n", why.c_str());
@@ -730,7 +714,7 @@ int run_verify(const Options& o, int threads) {
   if (selected("taylor_green")) benches.push_back(verify::taylor_green(o.quick));
   for (const auto& b : benches) {
     output_benchmark(dir, b, doc, md);
-    if (!bench_ok(b)) {
+    if (!verify::benchmark_ok(b)) {
       ok = false;
       std::printf("  ** %s: observed order does not match the expected one\n", b.name.c_str());
     }
@@ -756,7 +740,7 @@ int run_verify(const Options& o, int threads) {
       coupled.push_back(st.bench);
     }
   for (const auto& b : coupled)
-    if (!bench_ok(b)) {
+    if (!verify::benchmark_ok(b)) {
       ok = false;
       std::printf("  ** %s: the finest run's error %s exceeds its bound %s\n", b.name.c_str(),
                   b.runs.empty() ? "(none)" : fmtg(b.runs.back().error).c_str(),
@@ -810,7 +794,7 @@ int run_verify(const Options& o, int threads) {
                   threads);
     md += line;
   }
-  write_text_atomic(dir / "summary.md", md);
+  write_file_atomic(dir / "summary.md", md);
   std::printf("\nverify: %s in %.1f s; %s\n", ok ? "all checks passed" : "CHECKS FAILED", doc["wall_s"].get<double>(),
               (dir / "verify.json").string().c_str());
   return ok ? 0 : 1;
