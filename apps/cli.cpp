@@ -2,7 +2,9 @@
 
 #include "core/error.hpp"
 
+#include <algorithm>
 #include <charconv>
+#include <thread>
 
 namespace softsand::app {
 
@@ -45,6 +47,8 @@ Ch*Phi_c study). The leading `shared_stages` stages run once per force and every
 continues from their checkpoint. Writes sweep.csv (F_lat, Ch, phi, z_c, Phi_c, Sigma, UCS,
 strain at peak, status), sweep.json with the fitted power law UCS = a (Ch Phi_c)^b, and the
 plots ucs_vs_ch.png and ucs_vs_ch_phic.png. Each run keeps its own folder.
+Exit code 0 only when every run gave a UCS; otherwise the failed runs are named and the
+code is 3 when one became unstable, else 2.
 )";
   if (topic == "check")
     return R"(usage: softsand check CASE.yaml [--set path.to.key=value ...]
@@ -89,7 +93,8 @@ commands:
 exit codes:
   0 success; 2 invalid input (case file, command line); 3 numerical instability detected
   (the message names the particle or cell, step, likely cause and remedy); 4 I/O failure;
-  130 interrupted by SIGINT/SIGTERM (a checkpoint was written first)
+  130 interrupted by SIGINT/SIGTERM (a checkpoint was written first);
+  1 internal error: a bug in softsand (please report it with the case file)
 )";
 }
 
@@ -141,8 +146,11 @@ Options parse_command_line(int argc, char** argv) {
     } else if (a == "--threads") {
       const std::string v = value(a);
       auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), o.threads);
-      if (ec != std::errc{} || p != v.data() + v.size() || o.threads < 1)
-        throw InputError("--threads needs a positive integer, got '" + v + "'");
+      // More threads than 4 per core (at least 64) only adds overhead: refused as a typo.
+      const int max_threads = std::max(64, 4 * static_cast<int>(std::thread::hardware_concurrency()));
+      if (ec != std::errc{} || p != v.data() + v.size() || o.threads < 1 || o.threads > max_threads)
+        throw InputError("--threads needs an integer in [1, " + std::to_string(max_threads) +
+                         "] on this machine (at most 4 per core, at least 64), got '" + v + "'");
     } else if (a == "--overwrite") {
       o.overwrite = true;
     } else if (a == "--json") {

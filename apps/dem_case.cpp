@@ -1,8 +1,11 @@
 #include "apps/dem_case.hpp"
 
 #include "core/error.hpp"
+#include "dem/particle_io.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace softsand::app {
 namespace {
@@ -16,8 +19,9 @@ int read_axis(ConfigNode& n, std::string_view key, std::string_view def) {
 
 }  // namespace
 
-RegionSpec read_region(ConfigNode& parent, std::string_view key, std::string_view doc) {
-  ConfigNode r = parent.child(key, doc);
+namespace {
+
+RegionSpec read_region_shape(ConfigNode r) {
   RegionSpec s;
   s.kind = r.which_of({"box", "cylinder", "octagon"}, "region shape");
   ConfigNode g = r.child(s.kind, "region geometry");
@@ -38,6 +42,18 @@ RegionSpec read_region(ConfigNode& parent, std::string_view key, std::string_vie
   g.finish();
   r.finish();
   return s;
+}
+
+}  // namespace
+
+RegionSpec read_region(ConfigNode& parent, std::string_view key, std::string_view doc) {
+  return read_region_shape(parent.child(key, doc));
+}
+
+std::optional<RegionSpec> read_optional_region(ConfigNode& parent, std::string_view key, std::string_view doc) {
+  std::optional<ConfigNode> r = parent.optional_child(key, doc);
+  if (!r || !parent.has(key)) return std::nullopt;
+  return read_region_shape(*r);
 }
 
 namespace {
@@ -79,8 +95,8 @@ WallSpec read_wall(ConfigNode w, std::size_t ntypes) {
   WallSpec s;
   s.name = w.text("name", "name used by stages to move or remove the wall");
   s.kind = w.which_of({"plane", "rectangle", "cylinder", "octagon"}, "wall shape");
-  s.material_type = static_cast<int>(w.integer("material", 0, Range::closed(0, double(ntypes) - 1),
-                                               "material type of the wall (index into materials)"));
+  s.material_type = static_cast<int>(
+      w.index("material", 0, ntypes, "materials", "material type of the wall (index into materials)"));
   s.fluid_transparent = w.boolean("fluid_transparent", false, "lets fluid through (screens), grains not");
   ConfigNode g = w.child(s.kind, "wall geometry");
   if (s.kind == "plane" || s.kind == "rectangle") {
@@ -115,6 +131,7 @@ WallSpec read_wall(ConfigNode w, std::size_t ntypes) {
 WallControl read_control(ConfigNode c, const std::vector<std::string>& wall_names) {
   WallControl w;
   w.wall = c.choice("wall", wall_names, "name of the wall (from the walls section)");
+  c.document("wall", "one of: names of walls");
   w.motion = c.which_of({"fixed", "velocity", "servo"}, "motion law");
   if (w.motion == "velocity") {
     w.velocity = vec(c.quantity_vector("velocity", 3, dim::velocity, "constant wall velocity"));
@@ -161,7 +178,7 @@ UntilSpec read_until(ConfigNode u) {
 
 StageSpec read_stage(ConfigNode s, const std::vector<WallSpec>& walls, const std::optional<FluidSpec>& fluid) {
   StageSpec st;
-  st.name = s.text("name", "stage name (output files and summary keys)");
+  st.name = s.name("name", "stage name (output files and summary keys)");
   st.cohesion_pp = s.optional_quantity("cohesion", dim::pressure, Range::non_negative(),
                                        "grain-grain cohesion energy density Ch (SJKR); unchanged when absent");
   st.cohesion_pw = s.optional_quantity("wall_cohesion", dim::pressure, Range::non_negative(),
@@ -171,9 +188,16 @@ StageSpec read_stage(ConfigNode s, const std::vector<WallSpec>& walls, const std
   for (ConfigNode wc : s.optional_list("walls", "motion laws of walls during the stage (others keep theirs)"))
     st.walls.push_back(read_control(wc, names));
   st.remove_walls = s.choice_list("remove_walls", names, "walls removed at the start of the stage");
+  s.document("remove_walls", "list of: names of walls");
   st.strain_wall = s.text("strain_wall", "", "wall whose displacement defines the axial strain (stage 'strain')");
-  if (s.has("keep_inside")) st.keep_inside = read_region(s, "keep_inside", "delete grains outside this region");
-  else s.optional_child("keep_inside", "delete grains outside this region (at the start of the stage)");
+  if (!st.strain_wall.empty() && std::find(names.begin(), names.end(), st.strain_wall) == names.end())
+    s.fail("strain_wall", "'" + st.strain_wall + "' is not a wall of the case (walls: " +
+                              (names.empty() ? std::string("none") : [&] {
+                                std::string j;
+                                for (const auto& n : names) j += (j.empty() ? "" : ", ") + n;
+                                return j;
+                              }()) + ")");
+  st.keep_inside = read_optional_region(s, "keep_inside", "delete grains outside this region (at the start of the stage)");
   st.until = read_until(s.child("until", "end condition"));
   st.output_every = s.quantity("vtk_every", dim::time, 0.0, Range::non_negative(),
                                "simulated time between VTK snapshots (0: only at the end of the stage)");
@@ -197,7 +221,7 @@ dem::Region RegionSpec::build() const {
 
 DemCase load_dem_case(ConfigNode root) {
   DemCase c;
-  c.name = root.text("name", "case", "name of the case (used in outputs)");
+  c.name = root.name("name", "case", "name of the case (the default run folder is runs/<name>)");
   c.seed = static_cast<unsigned long long>(root.integer("seed", 1, Range::non_negative(), "random seed"));
   for (ConfigNode m : root.list("materials", "material types; grains and walls refer to them by index"))
     c.materials.push_back(read_material(m));
@@ -221,16 +245,20 @@ DemCase load_dem_case(ConfigNode root) {
     ConfigNode ins = p.child("insert", "random loose insertion without overlap");
     InsertSpec is;
     is.count = ins.integer("count", Range::closed(1, 5e7), "number of grains");
-    is.type = static_cast<int>(ins.integer("material", 0, Range::closed(0, double(c.materials.size()) - 1),
-                                           "material type of the grains"));
+    is.type = static_cast<int>(
+        ins.index("material", 0, c.materials.size(), "materials", "material type of the grains"));
     is.region = read_region(ins, "region", "where the grains are inserted");
-    if (ins.has("exclude")) is.exclude = read_region(ins, "exclude", "grains must not touch this region (e.g. an inlet)");
-    else ins.optional_child("exclude", "grains must not touch this region (e.g. an inlet)");
+    is.exclude = read_optional_region(ins, "exclude", "grains must not touch this region (e.g. an inlet)");
     is.diameter = read_diameter(ins.child("diameter", "grain diameters"));
     ins.finish();
     c.particles.insert = is;
   } else {
-    c.particles.file = p.text("file", "CSV (id,type,x,y,z,radius[,vx,vy,vz]) or LIGGGHTS data file");
+    c.particles.file = p.input_file(
+        "file", dem::kMaxParticleFileBytes,
+        "grains from a file, relative to the case file's folder: a name ending in .csv is CSV with the header "
+        "id,type,x,y,z,radius[,vx,vy,vz] (SI units, 0-based material types, '#' comment lines); any other name "
+        "is a LIGGGHTS data file (atom_style granular: id type diameter density x y z [ix iy iz], 1-based ids "
+        "and types, optional Velocities section); at most 4 GiB");
   }
   p.finish();
 
@@ -242,12 +270,18 @@ DemCase load_dem_case(ConfigNode root) {
 
   ConfigNode t = root.child("time", "time stepping");
   c.time.mode = t.choice("mode", {"auto", "fixed"}, "auto", "automatic (stability limit) or fixed time step");
-  c.time.dt = t.quantity("dt", dim::time, 0.0, Range::non_negative(), "the time step when mode is fixed");
-  if (c.time.mode == "fixed" && c.time.dt <= 0) t.fail("dt", "a fixed time step needs dt > 0");
+  c.time.dt = t.quantity("dt", dim::time, 0.0, Range::closed(0.0, 1.0),
+                         "the time step when mode is fixed (from 1e-12 s; 0 when mode is auto)");
+  if (c.time.mode == "fixed" && !(c.time.dt >= 1e-12))
+    t.fail("dt", "a fixed time step must be in [1e-12, 1] s (got " + [&] {
+      char b[32];
+      std::snprintf(b, sizeof b, "%g", c.time.dt);
+      return std::string(b);
+    }() + " s; a smaller step would need more steps than any run can take)");
   c.time.safety = t.number("safety", 1.0, Range::closed(0.01, 1.0), "factor applied to the automatic time step");
   c.time.skin = t.quantity("skin", dim::length, 2e-4, Range::positive(), "Verlet skin of the neighbour lists");
   c.time.gravity = t.boolean("gravity", false, "gravity along -z (the paper runs without)");
-  c.time.impact_speed = t.quantity("impact_speed", dim::velocity, 0.5, Range::positive(),
+  c.time.impact_speed = t.quantity("impact_speed", dim::velocity, 0.5, Range::closed(1e-6, 1e3),
                                    "largest expected impact speed (for the Hertz contact time)");
   c.time.expected_overlap =
       t.number("expected_overlap", 0.0, Range::closed(0.0, 0.5),
@@ -268,7 +302,13 @@ DemCase load_dem_case(ConfigNode root) {
   c.fluid = load_fluid_spec(root, c.domain_lo, c.domain_hi, wall_names);
   for (ConfigNode s : root.list("stages", "the protocol, run in order")) {
     c.stages.push_back(read_stage(s, c.walls, c.fluid));
+    for (std::size_t j = 0; j + 1 < c.stages.size(); ++j)
+      if (c.stages[j].name == c.stages.back().name)
+        s.fail("name", "the stage name '" + c.stages.back().name + "' is used twice (stages[" + std::to_string(j) +
+                           "] has it); each stage writes files under its name");
   }
+  // The top level too: a misspelt `sed: 1` must not pass for the default seed.
+  root.finish();
   return c;
 }
 

@@ -183,7 +183,7 @@ void DemScene::build() {
   sys_->set_time_step(dt_);
   dt_report_ = rep.text + "\ntime step used: " + fmt("%.4g", dt_) + " s (" + case_.time.mode + ", " +
                fmt("%.3f", dt_ / rep.rayleigh) + " of the Rayleigh time)";
-  if (!warning.empty()) dt_report_ += "\nwarning: " + warning;
+  if (!warning.empty()) dt_report_ += "\n" + warning;  // check_time_step's text starts with "warning: "
 }
 
 std::vector<Index> DemScene::wall_group(const std::string& name) const {

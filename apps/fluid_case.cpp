@@ -1,14 +1,29 @@
 #include "apps/fluid_case.hpp"
 
 #include "core/error.hpp"
+#include "lbm/lattice.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <unistd.h>
 
 namespace softsand::app {
 
 namespace {
 
 Vec3 vec(const std::vector<double>& v) { return Vec3(v[0], v[1], v[2]); }
+
+// Installed memory of the machine (0 when unknown): a lattice that needs more can never run.
+double physical_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? double(pages) * double(page) : 0.0;
+}
+
+std::string mib(double bytes) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.4g MiB", bytes / 1048576.0);
+  return b;
+}
 
 const std::vector<std::string> face_names = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
 
@@ -28,13 +43,12 @@ FluidBoundarySpec read_boundary(ConfigNode b, const std::vector<std::string>& wa
   }
   k.finish();
   s.faces = b.choice_list("faces", face_names, "faces of the lattice box that carry this boundary");
-  if (b.has("inside")) s.inside = read_region(b, "inside", "cells whose centre lies inside this region");
-  else b.optional_child("inside", "cells whose centre lies inside this region");
-  if (b.has("outside")) s.outside = read_region(b, "outside", "cells whose centre lies outside this region");
-  else b.optional_child("outside", "cells whose centre lies outside this region");
+  s.inside = read_optional_region(b, "inside", "cells whose centre lies inside this region");
+  s.outside = read_optional_region(b, "outside", "cells whose centre lies outside this region");
   s.behind_walls = b.choice_list("behind_walls", wall_names,
                                  "cells behind any of these plane, rectangle or octagon walls, where the walls are "
                                  "when the first fluid stage starts (e.g. outside a compacted octagon)");
+  b.document("behind_walls", "list of: names of walls");
   if (s.faces.empty() && !s.inside && !s.outside && s.behind_walls.empty())
     b.fail("faces", "a boundary needs faces, an 'inside' or 'outside' region, or behind_walls");
   b.finish();
@@ -46,6 +60,8 @@ FractureSpec read_fracture(ConfigNode f, const Vec3& lo, const Vec3& hi) {
   coupling::FractureGrid& s = spec.grid;
   s.lo = vec(f.quantity_vector("lo", 3, dim::length, {lo.x(), lo.y(), lo.z()}, "lower corner of the grid"));
   s.hi = vec(f.quantity_vector("hi", 3, dim::length, {hi.x(), hi.y(), hi.z()}, "upper corner of the grid"));
+  f.document("lo", {}, "the lattice's lo");
+  f.document("hi", {}, "the lattice's hi");
   for (int a = 0; a < 3; ++a)
     if (!(s.hi[a] > s.lo[a])) f.fail("hi", "every coordinate of hi must exceed lo");
   const auto n = f.quantity_vector("cells", 3, dim::none, {500, 500, 8}, "grid cells per axis (the paper: 500 500 8)");
@@ -56,6 +72,7 @@ FractureSpec read_fracture(ConfigNode f, const Vec3& lo, const Vec3& hi) {
   }
   s.slice = int(f.integer("slice", s.n[2] / 2, Range::closed(0, s.n[2] - 1),
                           "the z slice measured (the paper: 4 of 8)"));
+  f.document("slice", {}, "cells[2] / 2", "[0, cells[2] - 1]");
   s.fluid_below = f.number("fluid_below", 0.2, Range::open(0.0, 1.0), "cells covered less than this are fluid");
   s.min_cluster = int(f.integer("min_cluster", 10, Range::closed(0, 1e9),
                                 "fluid clusters with more cells than this are open space (fracture)"));
@@ -72,14 +89,14 @@ FractureSpec read_fracture(ConfigNode f, const Vec3& lo, const Vec3& hi) {
 
 std::optional<FluidSpec> load_fluid_spec(ConfigNode& root, const Vec3& domain_lo, const Vec3& domain_hi,
                                          const std::vector<std::string>& wall_names) {
-  if (!root.has("fluid")) {
-    root.optional_child("fluid", "resolved fluid (LBM, D3Q19) coupled to the grains in stages with fluid: true");
-    return std::nullopt;
-  }
-  ConfigNode f = root.child("fluid", "resolved fluid (LBM, D3Q19) coupled to the grains in stages with fluid: true");
+  std::optional<ConfigNode> section =
+      root.optional_child("fluid", "resolved fluid (LBM, D3Q19) coupled to the grains in stages with fluid: true");
+  if (!section || !root.has("fluid")) return std::nullopt;
+  ConfigNode& f = *section;
   FluidSpec s;
   s.density = f.quantity("density", dim::density, 1000.0, Range::positive(), "fluid density");
-  s.viscosity = f.quantity("viscosity", dim::pressure * dim::time, Range::positive(), "dynamic viscosity");
+  s.viscosity = f.quantity("viscosity", dim::pressure * dim::time, Range::closed(1e-7, 1e4),
+                           "dynamic viscosity (from below any gas's to well above honey's)");
 
   ConfigNode l = f.child("lattice", "the lattice box and spacing (cubic cells)");
   s.dx = l.quantity("spacing", dim::length, Range::positive(), "cell size dx");
@@ -87,9 +104,22 @@ std::optional<FluidSpec> load_fluid_spec(ConfigNode& root, const Vec3& domain_lo
                                "lower corner of the lattice box (default: the domain's)"));
   s.hi = vec(l.quantity_vector("hi", 3, dim::length, {domain_hi.x(), domain_hi.y(), domain_hi.z()},
                                "upper corner of the lattice box (default: the domain's)"));
+  l.document("lo", {}, "the domain's lo");
+  l.document("hi", {}, "the domain's hi");
+  double cells = 1;
   for (int a = 0; a < 3; ++a) {
     const double n = (s.hi[a] - s.lo[a]) / s.dx;
     if (!(n >= 1)) l.fail("hi", "the lattice box must be at least one cell wide on every axis");
+    // Checked before the cell count is converted to an int (a 1 nm spacing overflowed it).
+    constexpr double max_per_axis = 1 << 20;
+    if (n > max_per_axis)
+      l.fail("spacing", "the lattice box is " + [&] {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.4g", n);
+        return std::string(b);
+      }() + " cells along " + "xyz"[a] +
+                            "; at most " + std::to_string(int(max_per_axis)) + " per axis (use a coarser spacing)");
+    cells *= std::round(n);
     // Whole cells only: a wall half-way between the last cell and the ghost layer must sit
     // where the case puts it (the Hele-Shaw plates at the box faces).
     if (std::fabs(n - std::round(n)) > 1e-6 * n)
@@ -97,6 +127,18 @@ std::optional<FluidSpec> load_fluid_spec(ConfigNode& root, const Vec3& domain_lo
                             " along " + "xyz"[a] + ")");
     s.cells[std::size_t(a)] = int(std::lround(n));
   }
+  // Two D3Q19 population sets in double precision are at least 304 bytes a cell; the exact
+  // estimate is taken only where it cannot overflow size_t.
+  const double need = cells * 304.0 > 1e18 ? cells * 304.0
+                                           : double(lbm::memory_estimate({s.cells[0], s.cells[1], s.cells[2]}));
+  if (const double have = physical_memory_bytes(); have > 0 && need > have)
+    l.fail("spacing", "the lattice of " + std::to_string(s.cells[0]) + " x " + std::to_string(s.cells[1]) + " x " +
+                          std::to_string(s.cells[2]) + " = " + [&] {
+                            char b[32];
+                            std::snprintf(b, sizeof b, "%.3g", cells);
+                            return std::string(b);
+                          }() + " cells needs " + mib(need) + ", more than this machine's " + mib(have) +
+                          " of memory (memory scales with spacing^-3: use a coarser spacing or a smaller box)");
   l.finish();
 
   s.collision = f.choice("collision", {"trt", "bgk", "regularized"}, "trt", "LBM collision operator (PSM wraps it)");
@@ -132,12 +174,9 @@ std::optional<FluidSpec> load_fluid_spec(ConfigNode& root, const Vec3& domain_lo
     for (std::size_t j = 0; j < i; ++j)
       if (s.boundaries[i].name == s.boundaries[j].name)
         throw InputError(f.where("boundaries") + ": the boundary name '" + s.boundaries[i].name + "' is used twice");
-  if (f.has("fracture")) {
-    s.fracture = read_fracture(f.child("fracture", "fracture-area measurement (seed paper, after Gago & King)"),
-                               s.lo, s.hi);
-  } else {
-    f.optional_child("fracture", "fracture-area measurement (seed paper, after Gago & King)");
-  }
+  if (auto fc = f.optional_child("fracture", "fracture-area measurement (seed paper, after Gago & King)");
+      fc && f.has("fracture"))
+    s.fracture = read_fracture(*fc, s.lo, s.hi);
   f.finish();
   return s;
 }
@@ -153,6 +192,7 @@ FluidStageSpec read_fluid_stage(ConfigNode& stage, const std::optional<FluidSpec
   for (ConfigNode p : stage.optional_list("pressures", "pressure boundaries set at the start of a fluid stage")) {
     PressureControl c;
     c.boundary = p.choice("boundary", names, "name of a pressure boundary of the fluid section");
+    p.document("boundary", "one of: names of the pressure boundaries");
     c.pressure = p.quantity("value", dim::pressure, Range::any(), "gauge pressure");
     c.ramp_time = p.quantity("ramp_time", dim::time, 0.0, Range::non_negative(),
                              "ramp linearly from the boundary's current pressure over this time");

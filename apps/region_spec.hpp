@@ -5,6 +5,7 @@
 #include "core/types.hpp"
 #include "dem/region.hpp"
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -22,5 +23,7 @@ struct RegionSpec {
 
 // Reads `key: {box|cylinder|octagon: {...}}` under parent.
 RegionSpec read_region(ConfigNode& parent, std::string_view key, std::string_view doc);
+// The same for an optional region (absent: nullopt).
+std::optional<RegionSpec> read_optional_region(ConfigNode& parent, std::string_view key, std::string_view doc);
 
 }  // namespace softsand::app

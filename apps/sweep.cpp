@@ -83,6 +83,11 @@ SweepSpec load_sweep(const std::string& file) {
   s.name = r.text("name", "sweep", "name of the sweep (output folder)");
   const std::string rel = r.text("case", "the case file that is swept (relative to this file)");
   s.case_file = (fs::path(file).parent_path() / rel).string();
+  {
+    std::error_code ec;
+    if (fs::equivalent(s.case_file, file, ec))
+      r.fail("case", "'" + rel + "' is this sweep file itself; a sweep's case must be a case file");
+  }
   ConfigNode f = r.child("lateral_force", "the piston force values");
   s.force_key = f.text("key", "key path of the piston force in the case (as for --set)");
   s.forces = f.quantity_list("values", dim::force, Range::non_negative(), "piston forces");
@@ -96,6 +101,28 @@ SweepSpec load_sweep(const std::string& file) {
   s.measure_stage = r.text("measure_stage", "stage whose final measurements give phi, z_c, Phi_c and Sigma");
   s.result_stage = r.text("result_stage", "stage whose peak axial stress is the UCS");
   r.finish();
+  // The swept case, so that a wrong stage name is an input error here and not zeros in
+  // sweep.csv after hours of runs. A sweep of a sweep (or any cycle) is refused: a case has
+  // no `lateral_force`.
+  CaseFile inner = CaseFile::load(s.case_file);
+  if (inner.root().has("lateral_force") || inner.root().has("cohesion"))
+    r.fail("case", "'" + rel + "' is a sweep file, not a case file (a sweep cannot sweep a sweep)");
+  const DemCase dc = load_dem_case(inner.root());
+  std::vector<std::string> stages;
+  for (const StageSpec& st : dc.stages) stages.push_back(st.name);
+  auto list = [&] {
+    std::string j;
+    for (const std::string& n : stages) j += (j.empty() ? "" : ", ") + n;
+    return j;
+  };
+  for (const char* key : {"measure_stage", "result_stage"}) {
+    const std::string& v = std::string(key) == "measure_stage" ? s.measure_stage : s.result_stage;
+    if (std::find(stages.begin(), stages.end(), v) == stages.end())
+      r.fail(key, "'" + v + "' is not a stage of " + s.case_file + " (stages: " + list() + ")");
+  }
+  if (s.shared_stages > static_cast<long long>(stages.size()))
+    r.fail("shared_stages", std::to_string(s.shared_stages) + " exceeds the " + std::to_string(stages.size()) +
+                                " stages of " + s.case_file);
   return s;
 }
 
@@ -186,6 +213,8 @@ int run_sweep(const Options& o, int threads) {
       chphi_by_force(s.forces.size());
   std::vector<double> all_chphi, all_ucs;
   bool interrupted = false;  // SIGINT/SIGTERM: stop after the current run, keep what is done
+  std::vector<std::string> failed;  // "folder (what): status" of every run without a result
+  bool any_unstable = false;
   for (std::size_t fi = 0; fi < s.forces.size() && !interrupted; ++fi) {
     const std::string fset = s.force_key + "=" + fmt(s.forces[fi]);
     std::string prep_checkpoint;
@@ -205,6 +234,9 @@ int run_sweep(const Options& o, int threads) {
       }
       if (prep_status != "ok") {
         log.warn("sweep: preparation failed for " + fset + "; its runs are skipped");
+        failed.push_back(p.out_dir + " (preparation, " + fset + "): " + prep_status + "; its " +
+                         std::to_string(s.cohesions.size()) + " runs skipped");
+        any_unstable = any_unstable || prep_status == "unstable";
         continue;
       }
       prep_checkpoint = (fs::path(p.out_dir) / ("checkpoint_" + shared_name + ".h5")).string();
@@ -233,7 +265,14 @@ int run_sweep(const Options& o, int threads) {
         sigma = mm.value("sigma_pa", 0.0);
       }
       if (u) ucs = u->value("ucs_pa", 0.0), eps = u->value("strain_at_peak", 0.0);
-      const bool ok = status == "ok" && u != nullptr;
+      const bool ok = status == "ok" && u != nullptr && m != nullptr;
+      if (!ok && status != "interrupted") {
+        failed.push_back(r.out_dir + " (" + fset + ", " + r.overrides.back() + "): " +
+                         (status == "ok" ? std::string("no result for stage '") + (u ? s.measure_stage : s.result_stage) +
+                                               "' in its summary"
+                                         : status));
+        any_unstable = any_unstable || status == "unstable";
+      }
       std::vector<double> ce, cs;
       if (ok) read_curve(fs::path(r.out_dir) / "stress_strain.csv", ce, cs);
       const PostPeak pp = post_peak(ce, cs, post_delta);
@@ -333,6 +372,13 @@ int run_sweep(const Options& o, int threads) {
   }
   log.info("sweep finished: " + std::to_string(all_ucs.size()) + " runs with a UCS; fit exponent " +
            fmt(fit.exponent) + "; results in " + dir.string());
+  if (!failed.empty()) {
+    // Not a success: a sweep whose runs failed must not look like one to a script.
+    std::string m = "sweep: " + std::to_string(failed.size()) + " run(s) failed:";
+    for (const std::string& f : failed) m += "\n  " + f;
+    log.warn(m);
+    return static_cast<int>(any_unstable ? ExitCode::instability : ExitCode::invalid_input);
+  }
   return 0;
 }
 

@@ -1,6 +1,7 @@
 #include "core/config.hpp"
 
 #include "core/error.hpp"
+#include "core/fileio.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -8,6 +9,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -56,13 +58,21 @@ std::string format_double(double v) {
   return buf;
 }
 
-bool parse_plain_double(const std::string& s, double& out) {
+// A bare number. `out_of_range` is set for a number that a double cannot hold (1e400,
+// 1e-400), so that the message says so instead of "not a number".
+bool parse_plain_double(const std::string& s, double& out, bool* out_of_range = nullptr) {
   if (s.empty()) return false;
   const char* b = s.data();
   const char* e = b + s.size();
   if (*b == '+') ++b;
   auto [p, ec] = std::from_chars(b, e, out);
+  if (out_of_range) *out_of_range = ec == std::errc::result_out_of_range && p == e;
   return ec == std::errc{} && p == e;
+}
+
+[[noreturn]] void fail_out_of_range(const ConfigNode& n, std::string_view key, const std::string& text) {
+  n.fail(key, "'" + text + "' is outside what a double can hold (magnitudes from about 2.2e-308 to 1.8e308; "
+                           "it overflows or underflows)");
 }
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
@@ -151,6 +161,9 @@ struct ConfigNode::Impl {
     asked.emplace_back(key);
     std::lock_guard lock(g_registry_mutex);
     KeyDoc& entry = registry()[doc->kind + "\n" + key_pattern(key)];
+    // An alternative of which_of that another case has read keeps what that read recorded
+    // (the reference must not depend on the order in which cases are read).
+    if (def.rfind("one of", 0) == 0 && !entry.kind.empty()) return;
     // A key that is one of several alternatives (which_of) keeps that description.
     if (entry.default_text.rfind("one of", 0) == 0 && def == "required") {
       entry.kind = std::move(kind);
@@ -237,7 +250,9 @@ static double scalar_quantity(const ConfigNode& self, std::string_view key, cons
   if (!v.IsScalar()) self.fail(key, "expected a " + describe(d) + ", got " + node_kind(v));
   const std::string s = v.Scalar();
   double x = 0;
-  if (parse_plain_double(s, x)) return x;  // a bare number is SI
+  bool out_of_range = false;
+  if (parse_plain_double(s, x, &out_of_range)) return x;  // a bare number is SI
+  if (out_of_range) fail_out_of_range(self, key, s);
   std::string err;
   auto q = parse_quantity(s, &err);
   if (!q) self.fail(key, "expected a " + describe(d) + ", e.g. a number in SI units or '<number> <unit>': " + err);
@@ -332,6 +347,9 @@ double ConfigNode::number(std::string_view key, double def, Range r, std::string
 
 static long long read_integer(const ConfigNode& self, std::string_view key, const YAML::Node& v, Range r) {
   double x = 0;
+  bool out_of_range = false;
+  if (v.IsScalar() && !parse_plain_double(v.Scalar(), x, &out_of_range) && out_of_range)
+    fail_out_of_range(self, key, v.Scalar());
   if (!v.IsScalar() || !parse_plain_double(v.Scalar(), x))
     self.fail(key, "expected an integer, got " + node_kind(v));
   if (x != std::floor(x) || std::fabs(x) > 9.0e15) self.fail(key, "expected an integer, got " + v.Scalar());
@@ -386,6 +404,70 @@ std::string ConfigNode::text(std::string_view key, std::string_view def, std::st
   }
   impl_->resolved[std::string(key)] = x;
   return x;
+}
+
+bool is_safe_name(std::string_view name) {
+  if (name.empty() || name.size() > kMaxNameLength || name[0] == '.' || name[0] == '-') return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
+           c == '-';
+  });
+}
+
+static std::string checked_name(const ConfigNode& self, std::string_view key, const std::string& x) {
+  if (is_safe_name(x)) return x;
+  std::string shown = x.size() > 40 ? x.substr(0, 40) + "..." : x;
+  for (char& c : shown)
+    if (static_cast<unsigned char>(c) < 0x20) c = '?';
+  self.fail(key, "'" + shown + "' (" + std::to_string(x.size()) +
+                     " characters) is not a valid name: a name becomes a file or folder name, so it must be 1 to " +
+                     std::to_string(kMaxNameLength) +
+                     " of the characters A-Z a-z 0-9 . _ - and must not start with '.' or '-'");
+}
+
+std::string ConfigNode::name(std::string_view key, std::string_view doc) {
+  const std::string x = text(key, doc);
+  return checked_name(*this, key, x);
+}
+
+std::string ConfigNode::name(std::string_view key, std::string_view def, std::string_view doc) {
+  const std::string x = text(key, def, doc);
+  return checked_name(*this, key, x);
+}
+
+std::string ConfigNode::input_file(std::string_view key, std::uintmax_t max_bytes, std::string_view doc) {
+  const std::string rel = text(key, doc);
+  if (rel.empty()) fail(key, "the file name is empty");
+  namespace fs = std::filesystem;
+  // Relative to the case file's folder, as a sweep's `case:` is: the case runs the same from
+  // any working directory.
+  fs::path p(rel);
+  if (p.is_relative()) p = fs::path(impl_->doc->filename).parent_path() / p;
+  std::error_code ec;
+  fs::path abs = fs::absolute(p, ec).lexically_normal();
+  if (ec) abs = p;
+  if (const std::string why = input_file_problem(abs, max_bytes); !why.empty())
+    fail(key, "cannot read '" + rel + "' (" + abs.string() + ", relative paths are relative to the case file's " +
+                  "folder): " + why);
+  impl_->resolved[std::string(key)] = abs.string();
+  return abs.string();
+}
+
+long long ConfigNode::index(std::string_view key, long long def, std::size_t count, std::string_view what,
+                            std::string_view doc) {
+  const Range r = Range::closed(0, static_cast<double>(count) - 1);
+  const long long x = integer(key, def, r, doc);
+  document(key, {}, {}, "[0, number of " + std::string(what) + " - 1]");  // the rule, not this case's figure
+  return x;
+}
+
+void ConfigNode::document(std::string_view key, std::string_view kind, std::string_view default_text,
+                          std::string_view range) {
+  std::lock_guard lock(g_registry_mutex);
+  KeyDoc& entry = registry()[impl_->doc->kind + "\n" + impl_->key_pattern(key)];
+  if (!kind.empty()) entry.kind = std::string(kind);
+  if (!default_text.empty()) entry.default_text = std::string(default_text);
+  if (!range.empty()) entry.range = std::string(range);
 }
 
 static std::string checked_choice(const ConfigNode& self, std::string_view key, const std::string& x,
@@ -534,8 +616,10 @@ void ConfigNode::finish() {
 namespace {
 
 std::string read_text_file(const std::string& filename) {
+  if (const std::string why = input_file_problem(filename, kMaxCaseFileBytes); !why.empty())
+    throw InputError(filename + ": cannot read it: " + why + " (expected a YAML text file)");
   std::ifstream in(filename, std::ios::binary);
-  if (!in) throw InputError(filename + ": cannot open the case file (does it exist and is it readable?)");
+  if (!in) throw InputError(filename + ": cannot open the file (does it exist and is it readable?)");
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw InputError(filename + ": error while reading the case file");
@@ -558,6 +642,11 @@ void apply_override(ConfigDocument& doc, const std::string& assignment) {
     throw InputError("--set " + assignment + ": expected path.to.key=value");
   const std::string path = assignment.substr(0, eq);
   const std::string value = assignment.substr(eq + 1);
+  // An empty value would read as "absent" and silently restore the default.
+  if (value.find_first_not_of(" \t") == std::string::npos)
+    throw InputError("--set " + assignment + ": the value is empty; give path.to.key=value");
+  if (path.front() == '.' || path.back() == '.' || path.find("..") != std::string::npos)
+    throw InputError("--set " + assignment + ": empty component in key path '" + path + "'");
   std::vector<std::string> parts;
   std::stringstream ss(path);
   for (std::string p; std::getline(ss, p, '.');) {

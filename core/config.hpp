@@ -12,6 +12,7 @@
 // finish() refuses keys that were never read, naming the nearest valid key.
 #include "core/units.hpp"
 
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -60,6 +61,24 @@ class ConfigNode {
   bool boolean(std::string_view key, bool def, std::string_view doc);
   std::string text(std::string_view key, std::string_view doc);
   std::string text(std::string_view key, std::string_view def, std::string_view doc);
+  // A name used as one file or folder name (the case, a stage): refused unless it is a single
+  // path component of safe characters (see is_safe_name).
+  std::string name(std::string_view key, std::string_view doc);
+  std::string name(std::string_view key, std::string_view def, std::string_view doc);
+  // A path to an input file, relative to the folder of the case file (absolute paths stay);
+  // refused unless it names a readable regular file of at most max_bytes. Returns (and records
+  // in the resolved case) the absolute path.
+  std::string input_file(std::string_view key, std::uintmax_t max_bytes, std::string_view doc);
+  // An index into a list of `count` entries (e.g. materials); the key reference shows the
+  // range as [0, number of <what> - 1] rather than the figure of whichever case was read.
+  long long index(std::string_view key, long long def, std::size_t count, std::string_view what,
+                  std::string_view doc);
+  // Replaces, in the key reference, the parts of an already read key that come from one
+  // case's data (a list of its wall names, a default taken from its domain) by the rule;
+  // empty arguments keep what was registered. The reference must not depend on which
+  // cases were read, nor in which order.
+  void document(std::string_view key, std::string_view kind, std::string_view default_text = {},
+                std::string_view range = {});
   // One of a fixed set of words.
   std::string choice(std::string_view key, const std::vector<std::string>& options,
                      std::string_view def, std::string_view doc);
@@ -126,6 +145,14 @@ class CaseFile {
  private:
   std::shared_ptr<ConfigDocument> doc_;
 };
+
+// True for a single path component of safe characters: 1 to 64 of [A-Za-z0-9._-], not
+// starting with '.' or '-'. Case and stage names become file and folder names.
+bool is_safe_name(std::string_view name);
+inline constexpr std::size_t kMaxNameLength = 64;
+
+// Largest case (or sweep) file read: a YAML case is a few kB; anything this big is a mistake.
+inline constexpr std::uintmax_t kMaxCaseFileBytes = 64ull << 20;
 
 // Every key any loader has read, as Markdown tables, one per kind of file.
 std::string key_reference_markdown();

@@ -44,6 +44,20 @@ void write_file_atomic(const fs::path& path, std::string_view content) {
   commit_file(tmp, path);
 }
 
+std::string input_file_problem(const fs::path& path, std::uintmax_t max_bytes) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) return "no such file";
+  if (fs::is_directory(st)) return "is a directory, not a file";
+  if (!fs::is_regular_file(st)) return "is not a regular file (a device, pipe or socket)";
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) return "cannot read its size: " + ec.message();
+  if (size > max_bytes)
+    return "is " + std::to_string(size) + " bytes, above the limit of " + std::to_string(max_bytes) + " bytes";
+  if (::access(path.c_str(), R_OK) != 0) return std::string("cannot be read: ") + std::strerror(errno);
+  return {};
+}
+
 void prepare_run_directory(const fs::path& dir, bool overwrite) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {

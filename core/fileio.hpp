@@ -2,6 +2,7 @@
 // Safe file writing: every output is written to a temporary name in the same folder and
 // renamed over the final name, so an interrupted run never leaves a half-written file under
 // a final name. A run folder is never silently reused.
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -16,6 +17,11 @@ std::filesystem::path temporary_name(const std::filesystem::path& path);
 
 // Renames a finished temporary file onto its final name. Throws IoError.
 void commit_file(const std::filesystem::path& temporary, const std::filesystem::path& final_path);
+
+// Why `path` cannot be read as an input file: missing, unreadable, a directory or another
+// non-regular file (a device such as /dev/zero would never end), or larger than max_bytes.
+// Empty when it can be read.
+std::string input_file_problem(const std::filesystem::path& path, std::uintmax_t max_bytes);
 
 // Creates the output folder of a run. An existing non-empty folder is refused (InputError
 // naming it) unless `overwrite` is set, in which case its old contents are removed.

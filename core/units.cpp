@@ -124,6 +124,10 @@ std::optional<ParsedQuantity> parse_quantity(std::string_view text, std::string*
   const std::string s = trim(text);
   double value = 0.0;
   auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  if (ec == std::errc::result_out_of_range) {
+    if (error) *error = "the number in '" + s + "' overflows or underflows a double (magnitudes 2.2e-308 to 1.8e308)";
+    return std::nullopt;
+  }
   if (ec != std::errc{}) {
     if (error) *error = "'" + s + "' does not start with a number";
     return std::nullopt;

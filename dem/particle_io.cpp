@@ -1,11 +1,14 @@
 #include "dem/particle_io.hpp"
 
 #include "core/error.hpp"
+#include "core/fileio.hpp"
 #include "dem/dem_system.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <unordered_map>
 
 namespace softsand::dem {
@@ -29,9 +32,62 @@ double to_num(const std::string& t, const std::string& path, std::size_t line) {
     std::size_t pos = 0;
     const double v = std::stod(t, &pos);
     if (pos != t.size()) throw std::invalid_argument(t);
+    if (!std::isfinite(v)) throw InputError(path + ":" + std::to_string(line) + ": '" + t + "' is not finite");
     return v;
-  } catch (const std::exception&) {
+  } catch (const std::out_of_range&) {
+    throw InputError(path + ":" + std::to_string(line) + ": '" + t + "' overflows or underflows a double");
+  } catch (const std::invalid_argument&) {
     throw InputError(path + ":" + std::to_string(line) + ": '" + t + "' is not a number");
+  }
+}
+
+// Refuses what cannot be a particle file before reading a byte of it (a directory, a device
+// such as /dev/zero that never ends, a file above the documented limit).
+std::ifstream open_in(const std::string& path) {
+  if (const std::string why = input_file_problem(path, kMaxParticleFileBytes); !why.empty())
+    throw InputError(path + ": cannot read the particle file: " + why);
+  std::ifstream f(path);
+  if (!f) throw InputError(path + ": cannot open the particle file");
+  return f;
+}
+
+// Two grains whose centres are closer than half the smaller radius overlap by more than the
+// smaller radius: beyond any watchdog limit, and with equal centres the contact normal is
+// undefined. Refused with both grains named (a hash grid of cell size r_max / 2 finds them).
+void refuse_coincident(const std::vector<ParticleRecord>& records) {
+  double r_max = 0;
+  for (const ParticleRecord& r : records) r_max = std::max(r_max, double(r.radius));
+  if (records.size() < 2 || !(r_max > 0)) return;
+  const double h = 0.5 * r_max;
+  auto cell = [&](const Vec3& x, int a) { return static_cast<long long>(std::floor(x[a] / h)); };
+  auto key = [](long long i, long long j, long long k) {
+    return static_cast<std::uint64_t>(i) * 73856093ull ^ static_cast<std::uint64_t>(j) * 19349663ull ^
+           static_cast<std::uint64_t>(k) * 83492791ull;
+  };
+  std::unordered_multimap<std::uint64_t, std::size_t> grid;
+  grid.reserve(records.size());
+  for (std::size_t n = 0; n < records.size(); ++n) {
+    const ParticleRecord& p = records[n];
+    const long long ci = cell(p.x, 0), cj = cell(p.x, 1), ck = cell(p.x, 2);
+    for (long long di = -1; di <= 1; ++di)
+      for (long long dj = -1; dj <= 1; ++dj)
+        for (long long dk = -1; dk <= 1; ++dk) {
+          auto [b, e] = grid.equal_range(key(ci + di, cj + dj, ck + dk));
+          for (auto it = b; it != e; ++it) {
+            const ParticleRecord& q = records[it->second];
+            const double d = (p.x - q.x).norm();
+            if (d < 0.5 * std::min(p.radius, q.radius)) {
+              std::ostringstream m;
+              m.precision(6);
+              m << "dem: grains " << q.id << " and " << p.id << " are at (nearly) the same position: centres " << d
+                << " m apart at (" << p.x.x() << ", " << p.x.y() << ", " << p.x.z()
+                << "), less than half the smaller radius " << std::min(p.radius, q.radius)
+                << " m (a duplicated line in the particle file?)";
+              throw InputError(m.str());
+            }
+          }
+        }
+    grid.emplace(key(ci, cj, ck), n);
   }
 }
 
@@ -45,8 +101,7 @@ std::ofstream open_out(const std::string& path) {
 }  // namespace
 
 std::vector<ParticleRecord> read_particles_csv(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw IoError("cannot read " + path);
+  std::ifstream f = open_in(path);
   std::string line;
   std::size_t ln = 0;
   std::vector<std::string> header;
@@ -96,8 +151,7 @@ void write_particles_csv(const std::string& path, const DemSystem& s, bool veloc
 }
 
 LiggghtsData read_liggghts_data(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw IoError("cannot read " + path);
+  std::ifstream f = open_in(path);
   LiggghtsData d;
   std::string line;
   std::size_t ln = 1;
@@ -197,6 +251,7 @@ void write_liggghts_data(const std::string& path, const DemSystem& s, const std:
 }
 
 void add_particles(DemSystem& s, const std::vector<ParticleRecord>& records) {
+  refuse_coincident(records);
   for (const ParticleRecord& r : records) {
     if (r.type < 0 || static_cast<std::size_t>(r.type) >= s.materials().num_types())
       throw InputError("dem: particle " + std::to_string(r.id) + " has type " + std::to_string(r.type) +

@@ -18,10 +18,15 @@
 #include "core/types.hpp"
 #include "dem/domain.hpp"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace softsand::dem {
+
+// Largest particle file read (about 40 million grains of CSV); larger files, directories and
+// devices are refused with InputError naming the path.
+inline constexpr std::uintmax_t kMaxParticleFileBytes = 4ull << 30;
 
 class DemSystem;
 
@@ -47,7 +52,8 @@ LiggghtsData read_liggghts_data(const std::string& path);
 void write_liggghts_data(const std::string& path, const DemSystem& s, const std::string& title = "softsand");
 
 // Adds records to a system (InputError for a bad radius, a particle outside the domain, an
-// unknown type, or a density that differs from the type's material by more than 1e-6).
+// unknown type, a density that differs from the type's material by more than 1e-6, or two
+// grains at the same position, which no contact law can separate).
 void add_particles(DemSystem& s, const std::vector<ParticleRecord>& records);
 
 }  // namespace softsand::dem

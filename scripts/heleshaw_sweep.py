@@ -11,14 +11,71 @@ UCS from the UCS sweep's power law UCS = k (Ch Phi_c)^n (--ucs-k in MPa form, --
       --pressures 1e3 3e3 6e3 1e4 --out runs/heleshaw_sweep
 
 Needs python3 and the built softsand (build/apps/softsand, or --exe).
+
+Exit codes: 0 when every preparation and injection completed; 1 when any failed (they are
+named at the end, the table keeps the others); 2 for bad arguments (usage). Values are
+written exactly (shortest repr that reads back to the same number) in folder names and in
+--set, so distinct values never share a folder.
 """
 import argparse
 import csv
 import json
+import math
 import os
 import subprocess
 import sys
 import time
+
+
+def num(v):
+    """The shortest text that reads back to exactly v (100000.0 -> '100000', 123456.7 ->
+    '123456.7'); %g would round 123456.7 to 123457 and let close values share a folder."""
+    if v == int(v) and abs(v) < 1e16:
+        return str(int(v))
+    return repr(float(v))
+
+
+def finite_float(text):
+    """argparse type: a finite number (nan and inf would name folders 'nan' and fail later)."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number")
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"'{text}' is not a finite number")
+    return v
+
+
+def positive_int(text):
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not an integer")
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"'{text}' must be at least 1")
+    return v
+
+
+def check_arguments(ap, a):
+    """Usage errors (exit 2 with a message) for what would otherwise fail with a traceback."""
+    for name, values in (("--cohesions", a.cohesions), ("--pressures", a.pressures)):
+        if len({num(v) for v in values}) != len(values):
+            ap.error(f"{name} lists a value twice: {' '.join(num(v) for v in values)}")
+    if any(v < 0 for v in a.cohesions):
+        ap.error("--cohesions must be >= 0 Pa")
+    if os.path.exists(a.out) and not os.path.isdir(a.out):
+        ap.error(f"--out {a.out} exists and is not a folder")
+    for d in a.merge:
+        if not os.path.isfile(os.path.join(d, "fracture_sweep.json")):
+            ap.error(f"--merge {d}: no fracture_sweep.json there")
+    for d in a.collect:
+        if not os.path.isdir(d):
+            ap.error(f"--collect {d}: not a folder")
+    running = not a.merge and not a.collect
+    if running and not os.path.isfile(a.case):
+        ap.error(f"case file {a.case} does not exist")
+    if running and not (os.path.isfile(a.exe) and os.access(a.exe, os.X_OK)):
+        ap.error(f"--exe {a.exe} is not an executable file (build softsand first, or give --exe)")
 
 
 def run(cmd, log):
@@ -71,34 +128,36 @@ def collect(d, a):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("case")
-    ap.add_argument("--cohesions", type=float, nargs="+", default=[], help="Ch values, Pa")
-    ap.add_argument("--pressures", type=float, nargs="+", default=[], help="inlet pressures, Pa")
+    ap.add_argument("--cohesions", type=finite_float, nargs="+", default=[], help="Ch values, Pa")
+    ap.add_argument("--pressures", type=finite_float, nargs="+", default=[], help="inlet pressures, Pa")
     ap.add_argument("--merge", nargs="+", default=[], help="combine the tables of earlier sweep folders (run "
                     "in parallel, e.g. one per Ch) into --out instead of running")
     ap.add_argument("--out", required=True)
     ap.add_argument("--collect", nargs="+", default=[], help="rebuild the table from the run folders of earlier "
                     "sweeps (prep_Ch*/, inject_Ch*_p*/), e.g. of an interrupted one, into --out")
     ap.add_argument("--exe", default="build/apps/softsand")
-    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--threads", type=positive_int, default=2)
     ap.add_argument("--cohesion-key", default="stages.1.cohesion")
     ap.add_argument("--pressure-key", default="stages.3.pressures.0.value")
     ap.add_argument("--prepared-stage", default="fix", help="last stage of the preparation")
     ap.add_argument("--set", action="append", default=[], help="extra --set for every run")
-    ap.add_argument("--ucs-k", type=float, default=None, help="UCS[MPa] = k (Ch Phi_c [MPa])^n: k")
-    ap.add_argument("--ucs-n", type=float, default=3.0, help="... and n")
+    ap.add_argument("--ucs-k", type=finite_float, default=None, help="UCS[MPa] = k (Ch Phi_c [MPa])^n: k")
+    ap.add_argument("--ucs-n", type=finite_float, default=3.0, help="... and n")
     a = ap.parse_args()
+    check_arguments(ap, a)
 
     if a.collect:
         a.merge = a.merge or []
     if not a.merge and not a.collect and (not a.cohesions or not a.pressures):
-        sys.exit("heleshaw_sweep: give --cohesions and --pressures (or --merge)")
+        ap.error("give --cohesions and --pressures (or --merge / --collect)")
     if os.path.exists(a.out) and os.listdir(a.out):
-        sys.exit(f"heleshaw_sweep: {a.out} exists and is not empty; choose another --out (earlier results are kept)")
+        ap.error(f"{a.out} exists and is not empty; choose another --out (earlier results are kept)")
     os.makedirs(a.out)
     extra = []
     for s in a.set:
         extra += ["--set", s]
     rows = []
+    failed = []  # what did not complete, named at the end
     t_start = time.time()
     for d in a.merge:
         rows += json.load(open(os.path.join(d, "fracture_sweep.json")))["rows"]
@@ -111,12 +170,14 @@ def main():
     if a.merge or a.collect:
         a.cohesions = sorted({r["Ch_pa"] for r in rows})
     for ch in ([] if (a.merge or a.collect) else a.cohesions):
-        prep = os.path.join(a.out, f"prep_Ch{ch:g}")
+        prep = os.path.join(a.out, f"prep_Ch{num(ch)}")
         cmd = [a.exe, "run", a.case, "--until-stage", a.prepared_stage, "--threads", str(a.threads), "--out", prep,
-               "--set", f"{a.cohesion_key}={ch:g}Pa"] + extra
+               "--set", f"{a.cohesion_key}={num(ch)}Pa"] + extra
         t0 = time.time()
-        if run(cmd, prep + ".log") != 0:
-            print(f"preparation at Ch = {ch:g} Pa failed: see {prep}.log", file=sys.stderr)
+        rc = run(cmd, prep + ".log")
+        if rc != 0:
+            print(f"preparation at Ch = {num(ch)} Pa failed (exit {rc}): see {prep}.log", file=sys.stderr)
+            failed.append(f"{prep}: preparation exit {rc}; its {len(a.pressures)} injections skipped")
             continue
         prep_s = time.time() - t0
         ps = json.load(open(os.path.join(prep, "summary.json")))
@@ -129,9 +190,9 @@ def main():
               + (f", UCS (fit) = {ucs:.4g} Pa" if ucs is not None else "") + f" ({prep_s:.0f} s)", flush=True)
         ck = os.path.join(prep, f"checkpoint_{a.prepared_stage}.h5")
         for p in a.pressures:
-            d = os.path.join(a.out, f"inject_Ch{ch:g}_p{p:g}")
+            d = os.path.join(a.out, f"inject_Ch{num(ch)}_p{num(p)}")
             cmd = [a.exe, "run", a.case, "--restart", ck, "--threads", str(a.threads), "--out", d,
-                   "--set", f"{a.cohesion_key}={ch:g}Pa", "--set", f"{a.pressure_key}={p:g}Pa"] + extra
+                   "--set", f"{a.cohesion_key}={num(ch)}Pa", "--set", f"{a.pressure_key}={num(p)}Pa"] + extra
             t0 = time.time()
             rc = run(cmd, d + ".log")
             wall = time.time() - t0
@@ -150,6 +211,7 @@ def main():
                             "max_fluid_speed_m_s": st.get("max_fluid_speed_m_s")})
             else:
                 row["status"] = f"exit {rc} (see {d}.log)"
+                failed.append(f"{d}: exit {rc}")
             rows.append(row)
             write_table(a.out, rows)
             print(f"  p_i = {p:g} Pa: {row['status']}, fracture area {row.get('fracture_area_cells')} cells, "
@@ -180,6 +242,9 @@ def main():
         except (OSError, subprocess.CalledProcessError) as e:
             print(f"no PNG: gnuplot failed ({e}); the table is in fracture_sweep.csv", file=sys.stderr)
     print(f"sweep done in {time.time() - t_start:.0f} s: {a.out}/fracture_sweep.csv")
+    if failed:
+        print(f"heleshaw_sweep: {len(failed)} failed:\n  " + "\n  ".join(failed), file=sys.stderr)
+        sys.exit(1)
 
 
 if __name__ == "__main__":

@@ -158,3 +158,75 @@ TEST_CASE("config: choices suggest the nearest option") {
     CHECK(contains(e.what(), "did you mean 'trt'"));
   }
 }
+
+TEST_CASE("config: names are single path components of safe characters") {
+  CHECK(is_safe_name("ucs_small-2.b"));
+  CHECK(!is_safe_name(""));
+  CHECK(!is_safe_name("../x"));
+  CHECK(!is_safe_name("a/b"));
+  CHECK(!is_safe_name(".hidden"));
+  CHECK(!is_safe_name("-rf"));
+  CHECK(!is_safe_name("a\nb"));
+  CHECK(!is_safe_name("a b"));
+  CHECK(is_safe_name(std::string(kMaxNameLength, 'a')));
+  CHECK(!is_safe_name(std::string(kMaxNameLength + 1, 'a')));
+  const std::string f = write_temp("names.yaml", "name: ../../x\n");
+  CaseFile c = CaseFile::load(f);
+  ConfigNode r = c.root();
+  try {
+    r.name("name", "case", "case name");
+    FAIL("an unsafe name was accepted");
+  } catch (const InputError& e) {
+    CHECK(contains(e.what(), "names.yaml:1:7: name:"));
+    CHECK(contains(e.what(), "not a valid name"));
+  }
+}
+
+TEST_CASE("config: --set refuses an empty value and empty key components") {
+  const std::string text = "material:\n  density: 2650\n  young: 1e7\n";
+  CHECK(contains(error_of(text, {"material.young="}), "the value is empty"));
+  CHECK(contains(error_of(text, {"material.young=  "}), "the value is empty"));
+  CHECK(contains(error_of(text, {"material.young.=3"}), "empty component"));
+  CHECK(contains(error_of(text, {"material..young=3"}), "empty component"));
+}
+
+TEST_CASE("config: a number a double cannot hold says so") {
+  CHECK(contains(error_of("material:\n  density: 1e400\n  young: 1e7\n"), "overflows"));
+  CHECK(contains(error_of("material:\n  density: 2650\n  young: -1e400 Pa\n"), "overflows"));
+  CHECK(contains(error_of("material:\n  density: 1e-400\n  young: 1e7\n"), "material.density"));
+}
+
+TEST_CASE("config: case files that are directories or devices, or too large, are refused") {
+  const auto dir = std::filesystem::path(write_temp("d_probe.yaml", "x: 1\n")).parent_path() / "a_dir.yaml";
+  std::filesystem::create_directories(dir);
+  CHECK_THROWS_WITH_AS(CaseFile::load(dir.string()), doctest::Contains("is a directory"), InputError);
+  CHECK_THROWS_WITH_AS(CaseFile::load("/dev/zero"), doctest::Contains("not a regular file"), InputError);
+  const std::string big = write_temp("big.yaml", "");
+  std::filesystem::resize_file(big, kMaxCaseFileBytes + 1);  // sparse: no disk used
+  CHECK_THROWS_WITH_AS(CaseFile::load(big), doctest::Contains("above the limit"), InputError);
+}
+
+TEST_CASE("config: input files are relative to the case file and must exist") {
+  const std::string grains = write_temp("grains.csv", "id,type,x,y,z,radius\n");
+  const std::string f = write_temp("files.yaml", "file: grains.csv\nmissing: nope.csv\n");
+  CaseFile c = CaseFile::load(f);
+  ConfigNode r = c.root();
+  CHECK(r.input_file("file", 1 << 20, "grains") == std::filesystem::path(grains).lexically_normal().string());
+  try {
+    r.input_file("missing", 1 << 20, "grains");
+    FAIL("a missing file was accepted");
+  } catch (const InputError& e) {
+    CHECK(contains(e.what(), "files.yaml:2:"));
+    CHECK(contains(e.what(), "missing:"));
+    CHECK(contains(e.what(), "no such file"));
+  }
+}
+
+TEST_CASE("config: an index range is documented by its rule, not one case's figure") {
+  const std::string f = write_temp("idx.yaml", "material: 0\n");
+  CaseFile c = CaseFile::load(f, {}, "index_test");
+  ConfigNode r = c.root();
+  CHECK(r.index("material", 0, 1, "materials", "material type") == 0);
+  CHECK(contains(key_reference_markdown(), "| `material` | integer | 0 | [0, number of materials - 1] |"));
+  CHECK_THROWS_AS(r.index("material", 0, 0, "materials", "material type"), InputError);
+}

@@ -50,3 +50,11 @@ TEST_CASE("units: dimension names are readable") {
   CHECK(describe(dim::pressure) == "pressure (Pa)");
   CHECK(describe(dim::length) == "length (m)");
 }
+
+TEST_CASE("units: a number beyond a double says it overflows, not that it is missing") {
+  std::string err;
+  CHECK_FALSE(parse_quantity("1e400 Pa", &err));
+  CHECK(err.find("overflows") != std::string::npos);
+  CHECK_FALSE(parse_quantity("-1e400", &err));
+  CHECK(err.find("overflows") != std::string::npos);
+}

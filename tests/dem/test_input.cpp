@@ -40,6 +40,33 @@ TEST_CASE("bad input: negative radius, particle outside the domain, unknown type
   std::remove(f.c_str());
 }
 
+TEST_CASE("bad input: coincident grains are refused naming both, overlapping ones are kept") {
+  DemSettings st;
+  st.dt = 1e-6;
+  DemSystem s(test::box_domain(0.005), test::paper_material(0.5, 0.5), st);
+  std::vector<ParticleRecord> r(3);
+  r[0].id = 4, r[0].x = Vec3(0, 0, 0), r[0].radius = 5e-4;
+  r[1].id = 9, r[1].x = Vec3(9e-4, 0, 0), r[1].radius = 5e-4;  // 10% overlap: a packed file, accepted
+  r[2].id = 11, r[2].x = Vec3(1e-5, 0, 0), r[2].radius = 2e-4;  // centre 10 um from grain 4's
+  CHECK_THROWS_WITH_AS(add_particles(s, r), doctest::Contains("grains 4 and 11"), InputError);
+  CHECK(s.particles().size() == 0);  // refused before any grain is added
+  r.pop_back();
+  add_particles(s, r);
+  CHECK(s.particles().size() == 2);
+}
+
+TEST_CASE("bad input: a particle file that is a directory, a device or has an overflowing number") {
+  const std::string d = tmp("dir.csv");
+  std::filesystem::create_directories(d);
+  CHECK_THROWS_WITH_AS(read_particles_csv(d), doctest::Contains("is a directory"), InputError);
+  CHECK_THROWS_WITH_AS(read_liggghts_data("/dev/zero"), doctest::Contains("not a regular file"), InputError);
+  CHECK_THROWS_AS(read_particles_csv(tmp("missing.csv")), InputError);
+  const std::string f = tmp("big.csv");
+  std::ofstream(f) << "id,type,x,y,z,radius\n0,0,1e400,0,0,0.001\n";
+  CHECK_THROWS_WITH_AS(read_particles_csv(f), doctest::Contains("big.csv:2: '1e400' overflows"), InputError);
+  std::remove(f.c_str());
+}
+
 TEST_CASE("bad input: an insertion that cannot fit stops with a clear error") {
   DemSettings st;
   st.dt = 1e-6;

@@ -1,0 +1,294 @@
+// Input the executable must refuse up front (issue 12, part B): `check` and `run` refuse the
+// same things with exit code 2 and a message naming the file, the key and the allowed range;
+// names that become paths, top-level keys, absurd values, files that are not case or particle
+// files, sweeps that fail or point at themselves, and scripts/heleshaw_sweep.py's exit codes.
+#include <doctest/doctest.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// SOFTSAND_TEST_EXE runs these tests against another build (e.g. main's, to see them fail).
+const std::string kExe = std::getenv("SOFTSAND_TEST_EXE") ? std::getenv("SOFTSAND_TEST_EXE") : SOFTSAND_EXE;
+const fs::path kSrc = SOFTSAND_SOURCE;
+const fs::path kMini = kSrc / "tests" / "cases" / "ucs_mini.yaml";
+const fs::path kFluidMini = kSrc / "tests" / "cases" / "heleshaw_mini.yaml";
+
+std::string quote(const std::string& text) {
+  std::string q(1, '\'');
+  q.append(text);
+  q.push_back('\'');
+  return q;
+}
+
+struct Result {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+// Runs a shell command line (stdout and stderr captured) and returns its exit code.
+Result shell(const std::string& cmd) {
+  const std::string full = cmd + " 2>&1";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(full.c_str(), "r"), pclose);
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe.get())) out += buf.data();
+  const int status = pclose(pipe.release());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+Result run(const std::string& args) { return shell(quote(kExe) + " " + args); }
+
+fs::path scratch(const std::string& name) {
+  std::string leaf = "softsand_input_";
+  leaf.append(name);
+  const fs::path d = fs::temp_directory_path() / leaf;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+std::string mini() { return quote(kMini.string()); }
+
+// `check` and `run` (in a scratch working directory, so that a default run folder would land
+// there) must both refuse with exit 2; returns check's output.
+std::string both_refuse(const std::string& case_and_args, const std::string& tag) {
+  const Result c = run("check " + case_and_args);
+  INFO(tag, ": check: ", c.output);
+  CHECK(c.code == 2);
+  const fs::path cwd = scratch("cwd_" + tag);
+  const Result r = shell("cd " + quote(cwd.string()) + " && " + quote(kExe) + " run " + case_and_args);
+  INFO(tag, ": run: ", r.output);
+  CHECK(r.code == 2);
+  CHECK(fs::is_empty(cwd));  // nothing written: no runs/ folder, nothing outside it
+  return c.output;
+}
+
+}  // namespace
+
+TEST_CASE("input: case and stage names are single safe path components") {
+  std::string o = both_refuse(mini() + " --set name=../../x", "dotdot");
+  CHECK(has(o, "--set name"));
+  CHECK(has(o, "not a valid name"));
+  both_refuse(mini() + " --set name=" + std::string(300, 'a'), "long");
+  both_refuse(mini() + " --set name=.hidden", "dot");
+  const fs::path d = scratch("names");
+  std::string t = slurp(kMini);
+  t.replace(t.find("name: ucs_mini"), 14, "name: \"ucs\\nmini\"");
+  write(d / "newline.yaml", t);
+  o = both_refuse(quote((d / "newline.yaml").string()), "newline");
+  CHECK(has(o, "newline.yaml:2:"));
+  o = both_refuse(mini() + " --set stages.0.name=a/b", "slash");
+  CHECK(has(o, "stages[0].name"));
+  o = both_refuse(mini() + " --set stages.1.name=compact", "duplicate");
+  CHECK(has(o, "stages[1].name"));
+  CHECK(has(o, "used twice"));
+  CHECK(run("check " + mini() + " --set name=ucs_mini-2.b").code == 0);
+}
+
+TEST_CASE("input: top-level keys are checked like nested ones") {
+  const fs::path d = scratch("top");
+  const std::string good = slurp(kMini);
+  write(d / "sed.yaml", good + "sed: 1\n");
+  std::string o = both_refuse(quote((d / "sed.yaml").string()), "sed");
+  CHECK(has(o, "sed.yaml:"));
+  CHECK(has(o, "did you mean 'seed'"));
+  write(d / "dup.yaml", good + "seed: 4\n");
+  o = both_refuse(quote((d / "dup.yaml").string()), "dupkey");
+  CHECK(has(o, "given twice"));
+  o = both_refuse(mini() + " --set foo=1", "setfoo");
+  CHECK(has(o, "foo"));
+  CHECK(has(o, "unknown key"));
+}
+
+TEST_CASE("input: --set with an empty value or an empty key component is refused") {
+  std::string o = both_refuse(mini() + " --set seed=", "emptyvalue");
+  CHECK(has(o, "empty"));
+  both_refuse(mini() + " --set seed.=3", "trailingdot");
+  both_refuse(mini() + " --set .seed=3", "leadingdot");
+}
+
+TEST_CASE("input: absurd values are refused with the key and the allowed range") {
+  std::string o = both_refuse(mini() + " --set time.mode=fixed --set time.dt=1e-300", "dt");
+  CHECK(has(o, "time.dt"));
+  CHECK(has(o, "1e-12"));
+  o = both_refuse(mini() + " --set time.impact_speed=1e-300", "impact");
+  CHECK(has(o, "time.impact_speed"));
+  CHECK(has(o, "outside the valid range"));
+  o = both_refuse(quote(kFluidMini.string()) + " --set fluid.viscosity=1e300", "viscosity");
+  CHECK(has(o, "fluid.viscosity"));
+  CHECK(has(o, "[1e-07, 10000]"));
+  o = both_refuse(mini() + " --set seed=1e400", "overflow");
+  CHECK(has(o, "overflows"));
+  o = both_refuse(mini() + " --set materials.0.young=1e400Pa", "overflow_unit");
+  CHECK(has(o, "overflows"));
+  o = both_refuse(mini() + " --threads 1000", "threads");
+  CHECK(has(o, "--threads"));
+  CHECK(has(o, "[1, "));
+  o = both_refuse(mini() + " --set stages.4.strain_wall=lid", "strainwall");
+  CHECK(has(o, "stages[4].strain_wall"));
+  CHECK(has(o, "'lid' is not a wall"));
+}
+
+TEST_CASE("input: a lattice that cannot fit in memory or overflows its cell count is refused") {
+  std::string o = both_refuse(quote(kFluidMini.string()) + " --set fluid.lattice.spacing=0.3um", "lattice_mem");
+  CHECK(has(o, "fluid.lattice.spacing"));
+  CHECK(has(o, "MiB"));
+  CHECK(has(o, "memory"));
+  o = both_refuse(quote(kFluidMini.string()) + " --set fluid.lattice.spacing=1e-9", "lattice_overflow");
+  CHECK(has(o, "fluid.lattice.spacing"));
+  CHECK(has(o, "per axis"));
+}
+
+TEST_CASE("input: case files that are directories, devices or missing") {
+  const fs::path d = scratch("files");
+  Result r = run("check " + quote(d.string()));
+  CHECK(r.code == 2);
+  CHECK(has(r.output, "is a directory"));
+  r = run("check /dev/zero");  // would grow without end if read
+  CHECK(r.code == 2);
+  CHECK(has(r.output, "not a regular file"));
+  r = run("run /dev/zero --out " + quote((d / "o").string()));
+  CHECK(r.code == 2);
+  CHECK(!fs::exists(d / "o"));
+}
+
+TEST_CASE("input: particle files are read relative to the case file and bad ones exit 2 naming the key") {
+  const fs::path d = scratch("particles");
+  fs::create_directories(d / "case");
+  std::string t = slurp(kMini);
+  const auto b = t.find("particles:"), e = t.find("walls:");
+  t.replace(b, e - b, "particles: {file: grains.csv}\n");
+  write(d / "case" / "c.yaml", t);
+  // Missing: an input error (2) naming the key, the case and where it looked.
+  Result r = shell("cd " + quote(d.string()) + " && " + quote(kExe) + " check case/c.yaml");
+  CHECK(r.code == 2);
+  CHECK(has(r.output, "c.yaml:"));
+  CHECK(has(r.output, "particles.file"));
+  CHECK(has(r.output, (d / "case" / "grains.csv").string()));
+  // Found next to the case from another working directory.
+  write(d / "case" / "grains.csv", "id,type,x,y,z,radius\n0,0,0,0,1e-3,5e-4\n1,0,2e-3,0,1e-3,5e-4\n");
+  r = shell("cd " + quote(d.string()) + " && " + quote(kExe) + " check case/c.yaml");
+  INFO(r.output);
+  CHECK(r.code == 0);
+  // Coincident grains: refused with both named, not a blow-up later.
+  write(d / "case" / "grains.csv", "id,type,x,y,z,radius\n0,0,0,0,1e-3,5e-4\n1,0,2e-3,0,1e-3,5e-4\n"
+                                   "7,0,0,0,1e-3,5e-4\n");
+  r = run("check " + quote((d / "case" / "c.yaml").string()));
+  CHECK(r.code == 2);
+  CHECK(has(r.output, "grains 0 and 7"));
+  // A directory named as the particle file.
+  fs::remove(d / "case" / "grains.csv");
+  fs::create_directories(d / "case" / "grains.csv");
+  r = run("check " + quote((d / "case" / "c.yaml").string()));
+  CHECK(r.code == 2);
+  CHECK(has(r.output, "is a directory"));
+}
+
+TEST_CASE("input: a warning is printed with one prefix") {
+  // A fixed step above the recommended one but below the stability limit is run with a warning.
+  Result r = run("check " + mini() + " --set time.mode=fixed --set time.dt=2e-6");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  CHECK(has(r.output, "warning: "));
+  CHECK(!has(r.output, "warning: warning:"));
+}
+
+TEST_CASE("sweep: a sweep file naming itself or another sweep is refused, not a crash") {
+  const fs::path d = scratch("sweep_cycle");
+  const std::string body =
+      "lateral_force: {key: stages.0.walls.0.servo.force, values: [0.4 N]}\n"
+      "cohesion: {key: stages.1.cohesion, values: [0 Pa]}\nmeasure_stage: core\nresult_stage: compress\n";
+  write(d / "self.yaml", "name: s\ncase: self.yaml\n" + body);
+  Result r = run("check " + quote((d / "self.yaml").string()));
+  CHECK(r.code == 2);
+  CHECK(has(r.output, "self.yaml:2:"));
+  write(d / "a.yaml", "name: a\ncase: b.yaml\n" + body);
+  write(d / "b.yaml", "name: b\ncase: a.yaml\n" + body);
+  r = run("check " + quote((d / "a.yaml").string()));
+  CHECK(r.code == 2);
+  CHECK(has(r.output, "sweep file, not a case file"));
+}
+
+TEST_CASE("sweep: an unknown measure_stage is an input error before any run") {
+  const fs::path d = scratch("sweep_stage");
+  std::string t = slurp(kSrc / "tests" / "cases" / "ucs_mini_sweep.yaml");
+  t.replace(t.find("case: ucs_mini.yaml"), 19, "case: " + kMini.string());
+  t.replace(t.find("measure_stage: core"), 19, "measure_stage: cores");
+  write(d / "s.yaml", t);
+  Result r = run("check " + quote((d / "s.yaml").string()));
+  CHECK(r.code == 2);
+  CHECK(has(r.output, "measure_stage"));
+  CHECK(has(r.output, "'cores' is not a stage"));
+  r = run("sweep " + quote((d / "s.yaml").string()) + " --out " + quote((d / "out").string()));
+  CHECK(r.code == 2);
+  CHECK(!fs::exists(d / "out"));
+}
+
+TEST_CASE("sweep: a sweep whose runs failed exits non-zero and names them") {
+  const fs::path d = scratch("sweep_fail");
+  // The compaction cannot become static within 1 ms (min_time is 10 ms): the preparation fails.
+  Result r = run("sweep " + quote((kSrc / "tests" / "cases" / "ucs_mini_sweep.yaml").string()) +
+                 " --set stages.0.until.max_time=0.001 --out " + quote((d / "out").string()));
+  INFO(r.output);
+  CHECK(r.code == 2);
+  CHECK(has(r.output, "1 run(s) failed"));
+  CHECK(has(r.output, "prep_F0"));
+}
+
+TEST_CASE("scripts/heleshaw_sweep.py: exact folder names and exit codes 1 for failed runs and 2 for usage") {
+  if (shell("python3 --version").code != 0) return;  // the script needs python3
+  const fs::path d = scratch("hs_script");
+  // A stand-in for softsand that records its arguments and fails: every preparation fails.
+  write(d / "fake.sh", "#!/bin/sh\necho \"$@\" >> " + (d / "args.txt").string() + "\nexit 3\n");
+  fs::permissions(d / "fake.sh", fs::perms::owner_all);
+  const std::string script = quote((kSrc / "scripts" / "heleshaw_sweep.py").string());
+  const std::string kase = quote(kFluidMini.string());
+  Result r = shell("python3 " + script + " " + kase + " --cohesions 123456.7 123456.8 100000 --pressures 1e3 --exe " +
+                   quote((d / "fake.sh").string()) + " --out " + quote((d / "out").string()));
+  INFO(r.output);
+  CHECK(r.code == 1);
+  CHECK(has(r.output, "3 failed"));
+  CHECK(fs::exists(d / "out" / "prep_Ch123456.7.log"));
+  CHECK(fs::exists(d / "out" / "prep_Ch123456.8.log"));
+  CHECK(fs::exists(d / "out" / "prep_Ch100000.log"));
+  CHECK(has(slurp(d / "args.txt"), "=123456.7Pa"));
+  for (const std::string& bad : {std::string("--cohesions abc --pressures 1e3"),
+                                 std::string("--cohesions nan --pressures 1e3"),
+                                 std::string("--cohesions 1e5 1e5 --pressures 1e3"),
+                                 std::string("--cohesions 1e5 --pressures 1e3 --threads 0")}) {
+    r = shell("python3 " + script + " " + kase + " " + bad + " --exe " + quote((d / "fake.sh").string()) +
+              " --out " + quote((d / "bad").string()));
+    INFO(bad, ": ", r.output);
+    CHECK(r.code == 2);
+    CHECK(!has(r.output, "Traceback"));
+  }
+  r = shell("python3 " + script + " " + kase + " --cohesions 1e5 --pressures 1e3 --exe /nonexistent --out " +
+            quote((d / "bad").string()));
+  CHECK(r.code == 2);
+  CHECK(!has(r.output, "Traceback"));
+  r = shell("python3 " + script + " " + kase + " --merge /nonexistent --out " + quote((d / "bad2").string()));
+  CHECK(r.code == 2);
+  CHECK(!has(r.output, "Traceback"));
+}
