@@ -58,16 +58,19 @@ std::optional<RegionSpec> read_optional_region(ConfigNode& parent, std::string_v
 
 namespace {
 
+// 0.1 um to 1 m: the time step scales with the radius; a 1e-300 m grain never finishes a stage.
+const Range kDiameterRange = Range::closed(1e-7, 1.0);
+
 DiameterSpec read_diameter(ConfigNode n) {
   DiameterSpec d;
   d.distribution = n.choice("distribution", {"truncated_normal", "uniform", "fixed"}, "truncated_normal",
                             "grain diameter distribution");
   if (d.distribution == "fixed") {
-    d.value = n.quantity("value", dim::length, Range::positive(), "the diameter of every grain");
+    d.value = n.quantity("value", dim::length, kDiameterRange, "the diameter of every grain");
     d.min = d.max = d.mean = d.value;
   } else {
-    d.min = n.quantity("min", dim::length, Range::positive(), "smallest diameter");
-    d.max = n.quantity("max", dim::length, Range::positive(), "largest diameter");
+    d.min = n.quantity("min", dim::length, kDiameterRange, "smallest diameter");
+    d.max = n.quantity("max", dim::length, kDiameterRange, "largest diameter");
     if (!(d.max >= d.min)) n.fail("max", "max must be at least min");
     if (d.distribution == "truncated_normal") {
       d.mean = n.quantity("mean", dim::length, Range::positive(), "mean of the untruncated normal");
@@ -82,8 +85,11 @@ DiameterSpec read_diameter(ConfigNode n) {
 
 dem::Material read_material(ConfigNode m) {
   dem::Material out;
-  out.density = m.quantity("density", dim::density, 2650.0, Range::positive(), "grain density (quartz: 2650 kg/m^3)");
-  out.young = m.quantity("young", dim::pressure, Range::positive(), "Young's modulus Y");
+  // Bounded so that the time step (which scales with sqrt(density / Y) and the radius) stays
+  // one a run can take: Y = 1e300 Pa passed and then never finished a 1 ms stage.
+  out.density = m.quantity("density", dim::density, 2650.0, Range::closed(1.0, 1e5),
+                           "grain density (quartz: 2650 kg/m^3)");
+  out.young = m.quantity("young", dim::pressure, Range::closed(1e3, 1e13), "Young's modulus Y (diamond: 1.2e12 Pa)");
   out.poisson = m.number("poisson", Range::open(-1.0, 0.5), "Poisson ratio");
   out.friction = m.number("friction", Range::non_negative(), "Coulomb friction coefficient mu");
   out.restitution = m.number("restitution", Range::closed(1e-6, 1.0), "normal coefficient of restitution e");
@@ -156,7 +162,7 @@ UntilSpec read_until(ConfigNode u) {
   UntilSpec s;
   s.kind = u.which_of({"static", "time", "strain"}, "end condition of the stage");
   if (s.kind == "time") {
-    s.time = u.quantity("time", dim::time, Range::positive(), "simulated duration of the stage");
+    s.time = u.quantity("time", dim::time, Range{0.0, 1e4, true, false}, "simulated duration of the stage");
   } else if (s.kind == "strain") {
     s.strain = u.number("strain", Range::positive(), "axial strain at which the stage ends");
   } else {
@@ -170,7 +176,7 @@ UntilSpec read_until(ConfigNode u) {
                              "pack respond to new cohesion or wall laws)");
     st.finish();
   }
-  s.max_time = u.quantity("max_time", dim::time, 10.0, Range::positive(),
+  s.max_time = u.quantity("max_time", dim::time, 10.0, Range{0.0, 1e4, true, false},
                           "a stage that has not ended after this simulated time stops with an error");
   u.finish();
   return s;

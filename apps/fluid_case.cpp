@@ -25,6 +25,10 @@ std::string mib(double bytes) {
   return b;
 }
 
+// Gauge pressures up to 1 GPa either way: far beyond any injection, and a bound that `check`
+// and `run` share (check's stability report refused -1e300 Pa that run accepted).
+const Range kGaugeRange = Range::closed(-1e9, 1e9);
+
 const std::vector<std::string> face_names = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
 
 FluidBoundarySpec read_boundary(ConfigNode b, const std::vector<std::string>& wall_names) {
@@ -33,7 +37,7 @@ FluidBoundarySpec read_boundary(ConfigNode b, const std::vector<std::string>& wa
   s.kind = b.which_of({"no_slip", "pressure"}, "fluid boundary condition");
   ConfigNode k = b.child(s.kind, "boundary condition parameters");
   if (s.kind == "pressure") {
-    s.pressure = k.quantity("value", dim::pressure, 0.0, Range::any(), "gauge pressure held at the boundary");
+    s.pressure = k.quantity("value", dim::pressure, 0.0, kGaugeRange, "gauge pressure held at the boundary");
     s.extrapolate_velocity =
         k.boolean("extrapolate_velocity", false,
                   "extrapolate the normal velocity into the boundary (accurate for diverging flow; a zero "
@@ -193,7 +197,7 @@ FluidStageSpec read_fluid_stage(ConfigNode& stage, const std::optional<FluidSpec
     PressureControl c;
     c.boundary = p.choice("boundary", names, "name of a pressure boundary of the fluid section");
     p.document("boundary", "one of: names of the pressure boundaries");
-    c.pressure = p.quantity("value", dim::pressure, Range::any(), "gauge pressure");
+    c.pressure = p.quantity("value", dim::pressure, kGaugeRange, "gauge pressure");
     c.ramp_time = p.quantity("ramp_time", dim::time, 0.0, Range::non_negative(),
                              "ramp linearly from the boundary's current pressure over this time");
     p.finish();
