@@ -15,6 +15,8 @@ add_library(softsand_app STATIC
   fluid_stage.cpp
   fluid_scene_stage.cpp
   runner.cpp
+  run_folder.cpp
+  restart_check.cpp
   bench.cpp
   plot.cpp
   sweep.cpp
@@ -26,7 +28,7 @@ add_library(softsand_app STATIC
 add_dependencies(softsand_app softsand_version)
 target_compile_definitions(softsand_app PRIVATE SOFTSAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(softsand_app PUBLIC softsand_coupling softsand_dem softsand_lbm softsand_core
-  PRIVATE softsand_flags)
+  PRIVATE softsand_flags yaml-cpp)
 
 add_executable(softsand main.cpp)
 target_link_libraries(softsand PRIVATE softsand_app softsand_flags)

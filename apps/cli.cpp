@@ -16,9 +16,13 @@ Runs every stage of the case. The run folder (default runs/<case name>, or the f
 runs/<case name>-N) receives: case.resolved.yaml (every default filled in, with version,
 commit, threads and seed), log.txt, summary.json, CSV time series per stage, VTK series
 (.pvd) for ParaView and an HDF5 checkpoint after each stage. An existing non-empty --out is
-refused unless --overwrite is given. --restart continues from a checkpoint of the same case
-(written by a stage or on SIGINT/SIGTERM); the run continues with the stage it stopped in.
---until-stage NAME stops after stage NAME (its checkpoint can start several continuations).
+refused unless --overwrite is given, which replaces only a softsand run folder (it holds
+softsand_run.txt) and only the files softsand wrote there, never an input of the run.
+--restart continues from a checkpoint of the same case (written by a stage or on
+SIGINT/SIGTERM), bit for bit; a case that differs in a key the checkpoint's state depends on
+is refused, naming the keys (stages not yet begun, output intervals and watchdogs may
+change; see README, Restarting). --until-stage NAME stops after stage NAME (its checkpoint
+can start several continuations).
 )";
   if (topic == "verify")
     return R"(usage: softsand verify [--quick] [--out DIR] [--only NAME]
@@ -89,7 +93,8 @@ commands:
 exit codes:
   0 success; 2 invalid input (case file, command line); 3 numerical instability detected
   (the message names the particle or cell, step, likely cause and remedy); 4 I/O failure;
-  130 interrupted by SIGINT/SIGTERM (a checkpoint was written first)
+  130 interrupted by SIGINT/SIGTERM (a checkpoint was written first; during setup the run
+  ends at once with nothing to continue)
 )";
 }
 

@@ -434,10 +434,6 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
     }
     if (vtk_every > 0 && n % vtk_every == 0) write_vtk(ctx);
     if (n % check_every == 0) {
-      if (interrupt_requested()) {
-        csv.flush();
-        throw Interrupted{};
-      }
       log.progress(s.name, t - t0, expected_end > 0 ? expected_end - t0 : -1, n);
       const bool may_stop = s.until.kind == "static" && t - t0 >= s.until.min_time;
       const Quiescence q = may_stop ? quiescence(s.until.ke_per_particle) : Quiescence{};
@@ -461,7 +457,16 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
                        fmt("%g", s.until.max_time) + " s of simulated time; raise max_time or loosen the criterion" +
                        (s.until.kind == "static" ? " (kinetic_energy_per_grain, force_tolerance)" : ""));
     }
+    // Polled once the step is complete (its row recorded, its end tests done): the
+    // checkpoint then continues with the next step exactly as the uninterrupted run.
+    if (interrupt_after_step(s.name, n)) {
+      csv.flush();
+      throw Interrupted{};
+    }
   }
+  // The stage ended on this step: a signal (or the test trigger) now stops the run before
+  // the next stage (runner), the stage being complete.
+  interrupt_after_step(s.name, n);
   log.end_progress();
   csv.flush();
   write_vtk(ctx);

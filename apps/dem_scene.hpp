@@ -31,6 +31,8 @@ class DemScene {
   // Runs stage k to its end condition; returns its summary entry.
   nlohmann::json run_stage(std::size_t k, RunContext& ctx);
   std::size_t stage_count() const { return case_.stages.size(); }
+  // Whether a stage is in progress (a checkpoint now resumes it mid-stage).
+  bool stage_active() const { return progress_.active; }
   const DemCase& spec() const { return case_; }
 
   // Complete state (particles, contacts, walls and their servo state, stage bookkeeping).

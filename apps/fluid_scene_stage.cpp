@@ -145,8 +145,16 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
     write_vtk(ctx);
     write_fluid_vtk(ctx);
   }
+  // The inflow and storage of the last recorded row; taken from the rows so far, so that a
+  // stage resumed from a checkpoint reports the same figures as the uninterrupted one.
   std::map<std::string, double> last_inflow;
   double last_storage = 0;
+  const std::size_t n_boundaries = fl.pressure_names().size();
+  if (!pr.rows.empty()) {
+    const std::vector<double>& r = pr.rows.back();
+    for (std::size_t b = 0; b < n_boundaries; ++b) last_inflow[fl.pressure_names()[b]] = r.at(1 + n_boundaries + b);
+    last_storage = r.at(1 + 2 * n_boundaries);
+  }
   while (true) {
     fl.apply_ramps(sys_->time());
     const bool record = (n + 1) % record_every == 0;
@@ -156,10 +164,6 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
     const double t = sys_->time();
     if (n % check_every == 0) {
       cs.check_fluid();
-      if (interrupt_requested()) {
-        csv.flush();
-        throw Interrupted{};
-      }
       log.progress(s.name, t - t0, t_end - t0, n);
     }
     if (record) {
@@ -182,7 +186,16 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
       write_fluid_vtk(ctx);
     }
     if (t >= t_end - 0.5 * dt) break;
+    // Polled once the step is complete (its row recorded, the end test done): the
+    // checkpoint then continues with the next step exactly as the uninterrupted run.
+    if (interrupt_after_step(s.name, n)) {
+      csv.flush();
+      throw Interrupted{};
+    }
   }
+  // The stage ended on this step: a signal (or the test trigger) now stops the run before
+  // the next stage (runner), the stage being complete.
+  interrupt_after_step(s.name, n);
   cs.check_fluid();
   log.end_progress();
   csv.flush();

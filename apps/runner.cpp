@@ -3,6 +3,8 @@
 #include "apps/dem_case.hpp"
 #include "apps/dem_scene.hpp"
 #include "apps/plot.hpp"
+#include "apps/restart_check.hpp"
+#include "apps/run_folder.hpp"
 #include "apps/sweep.hpp"
 #include "apps/version.hpp"
 #include "core/config.hpp"
@@ -18,6 +20,7 @@
 #include <sstream>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 namespace softsand::app {
 
@@ -131,17 +134,54 @@ int print_keys(const Options& o) {
   return 0;
 }
 
+// Index one past the last stage to run (--until-stage), refused before anything is written.
+std::size_t last_stage_to_run(const Options& o, const DemCase& c) {
+  if (o.until_stage.empty()) return c.stages.size();
+  for (std::size_t k = 0; k < c.stages.size(); ++k)
+    if (c.stages[k].name == o.until_stage) return k + 1;
+  std::string names;
+  for (const StageSpec& s : c.stages) names += (names.empty() ? "" : ", ") + s.name;
+  throw InputError("--until-stage " + o.until_stage + ": the case has no such stage (its stages: " + names + ")");
+}
+
 int run_case(const Options& o, int threads) {
   const auto wall_start = std::chrono::steady_clock::now();
+  install_interrupt_handlers();
+  std::optional<SetupPhase> setup(std::in_place);  // until the first step, a signal exits at once (130)
   LoadedCase c = load_case(o);
+  const std::size_t last_stage = last_stage_to_run(o, c.dem);
+  // A restart is checked against the case before anything is written.
+  std::optional<Checkpoint> restart;
+  std::size_t first_stage = 0;
+  if (!o.restart.empty()) {
+    restart = Checkpoint::load(o.restart);
+    if (restart->text("case_name") != c.dem.name)
+      throw InputError("--restart " + o.restart + ": the checkpoint is of case '" + restart->text("case_name") +
+                       "', not '" + c.dem.name + "'");
+    check_fingerprint(*restart, o.restart, c.file.resolved_yaml());
+    first_stage = static_cast<std::size_t>(restart->scalar_int("stage_index"));
+    if (first_stage >= last_stage) {
+      const std::string done = first_stage == 0 ? "" : c.dem.stages.at(first_stage - 1).name;
+      throw InputError("--restart " + o.restart + ": the checkpoint was written after stage '" + done + "'" +
+                       (first_stage >= c.dem.stages.size() ? ", the last stage of the case"
+                                                           : ", past --until-stage " + o.until_stage) +
+                       ": nothing is left to run");
+    }
+  }
   const fs::path dir = choose_run_dir(o, c.dem.name);
-  prepare_run_directory(dir, o.overwrite);
+  std::vector<fs::path> inputs = {o.case_file, o.restart};
+  if (!c.dem.particles.insert) inputs.push_back(c.dem.particles.file);
+  const std::vector<std::string> kept = prepare_run_folder(dir, o.overwrite, inputs);
   Log& log = Log::get();
   log.open_file(dir / "log.txt");
   log.info("softsand " + std::string(version_string()) + " (commit " + git_commit() + "), " +
            std::to_string(threads) + " threads");
   log.info("case " + o.case_file + " -> run folder " + dir.string());
-  install_interrupt_handlers();
+  if (!kept.empty()) {
+    std::string list;
+    for (const std::string& k : kept) list += (list.empty() ? "" : ", ") + k;
+    log.info("--overwrite kept what softsand did not write: " + list);
+  }
 
   nlohmann::json summary;
   summary["softsand_version"] = version_string();
@@ -158,20 +198,17 @@ int run_case(const Options& o, int threads) {
   ctx.threads = threads;
 
   DemScene scene(c.dem);
-  std::size_t first_stage = 0;
-  if (!o.restart.empty()) {
-    Checkpoint ck = Checkpoint::load(o.restart);
-    if (ck.text("case_name") != c.dem.name)
-      throw InputError("--restart " + o.restart + ": the checkpoint is of case '" + ck.text("case_name") +
-                       "', not '" + c.dem.name + "'");
-    scene.load(ck);
-    first_stage = static_cast<std::size_t>(ck.scalar_int("stage_index"));
+  raise_test_interrupt("setup");
+  if (restart) {
+    scene.load(*restart);
     summary["restarted_from"] = o.restart;
-    summary["stages"] = nlohmann::json::parse(ck.text("stages_summary"));
+    summary["stages"] = nlohmann::json::parse(restart->text("stages_summary"));
+    restart.reset();
     log.info("restarted from " + o.restart + " at stage " + std::to_string(first_stage));
   } else {
     scene.build();
   }
+  setup.reset();  // from here on a signal is polled after a complete step and checkpointed
 
   // The resolved case: every key read, defaults filled in, and how this run was made.
   std::string header = "# softsand " + std::string(version_string()) + ", commit " + git_commit() + "\n# threads: " +
@@ -189,6 +226,7 @@ int run_case(const Options& o, int threads) {
     ck.put_text("case_resolved", c.file.resolved_yaml());
     ck.put_scalar_int("stage_index", static_cast<std::int64_t>(next_stage));
     ck.put_text("stages_summary", summary["stages"].dump());
+    put_fingerprint(ck, c.file.resolved_yaml());
     ck.save(path);
   };
   auto finish = [&](const std::string& status, const std::string& message) {
@@ -202,13 +240,6 @@ int run_case(const Options& o, int threads) {
     log.end_progress();
   };
 
-  std::size_t last_stage = scene.stage_count();
-  if (!o.until_stage.empty()) {
-    last_stage = 0;
-    while (last_stage < c.dem.stages.size() && c.dem.stages[last_stage].name != o.until_stage) ++last_stage;
-    if (last_stage == c.dem.stages.size()) throw InputError("--until-stage " + o.until_stage + ": the case has no such stage");
-    ++last_stage;
-  }
   std::size_t k = first_stage;
   try {
     for (; k < last_stage; ++k) {
@@ -220,12 +251,24 @@ int run_case(const Options& o, int threads) {
         log.info("checkpoint " + ck.string());
       }
       finish("running", "");
+      // A signal during the stage's last step: the stage is complete; stop before the next.
+      if (k + 1 < last_stage && interrupt_requested()) {
+        ++k;
+        throw Interrupted{};
+      }
     }
   } catch (const Interrupted&) {
     const fs::path ck = dir / "checkpoint_interrupted.h5";
-    checkpoint(ck, k);
-    finish("interrupted", "stopped by a signal during stage '" + c.dem.stages[k].name + "'; continue with --restart " +
-                              ck.string());
+    try {
+      checkpoint(ck, k);
+    } catch (const std::exception& e) {
+      finish("failed", std::string("interrupted, and the checkpoint could not be written: ") + e.what());
+      log.file_only(std::string("error: ") + e.what());
+      log.close_file();
+      throw;
+    }
+    finish("interrupted", "stopped by a signal " + std::string(scene.stage_active() ? "during" : "before") +
+                              " stage '" + c.dem.stages[k].name + "'; continue with --restart " + ck.string());
     log.info("interrupted; checkpoint written to " + ck.string());
     return static_cast<int>(ExitCode::interrupted);
   } catch (const InstabilityError& e) {

@@ -3,6 +3,7 @@
 #include "apps/plot.hpp"
 #include "apps/dem_case.hpp"
 #include "apps/runner.hpp"
+#include "apps/run_folder.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/fileio.hpp"
@@ -167,7 +168,7 @@ std::string run_one(Options o, int threads) {
 int run_sweep(const Options& o, int threads) {
   const SweepSpec s = load_sweep(o.case_file);
   const fs::path dir = o.out_dir.empty() ? fs::path("runs") / s.name : fs::path(o.out_dir);
-  prepare_run_directory(dir, o.overwrite);
+  prepare_run_folder(dir, o.overwrite, {o.case_file});
   // Stage names of the swept case (the continuations start from the last shared stage).
   CaseFile base = CaseFile::load(s.case_file, o.overrides);
   const DemCase dc = load_dem_case(base.root());

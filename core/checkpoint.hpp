@@ -1,7 +1,9 @@
 #pragma once
 // Checkpoints: a flat bag of named arrays and scalars, saved to and loaded from HDF5.
 // Modules put their complete state in (as doubles and 64-bit integers, bit for bit) and
-// get it back on --restart. Saving goes through a temporary name and a rename.
+// get it back on --restart. Saving goes through a temporary name and a rename; a CRC-64 of
+// the file follows the HDF5 image and is verified before loading (a damaged or truncated
+// file is refused with InputError, "truncated or corrupt").
 #include <cstdint>
 #include <filesystem>
 #include <map>

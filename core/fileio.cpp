@@ -44,19 +44,4 @@ void write_file_atomic(const fs::path& path, std::string_view content) {
   commit_file(tmp, path);
 }
 
-void prepare_run_directory(const fs::path& dir, bool overwrite) {
-  std::error_code ec;
-  if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec)) throw InputError("output path " + dir.string() + " exists and is not a folder");
-    if (!fs::is_empty(dir, ec)) {
-      if (!overwrite)
-        throw InputError("output folder " + dir.string() +
-                         " already holds an earlier run; choose another --out or pass --overwrite");
-      for (const auto& entry : fs::directory_iterator(dir)) fs::remove_all(entry.path(), ec);
-    }
-  }
-  fs::create_directories(dir, ec);
-  if (ec) throw IoError("cannot create output folder " + dir.string() + ": " + ec.message());
-}
-
 }  // namespace softsand

@@ -1,7 +1,7 @@
 #pragma once
 // Safe file writing: every output is written to a temporary name in the same folder and
 // renamed over the final name, so an interrupted run never leaves a half-written file under
-// a final name. A run folder is never silently reused.
+// a final name. Run folders: apps/run_folder.hpp.
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -16,9 +16,5 @@ std::filesystem::path temporary_name(const std::filesystem::path& path);
 
 // Renames a finished temporary file onto its final name. Throws IoError.
 void commit_file(const std::filesystem::path& temporary, const std::filesystem::path& final_path);
-
-// Creates the output folder of a run. An existing non-empty folder is refused (InputError
-// naming it) unless `overwrite` is set, in which case its old contents are removed.
-void prepare_run_directory(const std::filesystem::path& dir, bool overwrite);
 
 }  // namespace softsand

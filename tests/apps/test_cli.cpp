@@ -1,6 +1,6 @@
 // The softsand executable, end to end: exit codes, error messages for bad input, a full
 // run of the miniature UCS case with all its outputs, refusal to overwrite, restart from a
-// checkpoint (bitwise continuation), SIGINT handling, and the generated key reference.
+// checkpoint (bitwise continuation), SIGINT handling (at an exact step), and the generated key reference.
 #include <doctest/doctest.h>
 
 #include <array>
@@ -180,9 +180,10 @@ TEST_CASE("cli: run writes every output, refuses to overwrite, and restarts exac
   CHECK(c.code == 0);
 }
 
-TEST_CASE("cli: SIGINT writes a checkpoint and exits with 130; the restart completes the run") {
+TEST_CASE("cli: SIGINT writes a checkpoint and exits with 130, and the restart completes the run") {
+  // The interrupt at an exact step (the test-only trigger; a signal sets the same flag).
   const fs::path d = scratch("sigint");
-  const std::string cmd = "timeout --preserve-status -s INT 1.5 " + quote(kExe) + " run " + mini_args() +
+  const std::string cmd = "SOFTSAND_TEST_INTERRUPT_AT=compact:1000 " + quote(kExe) + " run " + mini_args() +
                           " --out " + quote((d / "a").string()) + " >/dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   REQUIRE(WIFEXITED(status));

@@ -3,12 +3,14 @@
 // at a low and a high inlet pressure restarted from it. Checks: no grain leaves through the
 // screens (octagon pistons, inlet), the fluid mass balances once steady, the fracture area
 // is zero at low pressure and positive well above it, and bad fluid input exits with 2.
+#include "apps/run_folder.hpp"
 #include "core/checkpoint.hpp"
 #include "dem/state_io.hpp"
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -25,8 +27,9 @@ namespace {
 std::string exe() { return std::string("'") + SOFTSAND_EXE + "'"; }
 std::string mini() { return std::string("'") + SOFTSAND_SOURCE + "/tests/cases/heleshaw_mini.yaml'"; }
 
-int run(const std::string& args) {
-  const std::string cmd = exe() + " " + args + " >/dev/null 2>&1";
+// `env` goes before the command (the test-only interrupt trigger).
+int run(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + " " + exe() + " " + args + " >/dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
@@ -118,33 +121,43 @@ TEST_CASE("heleshaw: miniature injection keeps grains in, balances mass, fractur
   const double q_low = summary(low)["inflow_rate_m3s"], q_high = summary(high)["inflow_rate_m3s"];
   CHECK(q_high / q_low > 9.0);
 
-  // SIGINT in the middle of the injection, run on 1 thread: the checkpoint holds the coupled
-  // state (populations, solid fractions, hydrodynamic forces, pressures, fracture
-  // baseline), and the run restarted on 2 threads ends with the same fluid time series,
-  // byte for byte, as the uninterrupted 2-thread run.
-  const fs::path cut = out / "cut";
-  const std::string cmd = "timeout --preserve-status -s INT 3 " + exe() + " run " + mini() + " --restart '" +
-                          prep.string() + "' --set stages.3.pressures.0.value=10kPa --threads 1 --out '" +
-                          cut.string() + "' >/dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  REQUIRE(WIFEXITED(status));
+  // Every file of the run folders is one softsand knows as its own (for --overwrite).
+  for (const fs::path& dir : {out / "prep", low, high})
+    for (const auto& e : fs::directory_iterator(dir))
+      CHECK_MESSAGE(softsand::app::is_run_output(e.path().filename().string()), e.path());
+
+  // An interrupt in the middle of the injection, run on 1 thread, at an exact step (the
+  // test-only SOFTSAND_TEST_INTERRUPT_AT, not a wall-clock delay) that is both a record step
+  // of the fluid CSV and a multiple of the fluid watchdog interval (50): the checkpoint holds
+  // the coupled state (populations, solid fractions, hydrodynamic forces, pressures, fracture
+  // baseline), and the run restarted on 2 threads ends with the same fluid time series, byte
+  // for byte, as the uninterrupted 2-thread run: no row lost.
+  const nlohmann::json hs = summary(high);
+  const long long steps = hs["stages"].back()["coupled_steps"];
   auto slurp = [](const fs::path& p) {
     std::ifstream in(p);
     return std::string(std::istreambuf_iterator<char>(in), {});
   };
-  if (WEXITSTATUS(status) == 130) {
-    REQUIRE(fs::exists(cut / "checkpoint_interrupted.h5"));
-    REQUIRE(run("run " + mini() + " --restart '" + (cut / "checkpoint_interrupted.h5").string() +
-                "' --set stages.3.pressures.0.value=10kPa --threads 2 --out '" + (out / "resumed").string() + "'") == 0);
-    CHECK(slurp(out / "resumed" / "fluid_inject.csv") == slurp(high / "fluid_inject.csv"));
-    CHECK(summary(out / "resumed")["fracture_area_cells"] == summary(high)["fracture_area_cells"]);
-  } else {
-    // The whole injection took less than 3 s: nothing was interrupted; 1 and 2 threads
-    // must still agree.
-    REQUIRE(WEXITSTATUS(status) == 0);
-    MESSAGE("injection finished before the interrupt: restart not checked, thread independence is");
-    CHECK(slurp(cut / "fluid_inject.csv") == slurp(high / "fluid_inject.csv"));
-  }
+  const std::string csv = slurp(high / "fluid_inject.csv");
+  // The first row is at step record_every: its time over the coupled step.
+  const std::size_t first_row = csv.find('\n') + 1;
+  const double lbm_dt = hs["stages"].back()["lbm_dt_s"];
+  const long long record_every = std::llround(std::strtod(csv.c_str() + first_row, nullptr) / lbm_dt);
+  REQUIRE(record_every >= 1);
+  long long cut_step = record_every;
+  while (cut_step % 50 != 0 || cut_step < steps / 3) cut_step += record_every;
+  REQUIRE(cut_step < steps);
+  MESSAGE("interrupt at coupled step " << cut_step << " of " << steps << " (a row every " << record_every << ")");
+  const fs::path cut = out / "cut";
+  REQUIRE(run("run " + mini() + " --restart '" + prep.string() + "' --set stages.3.pressures.0.value=10kPa --threads 1 --out '" +
+              cut.string() + "'", "SOFTSAND_TEST_INTERRUPT_AT=inject:" + std::to_string(cut_step)) == 130);
+  REQUIRE(fs::exists(cut / "checkpoint_interrupted.h5"));
+  REQUIRE(run("run " + mini() + " --restart '" + (cut / "checkpoint_interrupted.h5").string() +
+              "' --set stages.3.pressures.0.value=10kPa --threads 2 --out '" + (out / "resumed").string() + "'") == 0);
+  CHECK(slurp(out / "resumed" / "fluid_inject.csv") == csv);
+  const nlohmann::json rs = summary(out / "resumed");
+  for (const char* k : {"fracture_area_cells", "inflow_rate_m3s", "outflow_rate_m3s", "inlet_pressure_pa"})
+    CHECK_MESSAGE(rs[k] == hs[k], k);
   fs::remove_all(out);
 }
 

@@ -22,6 +22,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <sstream>
 
@@ -122,6 +123,19 @@ TEST_CASE("checkpoint: HDF5 round-trip is bit for bit") {
   CHECK_THROWS_AS(d.reals("nope"), IoError);
   std::ofstream(dir / "junk.h5") << "not hdf5";
   CHECK_THROWS_AS(Checkpoint::load(dir / "junk.h5"), InputError);
+  // Cut short at any length, or one byte changed anywhere: refused as truncated or corrupt.
+  std::ifstream in(dir / "state.h5", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  for (std::size_t len : {bytes.size() - 1, bytes.size() - 17, bytes.size() / 2, std::size_t(100)}) {
+    std::ofstream(dir / "cut.h5", std::ios::binary) << bytes.substr(0, len);
+    CHECK_THROWS_WITH_AS(Checkpoint::load(dir / "cut.h5"), doctest::Contains("truncated or corrupt"), InputError);
+  }
+  for (std::size_t off = 8; off < bytes.size(); off += 97) {
+    std::string b = bytes;
+    b[off] = static_cast<char>(b[off] ^ 0x10);
+    std::ofstream(dir / "flip.h5", std::ios::binary) << b;
+    CHECK_THROWS_AS(Checkpoint::load(dir / "flip.h5"), InputError);
+  }
 }
 
 TEST_CASE("csv and json: non-finite values are refused") {
@@ -135,13 +149,4 @@ TEST_CASE("csv and json: non-finite values are refused") {
   j["a"]["b"] = std::nan("");
   CHECK_THROWS_AS(write_json_atomic(dir / "s.json", j), InstabilityError);
   CHECK_FALSE(fs::exists(dir / "s.json"));
-}
-
-TEST_CASE("run folder: an earlier run is never silently overwritten") {
-  const fs::path dir = fresh_dir("rundir");
-  prepare_run_directory(dir / "run", false);
-  write_file_atomic(dir / "run" / "summary.json", "{}");
-  CHECK_THROWS_AS(prepare_run_directory(dir / "run", false), InputError);
-  prepare_run_directory(dir / "run", true);
-  CHECK(fs::is_empty(dir / "run"));
 }
