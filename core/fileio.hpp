@@ -1,7 +1,7 @@
 #pragma once
 // Safe file writing: every output is written to a temporary name in the same folder and
 // renamed over the final name, so an interrupted run never leaves a half-written file under
-// a final name. A run folder is never silently reused.
+// a final name. Run folders: apps/run_folder.hpp.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -22,9 +22,5 @@ void commit_file(const std::filesystem::path& temporary, const std::filesystem::
 // non-regular file (a device such as /dev/zero would never end), or larger than max_bytes.
 // Empty when it can be read.
 std::string input_file_problem(const std::filesystem::path& path, std::uintmax_t max_bytes);
-
-// Creates the output folder of a run. An existing non-empty folder is refused (InputError
-// naming it) unless `overwrite` is set, in which case its old contents are removed.
-void prepare_run_directory(const std::filesystem::path& dir, bool overwrite);
 
 }  // namespace softsand
