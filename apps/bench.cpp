@@ -99,16 +99,21 @@ int bench_lbm(const Options& o) {
   const lbm::LbmBenchResult r2 = lbm::bench_lbm(2, n);
   nlohmann::json j;
   j["box"] = n;
-  // The default kernel (lbm::Solver) streams with non-temporal stores: 304 B per cell
-  // update against the roofline from the triad measured in the same run; the ordinary-store
-  // kernel (456 B with the write-allocate) is reported beside it.
-  j["bytes_per_cell_update"] = 304;
-  j["mlups_1t"] = r1.mlups_trt_streaming;
-  j["mlups_2t"] = r2.mlups_trt_streaming;
-  j["mlups_bgk_1t"] = r1.mlups_bgk_streaming;
-  j["mlups_bgk_2t"] = r2.mlups_bgk_streaming;
-  j["mlups_trt_1t"] = r1.mlups_trt_streaming;
-  j["mlups_trt_2t"] = r2.mlups_trt_streaming;
+  // The kernel (lbm::Solver) streams in place with ordinary stores: 304 B per cell update
+  // against the roofline from the triad measured in the same run. The ordinary_stores
+  // keys are kept for old scripts: the in-place kernel is the ordinary-store kernel.
+  j["bytes_per_cell_update"] = r1.bytes_per_cell;
+  j["bytes_per_cell_storage"] = r1.bytes_per_cell_storage;
+  j["mlups_1t"] = r1.mlups_trt;
+  j["mlups_2t"] = r2.mlups_trt;
+  j["mlups_bgk_1t"] = r1.mlups_bgk;
+  j["mlups_bgk_2t"] = r2.mlups_bgk;
+  j["mlups_trt_1t"] = r1.mlups_trt;
+  j["mlups_trt_2t"] = r2.mlups_trt;
+  j["mlups_bounded_1t"] = r1.mlups_bounded;
+  j["mlups_bounded_2t"] = r2.mlups_bounded;
+  j["bounded_over_periodic_1t"] = r1.mlups_bounded / r1.mlups_trt;
+  j["bounded_over_periodic_2t"] = r2.mlups_bounded / r2.mlups_trt;
   j["mlups_ordinary_stores_bgk_1t"] = r1.mlups_bgk;
   j["mlups_ordinary_stores_trt_1t"] = r1.mlups_trt;
   j["mlups_ordinary_stores_trt_2t"] = r2.mlups_trt;
@@ -116,15 +121,17 @@ int bench_lbm(const Options& o) {
   j["mlups_regularized_2t"] = r2.mlups_regularized;
   j["triad_gbs_stream_convention_1t"] = r1.triad_gbs_stream;
   j["triad_gbs_stream_convention_2t"] = r2.triad_gbs_stream;
-  j["roofline_mlups_1t"] = r1.roofline_mlups_streaming;
-  j["roofline_mlups_2t"] = r2.roofline_mlups_streaming;
-  j["fraction_of_roofline_1t"] = r1.mlups_trt_streaming / r1.roofline_mlups_streaming;
-  j["fraction_of_roofline"] = r2.mlups_trt_streaming / r2.roofline_mlups_streaming;
+  j["roofline_mlups_1t"] = r1.roofline_mlups;
+  j["roofline_mlups_2t"] = r2.roofline_mlups;
+  j["fraction_of_roofline_1t"] = r1.fraction_trt;
+  j["fraction_of_roofline"] = r2.fraction_trt;
+  j["fraction_of_roofline_bounded_1t"] = r1.fraction_bounded;
+  j["fraction_of_roofline_bounded_2t"] = r2.fraction_bounded;
   const fs::path script = fs::path(SOFTSAND_SOURCE_DIR) / "bench" / "palabos" / "build_and_run.sh";
   if (fs::exists("/usr/include/palabos") || fs::exists("/usr/include/palabos3D.h")) {
     if (auto v = run_and_read("bash '" + script.string() + "' " + std::to_string(n), "palabos_mlups_1t")) {
       j["palabos_mlups_1t"] = *v;
-      j["ratio_vs_palabos_1t"] = r1.mlups_bgk_streaming / *v;
+      j["ratio_vs_palabos_1t"] = r1.mlups_bgk / *v;
     }
   } else {
     j["palabos"] = "not installed (apt-get install -y libplb-dev)";

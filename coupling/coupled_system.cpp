@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <sstream>
+#include <utility>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -100,7 +101,7 @@ CoupledSystem::CoupledSystem(std::unique_ptr<dem::DemSystem> owned, dem::DemSyst
 
 void CoupledSystem::lbm_step() {
   // lbm::step with the PSM kernels (psm_stream_collide: the branch-free dense one, the
-  // exact per-entry one for cells with two or more entries), then the swap.
+  // exact per-entry one for cells with two or more entries), then the parity flip.
   const PsmTables tables = map_.tables();
   const PsmDenseTables dense = map_.dense_tables();
   const bool forced = force_lattice_[0] != 0 || force_lattice_[1] != 0 || force_lattice_[2] != 0;
@@ -110,22 +111,15 @@ void CoupledSystem::lbm_step() {
         using Base = std::decay_t<decltype(base)>;
         const PsmDense<Base> op{base, dense};
         const Psm<Base> exact{base, tables};
-        const auto run = [&](auto stores) {
-          const auto go = [&](const auto& force) {
-            lbm::apply_boundaries(*lat_, force);
-            psm_stream_collide(*lat_, op, exact, force, stores);
-            lat_->swap();
-          };
-          if (forced)
-            go(lbm::UniformForce{force_lattice_[0], force_lattice_[1], force_lattice_[2]});
-          else
-            go(lbm::NoForce{});
+        const auto go = [&](const auto& force) {
+          lbm::apply_boundaries(*lat_, force);
+          psm_stream_collide(*lat_, op, exact, force);
+          lat_->advance();
         };
-#if defined(__AVX512F__)
-        run(lbm::StreamingStores{});
-#else
-        run(lbm::OrdinaryStores{});
-#endif
+        if (forced)
+          go(lbm::UniformForce{force_lattice_[0], force_lattice_[1], force_lattice_[2]});
+        else
+          go(lbm::NoForce{});
       },
       base_op(collision_));
   solver_->set_steps_done(solver_->steps_done() + 1);
@@ -173,12 +167,13 @@ std::vector<std::array<double, 3>> CoupledSystem::velocity() const {
   const auto& s = lat_->size();
   std::vector<std::array<double, 3>> out(std::size_t(s.cells()));
   const double vs = units_.lattice_speed();
+  const lbm::ConstSlots post = std::as_const(*lat_).post_collision();
   parallel_for(std::size_t(s.nz) * std::size_t(s.ny), [&](std::size_t kj) {
     const int k = int(kj / std::size_t(s.ny)), j = int(kj % std::size_t(s.ny));
     for (int i = 0; i < s.nx; ++i) {
       const Index n = lat_->index(i, j, k);
       double c[lbm::Q];
-      for (int q = 0; q < lbm::Q; ++q) c[q] = lat_->f(q)[n];
+      for (int q = 0; q < lbm::Q; ++q) c[q] = post(q, n);
       double rho, ux, uy, uz;
       lbm::moments(c, -force_lattice_[0], -force_lattice_[1], -force_lattice_[2], rho, ux, uy, uz);
       out[kj * std::size_t(s.nx) + std::size_t(i)] = {ux * vs, uy * vs, uz * vs};
@@ -191,12 +186,13 @@ std::vector<double> CoupledSystem::pressure() const {
   const auto& s = lat_->size();
   std::vector<double> out;
   out.reserve(std::size_t(s.cells()));
+  const lbm::ConstSlots post = std::as_const(*lat_).post_collision();
   for (int k = 0; k < s.nz; ++k)
     for (int j = 0; j < s.ny; ++j)
       for (int i = 0; i < s.nx; ++i) {
         const Index n = lat_->index(i, j, k);
         double rho = 0;
-        for (int q = 0; q < lbm::Q; ++q) rho += lat_->f(q)[n];
+        for (int q = 0; q < lbm::Q; ++q) rho += post(q, n);
         out.push_back(units_.density_to_pressure(rho));
       }
   return out;

@@ -32,7 +32,8 @@
 //  * Psm<Op>, the exact per-entry code for the cells with two or more entries
 //    (overlapping or touching grains; B < -1.5 in the dense table):
 //    psm_stream_collide_run() recomputes those cells of each 8-cell block with it while
-//    their populations are in cache, before the block is stored. For cells with one entry
+//    their populations are in cache, before the block is stored (in place: the inputs
+//    of a block are overwritten only by its store). For cells with one entry
 //    both give the same arithmetic (the same operations in the same order), though not
 //    always the same bits: GCC contracts a*b+c into FMAs differently in the vectorised
 //    loop (1 ulp seen against the former scalar kernel; cells without entries and with
@@ -51,9 +52,6 @@
 #include "lbm/cell.hpp"
 #include "lbm/lattice.hpp"
 #include "lbm/stream_collide.hpp"
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
 
 namespace softsand::coupling {
 
@@ -192,91 +190,65 @@ struct Psm {
   }
 };
 
-// The exact per-entry code for cell n (two or more entries) into c: pull, moments, Psm.
+// The exact per-entry code for cell n (two or more entries) into c: stream, moments, Psm.
 template <class Op, class Force>
-[[gnu::noinline]] void psm_exact_cell(const double* const* s, const Index* o, Index n, const Psm<Op>& exact,
-                                      const Force& force, lbm::Cell& c) {
-  lbm::update_cell(s, o, n, exact, force, c);
+[[gnu::noinline]] void psm_exact_cell(const lbm::StepSlots& k, Index n, const Psm<Op>& exact, const Force& force,
+                                      lbm::Cell& c) {
+  lbm::update_cell(k, n, exact, force, c);
 }
 
-// lbm::stream_collide_run (StreamingStores where AVX-512 is there) for the PSM: the dense
-// kernel over the run, and the cells with two or more entries (B < -1.5 in the dense
-// table) recomputed with the exact per-entry code while their populations are in cache,
-// before the block is stored. [[gnu::flatten]]: the PSM kernel makes the loop body too
-// large for GCC's inlining limits, and the base operators' static_for bodies would become
-// calls (no vectorisation).
-template <class Op, class Force, class Stores>
-[[gnu::flatten]] void psm_stream_collide_run(const double* const* src, double* const* dst, const Index* off,
-                                             Index begin, Index end, const PsmDense<Op>& op, const Psm<Op>& exact,
-                                             const Force& force, Stores) {
+// lbm::stream_collide_run for the PSM, in place: blocks of 8 cells go through the dense
+// kernel into a local block (the loop vectorises), the cells with two or more entries
+// (B < -1.5 in the dense table) are computed again with the exact per-entry code (their
+// input slots are still untouched: the block is stored only after), then the block is
+// stored. [[gnu::flatten]]: the PSM kernel makes the loop body too large for GCC's
+// inlining limits, and the base operators' static_for bodies would become calls (no
+// vectorisation).
+template <class Op, class Force>
+[[gnu::flatten]] void psm_stream_collide_run(const lbm::StepSlots& slots, Index begin, Index end,
+                                             const PsmDense<Op>& op, const Psm<Op>& exact, const Force& force) {
   using namespace softsand::lbm;
-  const double* s[Q];
-  double* d[Q];
-  Index o[Q];
-  for (int i = 0; i < Q; ++i) {
-    s[i] = src[i];
-    d[i] = dst[i];
-    o[i] = off[i];
-  }
+  const StepSlots k = slots;  // a local copy: the pointers stay in registers
   const double* b = op.t.b;
-  const auto one = [&](Index n) {
+  Index n = begin;
+  for (; n + 8 <= end; n += 8) {
+    double out[Q][8];
+#pragma GCC ivdep
+    for (int l = 0; l < 8; ++l) {
+      Cell c;
+      update_cell(k, n + l, op, force, c);
+      static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
+    }
+    for (int l = 0; l < 8; ++l) {
+      if (!(b[n + l] < -1.5)) continue;
+      Cell c;
+      psm_exact_cell(k, n + l, exact, force, c);
+      static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
+    }
+    static_for<Q>([&](auto I) {
+      double* d = k.out[I] + n + k.out_shift[I];
+      for (int l = 0; l < 8; ++l) d[l] = out[I][l];
+    });
+  }
+  for (; n < end; ++n) {
     Cell c;
     if (b[n] < -1.5)
-      psm_exact_cell(s, o, n, exact, force, c);
+      psm_exact_cell(k, n, exact, force, c);
     else
-      update_cell(s, o, n, op, force, c);
-    static_for<Q>([&](auto I) { d[I][n] = c.f[I]; });
-  };
-  Index n = begin;
-#if defined(__AVX512F__)
-  if constexpr (std::is_same_v<Stores, StreamingStores>) {
-    const auto misalign = [&](Index m) { return (reinterpret_cast<std::uintptr_t>(d[0] + m) & 63u); };
-    for (; n < end && misalign(n) != 0; ++n) one(n);
-    for (; n + 8 <= end; n += 8) {
-      alignas(64) double out[Q][8];
-#pragma GCC ivdep
-      for (int l = 0; l < 8; ++l) {
-        Cell c;
-        update_cell(s, o, n + l, op, force, c);
-        static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
-      }
-      unsigned multi = _mm512_cmp_pd_mask(_mm512_loadu_pd(b + n), _mm512_set1_pd(-1.5), _CMP_LT_OQ);
-      while (multi != 0) {
-        const int l = __builtin_ctz(multi);
-        multi &= multi - 1;
-        Cell c;
-        psm_exact_cell(s, o, n + l, exact, force, c);
-        static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
-      }
-      static_for<Q>([&](auto I) { _mm512_stream_pd(d[I] + n, _mm512_load_pd(out[I])); });
-    }
-    for (; n < end; ++n) one(n);
-    _mm_sfence();
-    return;
+      update_cell(k, n, op, force, c);
+    store_cell(k, n, c.f);
   }
-#endif
-  for (; n < end; ++n) one(n);
 }
 
 // lbm::stream_collide with psm_stream_collide_run (the same runs, grain and slots).
-template <class Op, class Force, class Stores>
-void psm_stream_collide(lbm::Lattice& lat, const PsmDense<Op>& op, const Psm<Op>& exact, const Force& force,
-                        Stores stores) {
+template <class Op, class Force>
+void psm_stream_collide(lbm::Lattice& lat, const PsmDense<Op>& op, const Psm<Op>& exact, const Force& force) {
   using namespace softsand::lbm;
-  const double* src[Q];
-  double* dst[Q];
-  Index off[Q];
-  for (int i = 0; i < Q; ++i) {
-    src[i] = lat.f(i);
-    dst[i] = lat.f_next(i);
-    off[i] = lat.offset(i);
-  }
+  const StepSlots slots(lat);
   const std::vector<Run>& runs = lat.runs();
   const std::size_t grain = std::max<std::size_t>(1, 8192 / std::size_t(std::max(1, lat.size().nx)));
   parallel_for(
-      runs.size(),
-      [&](std::size_t r) { psm_stream_collide_run(src, dst, off, runs[r].begin, runs[r].end, op, exact, force, stores);
-      },
+      runs.size(), [&](std::size_t r) { psm_stream_collide_run(slots, runs[r].begin, runs[r].end, op, exact, force); },
       grain);
 }
 

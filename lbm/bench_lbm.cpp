@@ -73,13 +73,13 @@ double triad_gbs(int passes) {
   return 24.0 * double(n) / best * 1e-9;
 }
 
-template <class Op, class Stores = OrdinaryStores>
-double time_operator(Lattice& lat, const Op& op, int steps, int repeats, Stores stores = {}) {
-  step(lat, op, NoForce{}, stores);  // warm-up (also finalizes)
+template <class Op>
+double time_operator(Lattice& lat, const Op& op, int steps, int repeats) {
+  step(lat, op, NoForce{});  // warm-up (also finalizes)
   double best = 1e300;
   for (int r = 0; r < repeats; ++r) {
     const auto t0 = Clock::now();
-    for (int s = 0; s < steps; ++s) step(lat, op, NoForce{}, stores);
+    for (int s = 0; s < steps; ++s) step(lat, op, NoForce{});
     best = std::min(best, seconds_since(t0));
   }
   return double(lat.size().cells()) * steps / best * 1e-6;
@@ -106,6 +106,16 @@ LbmBenchResult bench_lbm(int threads, int n, int steps, int repeats) {
                         return std::array<double, 3>{u0 * std::sin(k * i) * std::cos(k * j),
                                                      -u0 * std::cos(k * i) * std::sin(k * j), 0.0};
                       });
+  // The bounded box: the same size, flow driven by a density difference between the x
+  // faces through a square duct (no-slip walls at y and z).
+  Lattice box({n, n, n});
+  const Flag in = box.add_boundary({"inlet", BoundaryKind::pressure, 1.001, {0, 0, 0}, true});
+  const Flag out = box.add_boundary({"outlet", BoundaryKind::pressure, 0.999, {0, 0, 0}, true});
+  box.set_face(Face::x_min, in);
+  box.set_face(Face::x_max, out);
+  for (Face f : {Face::y_min, Face::y_max, Face::z_min, Face::z_max}) box.set_face(f, solid_flag);
+  box.finalize();
+  r.bounded_links = (long long)(box.wall_links().size() + box.pressure_links().size());
   const double tau = 0.6;
   const Bgk bgk(tau);
   const Trt trt(tau, 3.0 / 16.0);
@@ -117,37 +127,31 @@ LbmBenchResult bench_lbm(int threads, int n, int steps, int repeats) {
     r.mlups_bgk = std::max(r.mlups_bgk, time_operator(lat, bgk, steps, 1));
     r.mlups_trt = std::max(r.mlups_trt, time_operator(lat, trt, steps, 1));
     r.mlups_regularized = std::max(r.mlups_regularized, time_operator(lat, reg, steps, 1));
-#if defined(__AVX512F__)
-    r.mlups_bgk_streaming =
-        std::max(r.mlups_bgk_streaming, time_operator(lat, bgk, steps, 1, StreamingStores{}));
-    r.mlups_trt_streaming =
-        std::max(r.mlups_trt_streaming, time_operator(lat, trt, steps, 1, StreamingStores{}));
-#endif
+    r.mlups_bounded = std::max(r.mlups_bounded, time_operator(box, trt, steps, 1));
   }
+  r.bytes_per_cell_storage = double(Lattice::bytes_per_cell_storage);
   r.triad_gbs_actual = r.triad_gbs_stream * 32.0 / 24.0;
   r.roofline_mlups = r.triad_gbs_actual * 1e9 / r.bytes_per_cell * 1e-6;
-  r.roofline_mlups_streaming = r.triad_gbs_actual * 1e9 / 304.0 * 1e-6;
   r.fraction_bgk = r.mlups_bgk / r.roofline_mlups;
   r.fraction_trt = r.mlups_trt / r.roofline_mlups;
-  r.fraction_bgk_streaming = r.mlups_bgk_streaming / r.roofline_mlups_streaming;
-  r.fraction_trt_streaming = r.mlups_trt_streaming / r.roofline_mlups_streaming;
+  r.fraction_bounded = r.mlups_bounded / r.roofline_mlups;
   return r;
 }
 
 std::string LbmBenchResult::text() const {
   std::ostringstream s;
   s.precision(4);
-  s << "LBM benchmark, " << n << "^3 periodic box, " << threads << " thread(s), D3Q19 double,"
-    << " two-lattice pull, fused stream-collide\n"
+  s << "LBM benchmark, " << n << "^3 box, " << threads << " thread(s), D3Q19 double,"
+    << " in-place (AA pattern) fused stream-collide, " << bytes_per_cell_storage << " B of storage per cell\n"
     << "  triad: " << triad_gbs_stream << " GB/s (STREAM count), " << triad_gbs_actual
     << " GB/s with write-allocate\n"
     << "  roofline: " << roofline_mlups << " MLUPS at " << bytes_per_cell << " B per cell update\n"
-    << "  BGK " << mlups_bgk << " MLUPS (" << 100 * fraction_bgk << "% of roofline), TRT "
+    << "  periodic: BGK " << mlups_bgk << " MLUPS (" << 100 * fraction_bgk << "% of roofline), TRT "
     << mlups_trt << " MLUPS (" << 100 * fraction_trt << "%), regularized " << mlups_regularized
     << " MLUPS\n"
-    << "  with non-temporal stores (304 B per update, roofline " << roofline_mlups_streaming
-    << " MLUPS): BGK " << mlups_bgk_streaming << " (" << 100 * fraction_bgk_streaming
-    << "%), TRT " << mlups_trt_streaming << " MLUPS (" << 100 * fraction_trt_streaming << "%)\n"
+    << "  bounded (pressure faces at x, walls at y, z; " << bounded_links << " links): TRT " << mlups_bounded
+    << " MLUPS (" << 100 * fraction_bounded << "%), " << 100 * (mlups_bounded / mlups_trt)
+    << "% of the periodic box\n"
     << "  (shared machine: timings are noisy; best of repeats)\n";
   return s.str();
 }

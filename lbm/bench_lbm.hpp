@@ -1,14 +1,15 @@
 #pragma once
 // Benchmark of the LBM kernel (wired by apps/ as `softsand bench lbm`): MLUPS on an n^3
-// periodic box for each operator, a STREAM-triad-like bandwidth at the same thread count,
-// and the roofline of the scheme.
+// periodic box for each operator, on a bounded box of the same size (a pressure-driven
+// square duct: pressure faces at x, no-slip walls at y and z), a STREAM-triad-like
+// bandwidth at the same thread count, and the roofline of the scheme.
 //
-// Bytes per cell update of the two-lattice pull scheme: 19 doubles read from src, 19
-// written to dst, and 19 read by write-allocate (the dst lines are fetched before they
-// are overwritten: ordinary stores), 3 * 19 * 8 = 456 B. The triad a[i] = b[i] + s c[i]
-// moves 32 B per element with write-allocate (STREAM counts 24). The roofline is
-//   roofline_mlups = (triad_bytes_per_s with write-allocate) / 456 B.
-// Without write-allocate (non-temporal stores) the scheme would need 304 B per update.
+// Bytes per cell update of the in-place (AA pattern) scheme: 19 doubles read and 19
+// written back to the same cache lines, which the read has just brought in (no
+// write-allocate traffic): 2 * 19 * 8 = 304 B. The triad a[i] = b[i] + s c[i] moves 32 B
+// per element with write-allocate (STREAM counts 24). The roofline is
+//   roofline_mlups = (triad_bytes_per_s with write-allocate) / 304 B.
+// (The former two-lattice pull moved 456 B: 19 read, 19 written, 19 write-allocated.)
 #include <string>
 
 namespace softsand::lbm {
@@ -17,17 +18,15 @@ struct LbmBenchResult {
   int threads = 1;
   int n = 128;
   int steps = 0;
-  // Ordinary stores (456 B per update with the write-allocate).
-  double mlups_bgk = 0, mlups_trt = 0, mlups_regularized = 0;
-  // Non-temporal stores (304 B per update): the Solver's default kernel on AVX-512 builds.
-  double mlups_bgk_streaming = 0, mlups_trt_streaming = 0;
+  double mlups_bgk = 0, mlups_trt = 0, mlups_regularized = 0;  // periodic box
+  double mlups_bounded = 0;     // TRT, pressure faces at x, walls at y and z
+  long long bounded_links = 0;  // boundary links of the bounded box
   double triad_gbs_stream = 0;  // STREAM convention: 24 B per element
   double triad_gbs_actual = 0;  // with the write-allocate: 32 B per element
-  double bytes_per_cell = 456;
-  double roofline_mlups = 0;            // triad_gbs_actual / 456 B (ordinary stores)
-  double roofline_mlups_streaming = 0;  // triad_gbs_actual / 304 B (non-temporal stores)
-  double fraction_bgk = 0, fraction_trt = 0;  // ordinary mlups / roofline_mlups
-  double fraction_bgk_streaming = 0, fraction_trt_streaming = 0;  // vs roofline_streaming
+  double bytes_per_cell = 304;  // moved per cell update
+  double bytes_per_cell_storage = 152;  // population storage per cell (one set of 19 doubles)
+  double roofline_mlups = 0;    // triad_gbs_actual / bytes_per_cell
+  double fraction_bgk = 0, fraction_trt = 0, fraction_bounded = 0;  // mlups / roofline_mlups
   std::string text() const;
 };
 

@@ -17,6 +17,7 @@ LatticeMoments lattice_moments(const Lattice& lat, std::array<double, 3> F) {
   m.ux.resize(cells);
   m.uy.resize(cells);
   m.uz.resize(cells);
+  const ConstSlots post = lat.post_collision();
   parallel_for(std::size_t(s.ny) * s.nz, [&](std::size_t row) {
     const int j = int(row % std::size_t(s.ny)), k = int(row / std::size_t(s.ny));
     for (int i = 0; i < s.nx; ++i) {
@@ -35,7 +36,7 @@ LatticeMoments lattice_moments(const Lattice& lat, std::array<double, 3> F) {
         continue;
       }
       double c[Q];
-      for (int q = 0; q < Q; ++q) c[q] = lat.f(q)[n];
+      for (int q = 0; q < Q; ++q) c[q] = post(q, n);
       moments(c, -F[0], -F[1], -F[2], m.rho[out], m.ux[out], m.uy[out], m.uz[out]);
     }
   }, 16);

@@ -15,7 +15,8 @@ namespace softsand::lbm {
 
 // Net lattice mass (density x cell volume, lattice units) that entered the fluid through
 // each boundary condition in the last step, indexed by boundary id (index 0 unused).
-// Call right after a step: it reads Lattice::f_step_input.
+// Call right after a step: it reads the in/out values its boundary pass recorded per link
+// (LinkList::in, out); zeros before the first step.
 std::vector<double> boundary_inflow(const Lattice& lat);
 
 // Mass of the fluid cells in the current (post-collision) state, lattice units. Its change

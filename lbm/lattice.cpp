@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <utility>
 #include <new>
 #include <sstream>
 
@@ -37,13 +39,15 @@ std::size_t memory_estimate(LatticeSize size) {
                pz = size.nz + 2.0;
   const double padded = px * py * pz;
   const double stride = std::ceil(padded / kAlign) * kAlign;
-  const double populations = 2.0 * Q * stride * sizeof(double);
+  const double populations = double(Q) * stride * sizeof(double);
   const double flags = padded * sizeof(Flag);
   const double runs = double(size.ny) * size.nz * sizeof(Run);
   // Boundary links: up to 5 per face cell on the box faces (interior solids add more;
   // they are counted when built, this is the allowance for the outer walls).
   const double faces = 2.0 * (px * py + py * pz + px * pz);
-  const double links = 5.0 * faces * (sizeof(Index) + 2);
+  // Per link: cell, direction, id, the two flux values, and for pressure links the two
+  // neighbours, the source row and a share of the source state.
+  const double links = 5.0 * faces * (sizeof(Index) + 2 + 2 * sizeof(double));
   const double total = populations + flags + runs + links + 64.0 * sizeof(double);
   if (total > 1.8e19) return std::size_t(-1);
   return std::size_t(total);
@@ -74,7 +78,7 @@ Lattice::Lattice(LatticeSize size, LatticeOptions options) : size_(size) {
   if (limit != 0 && need > limit) {
     std::ostringstream m;
     m << "lattice " << size.nx << " x " << size.ny << " x " << size.nz << " (" << size.cells()
-      << " cells) needs " << format_bytes(need) << " for two D3Q19 population sets in double"
+      << " cells) needs " << format_bytes(need) << " for a D3Q19 population set in double"
       << " precision, but only " << format_bytes(limit)
       << " is available; use a coarser grid (memory scales with dx^-3) or a smaller domain";
     throw InputError(m.str());
@@ -93,7 +97,7 @@ Lattice::Lattice(LatticeSize size, LatticeOptions options) : size_(size) {
   // 4 KiB pages the TLB misses of that many streams cost measurable bandwidth.
   constexpr std::size_t huge = std::size_t(2) << 20;
   const std::size_t bytes =
-      (std::size_t(2 * Q * stride_ + kAlign) * sizeof(double) + huge - 1) / huge * huge;
+      (std::size_t(Q * stride_ + kAlign) * sizeof(double) + huge - 1) / huge * huge;
   storage_.reset(static_cast<double*>(std::aligned_alloc(huge, bytes)));
   if (!storage_) throw InputError("lattice allocation of " + format_bytes(need) + " failed (out of memory)");
   madvise(storage_.get(), bytes, MADV_HUGEPAGE);  // advice only: failure is harmless
@@ -103,15 +107,46 @@ Lattice::Lattice(LatticeSize size, LatticeOptions options) : size_(size) {
     throw InputError("lattice allocation of " + format_bytes(need) + " failed (out of memory)");
   }
   double* base = storage_.get() + (kAlign - 1);
-  for (int i = 0; i < Q; ++i) {
-    src_[i] = base + i * stride_;
-    dst_[i] = base + (Q + i) * stride_;
-  }
+  for (int i = 0; i < Q; ++i) a_[std::size_t(i)] = base + i * stride_;
   bcs_.push_back({"fluid", BoundaryKind::no_slip, 1.0, {0, 0, 0}, false});
   bcs_.push_back({"solid", BoundaryKind::no_slip, 1.0, {0, 0, 0}, false});
   set_equilibrium(1.0, {0, 0, 0});
-  std::swap(src_, dst_);
-  set_equilibrium(1.0, {0, 0, 0});
+}
+
+// post(q, y): "local" state A_{-q}(y), "shifted" state A_q(y + c_q).
+ConstSlots Lattice::post_collision() const {
+  ConstSlots v;
+  for (int q = 0; q < Q; ++q) {
+    const auto u = std::size_t(q);
+    v.base[u] = shifted_ ? a_[u] : a_[std::size_t(opposite(q))];
+    v.shift[u] = shifted_ ? offset_[q] : 0;
+  }
+  return v;
+}
+
+Slots Lattice::post_collision() {
+  const ConstSlots c = std::as_const(*this).post_collision();
+  Slots v;
+  for (std::size_t u = 0; u < std::size_t(Q); ++u) {
+    v.base[u] = const_cast<double*>(c.base[u]);  // the same storage, owned here
+    v.shift[u] = c.shift[u];
+  }
+  return v;
+}
+
+// f_q(x) = post(q, x - c_q).
+ConstSlots Lattice::step_input() const {
+  ConstSlots v = post_collision();
+  for (int q = 0; q < Q; ++q) v.shift[std::size_t(q)] -= offset_[q];
+  return v;
+}
+
+// The post-collision view of the other parity.
+Slots Lattice::step_output() {
+  shifted_ = !shifted_;
+  const Slots v = post_collision();
+  shifted_ = !shifted_;
+  return v;
 }
 
 std::array<int, 3> Lattice::coords(Index n) const {
@@ -208,7 +243,11 @@ void Lattice::fill_periodic_flags() {
   }
 }
 
+// post(q, ghost) = post(q, image) for the directions that stream out of the ghost into
+// the box. In the shifted state post(q, y) is the slot y + c_q: skipped where that leaves
+// the padded box across another axis (no interior cell reads those).
 void Lattice::fill_periodic_ghosts() {
+  const Slots post = post_collision();
   const int n[3] = {size_.nx, size_.ny, size_.nz};
   const Index stride[3] = {1, px_, Index(px_) * py_};
   const int p[3] = {px_, py_, pz_};
@@ -222,14 +261,19 @@ void Lattice::fill_periodic_ghosts() {
       if (cv[a][i] < 0) minus[nm++] = i;
     }
     const Index lo_src = n[a] * stride[a], hi_dst = (n[a] + 1) * stride[a];
+    const auto inside = [&](int q, int u, int v) {
+      const int ub = u + cv[b][q], vc = v + cv[c][q];
+      return ub >= 0 && ub < p[b] && vc >= 0 && vc < p[c];
+    };
     parallel_for(
         std::size_t(p[c]),
-        [&](std::size_t v) {
+        [&](std::size_t vs) {
+          const int v = int(vs);
           for (int u = 0; u < p[b]; ++u) {
             const Index base = u * stride[b] + Index(v) * stride[c];
             for (int q = 0; q < 5; ++q) {
-              src_[plus[q]][base] = src_[plus[q]][base + lo_src];
-              src_[minus[q]][base + hi_dst] = src_[minus[q]][base + stride[a]];
+              if (inside(plus[q], u, v)) post(plus[q], base) = post(plus[q], base + lo_src);
+              if (inside(minus[q], u, v)) post(minus[q], base + hi_dst) = post(minus[q], base + stride[a]);
             }
           }
         },
@@ -242,6 +286,7 @@ void Lattice::finalize() {
   runs_.clear();
   wall_links_ = {};
   pressure_links_ = {};
+  sources_ = {};
   fluid_cells_ = 0;
   std::vector<std::size_t> links_per_bc(bcs_.size(), 0);
   for (int k = 0; k < size_.nz; ++k)
@@ -293,6 +338,28 @@ void Lattice::finalize() {
       }
     }
   if (fluid_cells_ == 0) throw InputError("the lattice has no fluid cell");
+  // Pressure sources: the distinct (m, m2) of the non-equilibrium-extrapolation links, in
+  // the order of first use (deterministic).
+  std::map<std::pair<Index, Index>, std::int32_t> row;
+  LinkList& pl = pressure_links_;
+  pl.source.assign(pl.size(), -1);
+  for (std::size_t l = 0; l < pl.size(); ++l) {
+    const BoundaryCondition& bc = bcs_[pl.bc[l]];
+    if (bc.kind != BoundaryKind::pressure) continue;
+    const auto [it, added] = row.try_emplace({pl.next[l], pl.next2[l]}, std::int32_t(sources_.size()));
+    if (added) {
+      sources_.m.push_back(pl.next[l]);
+      sources_.m2.push_back(pl.next2[l]);
+      sources_.extrapolate.push_back(0);
+    }
+    if (bc.extrapolate_velocity) sources_.extrapolate[std::size_t(it->second)] = 1;
+    pl.source[l] = it->second;
+  }
+  sources_.state.assign(sources_.size() * PressureSources::width, 0.0);
+  for (LinkList* list : {&wall_links_, &pressure_links_}) {
+    list->in.assign(list->size(), 0.0);
+    list->out.assign(list->size(), 0.0);
+  }
   for (std::size_t id = 2; id < bcs_.size(); ++id) {
     if (bcs_[id].kind == BoundaryKind::no_slip || links_per_bc[id] > 0) continue;
     throw InputError("lattice boundary '" + bcs_[id].name +
@@ -313,25 +380,29 @@ void Lattice::set_equilibrium(const std::function<double(int, int, int)>& rho,
         double feq[Q];
         equilibrium(rho(ic, jc, kc), v[0], v[1], v[2], feq);
         const Index n = index(i, j, k);
-        for (int q = 0; q < Q; ++q) src_[q][n] = feq[q];
+        for (int q = 0; q < Q; ++q) a_[std::size_t(opposite(q))][n] = feq[q];
       }
+  shifted_ = false;  // written in the local state's layout
 }
 
 void Lattice::set_equilibrium(double rho, std::array<double, 3> u) {
   double feq[Q];
   equilibrium(rho, u[0], u[1], u[2], feq);
-  for (int q = 0; q < Q; ++q) std::fill(src_[q], src_[q] + stride_, feq[q]);
+  for (int q = 0; q < Q; ++q) std::fill(a_[std::size_t(opposite(q))], a_[std::size_t(opposite(q))] + stride_, feq[q]);
+  shifted_ = false;
 }
 
 std::vector<double> Lattice::save_populations() const {
   std::vector<double> out;
   out.reserve(std::size_t(Q * size_.cells()));
+  const ConstSlots post = post_collision();
   for (int q = 0; q < Q; ++q)
     for (int k = 0; k < size_.nz; ++k)
-      for (int j = 0; j < size_.ny; ++j) {
-        const double* row = src_[q] + index(0, j, k);
-        out.insert(out.end(), row, row + size_.nx);
-      }
+      for (int j = 0; j < size_.ny; ++j)
+        for (int i = 0; i < size_.nx; ++i) {
+          const Index n = index(i, j, k);
+          out.push_back(flags_[std::size_t(n)] == fluid_flag ? post(q, n) : w[q]);
+        }
   return out;
 }
 
@@ -340,11 +411,12 @@ void Lattice::load_populations(const std::vector<double>& flat) {
     throw InputError("lattice checkpoint has " + std::to_string(flat.size()) +
                      " populations, expected " + std::to_string(Q * size_.cells()));
   std::size_t at = 0;
+  shifted_ = false;  // restored in the local state's layout: the same bits either way
   for (int q = 0; q < Q; ++q)
     for (int k = 0; k < size_.nz; ++k)
       for (int j = 0; j < size_.ny; ++j) {
         std::copy(flat.begin() + std::ptrdiff_t(at), flat.begin() + std::ptrdiff_t(at + size_.nx),
-                  src_[q] + index(0, j, k));
+                  a_[std::size_t(opposite(q))] + index(0, j, k));
         at += std::size_t(size_.nx);
       }
 }

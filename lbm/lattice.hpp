@@ -2,17 +2,27 @@
 // The D3Q19 lattice: populations, cell flags, boundary conditions and the lists the
 // stream-collide kernel runs over.
 //
-// Storage: structure of arrays, one contiguous array of doubles per direction i, over a
-// box padded by one ghost layer on every side (linear index n = x + px*(y + py*z), x in
+// Storage: structure of arrays, one contiguous array of doubles A_q per direction q, over
+// a box padded by one ghost layer on every side (linear index n = x + px*(y + py*z), x in
 // [0, nx+1], interior x in [1, nx]; px is nx + 2 rounded up to 8 so that interior rows
-// start on a cache line). Two such lattices (src, dst): the kernel pulls
-// f_i(x) = src_i(x - c_i), collides and writes dst_i(x) (two-lattice pull, fused
-// stream-collide); the arrays hold post-collision populations between steps.
+// start on a cache line). ONE such set: streaming is in place, in the AA pattern (Bailey
+// et al. 2009), two kernels that alternate and between them keep every cell's 19 slots
+// to itself:
+//   state "local"   f*_q(y) (post-collision) in A_{-q}(y)        (after a local step)
+//   state "shifted" f*_q(y) in A_q(y + c_q)                       (after a shifted step)
+//   local step   (from "shifted"): reads f_q(x) = A_q(x), writes f*_q(x) to A_{-q}(x)
+//   shifted step (from "local"):   reads f_q(x) = A_{-q}(x - c_q), writes A_q(x + c_q)
+// Each slot a cell reads is a slot it writes and no other cell touches, so a step is
+// race-free in place and the same bits for any thread count. In both states the step
+// input is f_q(x) = post(q, x - c_q) where post(q, y) is the slot of f*_q(y)
+// (post_collision()): the kernels, the boundaries and the periodic copies are written
+// once against these slot views (PopulationSlots), not per parity.
 //
 // Boundaries are links: a fluid cell x whose neighbour s = x - c_i is not fluid (a solid,
 // wall, inlet or outlet cell, in the interior or in the ghost layer) gets, before each
-// step, src_i(s) set to the population that the boundary returns to x. Each (s, i) slot is
-// read by exactly one fluid cell, so this is exact and leaves the kernel free of branches:
+// step, post(i, s) set to the population that the boundary returns to x. Each such slot
+// is read by exactly one fluid cell, so this is exact and leaves the kernel free of
+// branches:
 //   no_slip / moving wall (half-way bounce-back, Ladd 1994; a velocity inlet is a moving
 //   wall): f_i(x) = f*_{-i}(x) + 6 w_i rho(x) c_i . u_w
 //   pressure_abb (anti-bounce-back, Ginzburg 2008; Krueger et al. 2017 eq. 5.53):
@@ -37,6 +47,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/types.hpp"
@@ -75,7 +86,7 @@ struct LatticeSize {
   Index cells() const { return Index(nx) * ny * nz; }
 };
 
-// Bytes the lattice will allocate (two population sets over the padded box, flags, and
+// Bytes the lattice will allocate (one population set over the padded box, flags, and
 // an allowance for link and run lists), computed before any allocation.
 std::size_t memory_estimate(LatticeSize size);
 // Memory the system says is available (MemAvailable), or 0 if unknown.
@@ -98,8 +109,47 @@ struct LinkList {
   std::vector<Flag> bc;            // boundary id
   std::vector<Index> next;         // pressure links: the fluid neighbour m of the ghost
   std::vector<Index> next2;        // pressure links: m + (m - ghost) if fluid, else -1
+  std::vector<std::int32_t> source;  // pressure links: row in PressureSources, -1 for abb
+  // Written by the boundary pass of each step (lbm/flux.hpp): the population the
+  // boundary returned to x (f_i(x), mass in) and the one x streamed into the boundary
+  // (f*_{-i}(x), mass out).
+  std::vector<double> in, out;
   std::size_t size() const { return cell.size(); }
 };
+
+// The distinct (m, m2) cells of the pressure links (one per boundary cell on a flat face,
+// a few more at edges): their density, velocity and non-equilibrium stress are computed
+// once per step and shared by the ~5 links that use them.
+struct PressureSources {
+  std::vector<Index> m, m2;         // as LinkList::next / next2
+  std::vector<std::uint8_t> extrapolate;  // some link of this source extrapolates u
+  std::vector<double> state;        // per source: rho, u(3), v(3), Pi^neq (xx yy zz xy xz yz)
+  static constexpr int width = 13;
+  std::size_t size() const { return m.size(); }
+};
+
+// Where population q of padded cell n lives in the single array set:
+// base[q][n + shift[q]]. Views of the same storage for the current post-collision state
+// and for the input and output of the next step (see the top of this file).
+template <class T>
+struct PopulationSlots {
+  std::array<T*, Q> base{};
+  std::array<Index, Q> shift{};
+  T& operator()(int q, Index n) const { return base[std::size_t(q)][n + shift[std::size_t(q)]]; }
+  // A writable view reads as a read-only one.
+  operator PopulationSlots<const T>() const
+    requires(!std::is_const_v<T>)
+  {
+    PopulationSlots<const T> v;
+    for (std::size_t q = 0; q < std::size_t(Q); ++q) {
+      v.base[q] = base[q];
+      v.shift[q] = shift[q];
+    }
+    return v;
+  }
+};
+using Slots = PopulationSlots<double>;
+using ConstSlots = PopulationSlots<const double>;
 
 class Lattice {
  public:
@@ -152,18 +202,26 @@ class Lattice {
   void set_equilibrium(const std::function<double(int, int, int)>& rho,
                        const std::function<std::array<double, 3>(int, int, int)>& u);
   void set_equilibrium(double rho, std::array<double, 3> u);
-  // Post-collision populations of the current state, direction i (padded layout).
-  const double* f(int i) const { return src_[i]; }
-  double* f(int i) { return src_[i]; }
-  double* f_next(int i) { return dst_[i]; }
-  // After a step (and its swap): the populations the step read, i.e. the previous
-  // post-collision state with the boundary slots as the boundaries filled them. Valid
-  // until the next step; lbm/flux.hpp uses it for exact boundary mass fluxes.
-  const double* f_step_input(int i) const { return dst_[i]; }
-  void swap() { std::swap(src_, dst_); }
+  // Post-collision populations f*_q(n) of the current state (at a non-fluid cell: what
+  // its boundary links hold, or stale values).
+  ConstSlots post_collision() const;
+  Slots post_collision();
+  double population(int q, Index n) const { return post_collision()(q, n); }
+  void set_population(int q, Index n, double v) { post_collision()(q, n) = v; }
+  // Where the next step reads f_q(n) = post(q, n - c_q) and where it writes f*_q(n).
+  ConstSlots step_input() const;
+  Slots step_output();
+  // After a step's kernel: its output becomes the current state (flips the parity).
+  void advance() { shifted_ = !shifted_; }
+  // true: the next step is the local one (the state is "shifted").
+  bool shifted() const { return shifted_; }
+  // Bytes of population storage per padded cell (Q doubles: one set).
+  static constexpr std::size_t bytes_per_cell_storage = Q * sizeof(double);
 
-  // Checkpoint: interior cells only, layout [i][k][j][x] (x fastest), Q * cells values.
-  // A state restored from these continues bitwise identically.
+  // Checkpoint: interior cells only, layout [i][k][j][x] (x fastest), Q * cells values,
+  // the post-collision populations whatever the parity (non-fluid cells: the rest
+  // equilibrium w_i, as nothing reads them). A state restored from these continues
+  // bitwise identically (both kernels do the same arithmetic).
   std::vector<double> save_populations() const;
   void load_populations(const std::vector<double>& flat);  // InputError on wrong size
 
@@ -171,9 +229,12 @@ class Lattice {
   const std::vector<Run>& runs() const { return runs_; }
   const LinkList& wall_links() const { return wall_links_; }      // no_slip, moving_wall
   const LinkList& pressure_links() const { return pressure_links_; }
+  LinkList& wall_links() { return wall_links_; }
+  LinkList& pressure_links() { return pressure_links_; }
+  PressureSources& pressure_sources() { return sources_; }
   Index fluid_cells() const { return fluid_cells_; }
 
-  // Refills the ghost copies of periodic faces in the current (src) populations.
+  // Refills the ghost copies of periodic faces in the current post-collision populations.
   void fill_periodic_ghosts();
 
  private:
@@ -187,9 +248,10 @@ class Lattice {
   struct FreeDeleter {
     void operator()(double* p) const;
   };
-  std::unique_ptr<double[], FreeDeleter> storage_;  // 2 * Q * stride_ doubles, 2 MiB aligned
+  std::unique_ptr<double[], FreeDeleter> storage_;  // Q * stride_ doubles, 2 MiB aligned
   Index stride_;                        // doubles per direction array (64-byte multiple)
-  std::array<double*, Q> src_{}, dst_{};
+  std::array<double*, Q> a_{};          // A_q
+  bool shifted_ = false;                // parity of the stored state (see the top)
   std::vector<Flag> flags_;
   std::vector<BoundaryCondition> bcs_;  // index = id; [0] is a placeholder for fluid
   std::array<Flag, 6> face_bc_{};       // 0 = periodic
@@ -197,6 +259,7 @@ class Lattice {
   bool finalized_ = false;
   std::vector<Run> runs_;
   LinkList wall_links_, pressure_links_;
+  PressureSources sources_;
   Index fluid_cells_ = 0;
 };
 

@@ -44,24 +44,18 @@ std::variant<Bgk, Trt, Regularized> make_op(const CollisionParams& p) {
 }  // namespace
 
 Solver::Solver(Lattice& lattice, CollisionParams collision, std::array<double, 3> body_force,
-               WatchdogParams watchdog, KernelOptions kernel)
+               WatchdogParams watchdog)
     : lat_(lattice), params_(collision), op_(make_op(collision)), force_(body_force),
-      watchdog_(watchdog), kernel_(kernel) {
+      watchdog_(watchdog) {
   if (watchdog_.interval < 1) watchdog_.interval = 1;
 }
 
 void Solver::step() {
   const bool forced = force_[0] != 0 || force_[1] != 0 || force_[2] != 0;
-  const auto run = [&](const auto& op, auto stores) {
-    if (forced) lbm::step(lat_, op, UniformForce{force_[0], force_[1], force_[2]}, stores);
-    else lbm::step(lat_, op, NoForce{}, stores);
-  };
   std::visit(
       [&](const auto& op) {
-#if defined(__AVX512F__)
-        if (kernel_.streaming_stores) return run(op, StreamingStores{});
-#endif
-        run(op, OrdinaryStores{});
+        if (forced) lbm::step(lat_, op, UniformForce{force_[0], force_[1], force_[2]});
+        else lbm::step(lat_, op, NoForce{});
       },
       op_);
   ++steps_;
@@ -77,8 +71,7 @@ void Solver::run(Index steps) {
 WatchdogReport Solver::scan() const {
   const std::vector<Run>& runs = lat_.runs();
   std::vector<Index> first_bad(runs.size(), -1);
-  const double* f[Q];
-  for (int q = 0; q < Q; ++q) f[q] = lat_.f(q);
+  const ConstSlots f = lat_.post_collision();
   const double dmax = watchdog_.max_density_deviation, u2max = watchdog_.max_speed * watchdog_.max_speed;
   const double Fx = force_[0], Fy = force_[1], Fz = force_[2];
   parallel_for(
@@ -86,7 +79,7 @@ WatchdogReport Solver::scan() const {
       [&](std::size_t r) {
         for (Index n = runs[r].begin; n < runs[r].end; ++n) {
           double c[Q];
-          for (int q = 0; q < Q; ++q) c[q] = f[q][n];
+          for (int q = 0; q < Q; ++q) c[q] = f(q, n);
           double rho, ux, uy, uz;
           moments(c, -Fx, -Fy, -Fz, rho, ux, uy, uz);
           const double u2 = ux * ux + uy * uy + uz * uz;
@@ -113,7 +106,7 @@ WatchdogReport Solver::scan() const {
   rep.j = ijk[1];
   rep.k = ijk[2];
   double c[Q];
-  for (int q = 0; q < Q; ++q) c[q] = f[q][bad];
+  for (int q = 0; q < Q; ++q) c[q] = f(q, bad);
   double ux, uy, uz;
   moments(c, -Fx, -Fy, -Fz, rep.rho, ux, uy, uz);
   rep.speed = std::sqrt(ux * ux + uy * uy + uz * uz);

@@ -34,17 +34,11 @@ struct WatchdogReport {
   std::string message;  // empty when ok
 };
 
-struct KernelOptions {
-  // Non-temporal stores of the post-collision populations (AVX-512 builds only; ignored
-  // otherwise). Same results bit for bit; saves the write-allocate traffic.
-  bool streaming_stores = true;
-};
-
 class Solver {
  public:
   // Throws InputError for tau <= 1/2 or an invalid TRT Lambda.
   Solver(Lattice& lattice, CollisionParams collision, std::array<double, 3> body_force = {0, 0, 0},
-         WatchdogParams watchdog = {}, KernelOptions kernel = {});
+         WatchdogParams watchdog = {});
 
   // Runs `steps` steps, scanning every watchdog.interval steps and after the last one;
   // throws InstabilityError (cell, step, likely cause) on a bad scan.
@@ -67,7 +61,6 @@ class Solver {
   std::variant<Bgk, Trt, Regularized> op_;
   std::array<double, 3> force_;
   WatchdogParams watchdog_;
-  KernelOptions kernel_;
   Index steps_ = 0;
 };
 

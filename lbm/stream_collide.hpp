@@ -1,21 +1,23 @@
 #pragma once
-// One lattice-Boltzmann time step: boundary links, then the fused pull-stream-collide
-// kernel over the runs of fluid cells, then the swap of the two population sets.
+// One lattice-Boltzmann time step, in place (the AA pattern, lattice.hpp): the boundary
+// pass over the link lists, then the fused stream-collide kernel over the runs of fluid
+// cells, then Lattice::advance (the parity flips).
 //
-//   apply_boundaries(lat, force)    reads src at fluid cells, writes src at the
-//                                   non-fluid end of each boundary link (and the periodic
-//                                   ghost copies)
-//   stream_collide(lat, op, force)  reads src_i(x - c_i) for fluid x, writes dst_i(x)
+//   apply_boundaries(lat, force)    reads post(q, .) at fluid cells, writes post(i, s) at
+//                                   the non-fluid end s of each boundary link (and the
+//                                   periodic ghost copies); its cost is proportional to
+//                                   the links (pressure links share one state per
+//                                   boundary cell, PressureSources)
+//   stream_collide(lat, op, force)  reads f_q(x) = post(q, x - c_q) for fluid x, writes
+//                                   f*_q(x) to the slots of the next parity
 //
 // Every write goes to a slot owned by one loop index, so the result is bitwise the same
-// for any thread count. Op is a collision policy (collision.hpp), Force a forcing policy
-// (cell.hpp). The inner loop over a run is free of branches and vectorises (SoA, unit
-// stride for every direction).
+// for any thread count and for either parity. Op is a collision policy (collision.hpp),
+// Force a forcing policy (cell.hpp). The inner loop over a run is free of branches and
+// vectorises (SoA, unit stride for every direction).
 #include <algorithm>
+#include <array>
 #include <cstdint>
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
 
 #include "core/parallel.hpp"
 #include "lbm/cell.hpp"
@@ -23,63 +25,59 @@
 
 namespace softsand::lbm {
 
+// Density and Guo velocity of the post-collision populations of cell n (which carry the
+// momentum rho u + F/2: F is subtracted).
+template <class Force, class View>
+[[gnu::always_inline]] inline void post_moments(const View& post, Index n, const Force& force, double (&cell)[Q],
+                                                double& rho, double& ux, double& uy, double& uz) {
+  for (int q = 0; q < Q; ++q) cell[q] = post(q, n);
+  double Fx, Fy, Fz;
+  force.at(n, Fx, Fy, Fz);
+  moments(cell, -Fx, -Fy, -Fz, rho, ux, uy, uz);
+}
+
 template <class Force>
 void apply_boundaries(Lattice& lat, const Force& force) {
   lat.fill_periodic_ghosts();
-  double* f[Q];
+  const Slots post = lat.post_collision();
   Index off[Q];
-  for (int i = 0; i < Q; ++i) {
-    f[i] = lat.f(i);
-    off[i] = lat.offset(i);
-  }
-  const LinkList& walls = lat.wall_links();
+  for (int i = 0; i < Q; ++i) off[i] = lat.offset(i);
+  LinkList& walls = lat.wall_links();
   parallel_for(
       walls.size(),
       [&](std::size_t l) {
         const Index n = walls.cell[l];
         const int i = walls.dir[l];
         const BoundaryCondition& bc = lat.boundary(walls.bc[l]);
-        double v = f[opposite(i)][n];
+        const double lost = post(opposite(i), n);
+        double v = lost;
         if (bc.kind == BoundaryKind::moving_wall) {
           double rho = 0;
-          for (int q = 0; q < Q; ++q) rho += f[q][n];
+          for (int q = 0; q < Q; ++q) rho += post(q, n);
           const double cu = cx[i] * bc.u[0] + cy[i] * bc.u[1] + cz[i] * bc.u[2];
           v += 6.0 * w[i] * rho * cu;
         }
-        f[i][n - off[i]] = v;
+        walls.in[l] = v;
+        walls.out[l] = lost;
+        post(i, n - off[i]) = v;
       },
       1024);
-  const LinkList& press = lat.pressure_links();
+  // pressure: the ghost takes the state of its own fluid neighbour m (a source row) with
+  // the density set to 2 rho_w - rho(m) and the normal velocity extrapolated from m and
+  // the next cell m2 along the same axis. First the sources (one per boundary cell), then
+  // the links.
+  PressureSources& src = lat.pressure_sources();
   const Index px = lat.px();
   parallel_for(
-      press.size(),
-      [&](std::size_t l) {
-        const int i = press.dir[l];
-        const BoundaryCondition& bc = lat.boundary(press.bc[l]);
-        // pressure: the ghost takes the state of its own fluid neighbour m (press.next)
-        // with the density set to 2 rho_w - rho(m) and the normal velocity extrapolated
-        // from m and the next cell m2 along the same axis; pressure_abb: from the cell x.
-        const bool abb = bc.kind == BoundaryKind::pressure_abb;
-        const Index m = abb ? press.cell[l] : press.next[l];
-        double cell[Q];
-        for (int q = 0; q < Q; ++q) cell[q] = f[q][m];
-        double Fx, Fy, Fz, rho, ux, uy, uz;
-        force.at(m, Fx, Fy, Fz);
-        // Post-collision populations carry momentum rho u + F/2: subtract F for u.
-        moments(cell, -Fx, -Fy, -Fz, rho, ux, uy, uz);
-        const double cu = cx[i] * ux + cy[i] * uy + cz[i] * uz;
-        const double usq = ux * ux + uy * uy + uz * uz;
-        if (abb) {
-          f[i][press.cell[l] - off[i]] =
-              -cell[opposite(i)] + 2.0 * bc.rho * w[i] * (1.0 + 4.5 * cu * cu - 1.5 * usq);
-          return;
-        }
+      src.size(),
+      [&](std::size_t r) {
+        const Index m = src.m[r];
+        double cell[Q], rho, ux, uy, uz;
+        post_moments(post, m, force, cell, rho, ux, uy, uz);
         double vx = ux, vy = uy, vz = uz;  // ghost velocity
-        if (const Index m2 = press.next2[l]; m2 >= 0 && bc.extrapolate_velocity) {
+        if (const Index m2 = src.m2[r]; m2 >= 0 && src.extrapolate[r]) {
           double c2[Q], r2, ux2, uy2, uz2;
-          for (int q = 0; q < Q; ++q) c2[q] = f[q][m2];
-          force.at(m2, Fx, Fy, Fz);
-          moments(c2, -Fx, -Fy, -Fz, r2, ux2, uy2, uz2);
+          post_moments(post, m2, force, c2, r2, ux2, uy2, uz2);
           // Only the component along the step e = m2 - m (the normal strain of a
           // diverging flow); tangential components keep a zero gradient.
           const Index e = m2 - m;
@@ -99,126 +97,116 @@ void apply_boundaries(Lattice& lat, const Force& force) {
           for (int a = 0; a < 3; ++a)
             for (int b = 0; b < 3; ++b) p[a][b] += c3[a] * c3[b] * g;
         }
-        const int ci[3] = {cx[i], cy[i], cz[i]};
-        double qp = -(p[0][0] + p[1][1] + p[2][2]) / 3.0;
-        for (int a = 0; a < 3; ++a)
-          for (int b = 0; b < 3; ++b) qp += ci[a] * ci[b] * p[a][b];
-        const double rho_s = 2.0 * bc.rho - rho;
-        const double cv = cx[i] * vx + cy[i] * vy + cz[i] * vz;
-        const double vsq = vx * vx + vy * vy + vz * vz;
-        const double feq_s = w[i] * rho_s * (1.0 + 3.0 * cv + 4.5 * cv * cv - 1.5 * vsq);
-        f[i][press.cell[l] - off[i]] = feq_s + 4.5 * w[i] * qp;
+        double* st = src.state.data() + r * PressureSources::width;
+        const double row[PressureSources::width] = {rho,     ux,      uy,      uz,      vx,      vy,     vz,
+                                                    p[0][0], p[1][1], p[2][2], p[0][1], p[0][2], p[1][2]};
+        std::copy(row, row + PressureSources::width, st);
       },
-      256);
+      64);
+  LinkList& press = lat.pressure_links();
+  parallel_for(
+      press.size(),
+      [&](std::size_t l) {
+        const int i = press.dir[l];
+        const Index x = press.cell[l];
+        const BoundaryCondition& bc = lat.boundary(press.bc[l]);
+        const double lost = post(opposite(i), x);
+        double v;
+        if (bc.kind == BoundaryKind::pressure_abb) {  // from the cell x itself
+          double cell[Q], rho, ux, uy, uz;
+          post_moments(post, x, force, cell, rho, ux, uy, uz);
+          const double cu = cx[i] * ux + cy[i] * uy + cz[i] * uz;
+          const double usq = ux * ux + uy * uy + uz * uz;
+          v = -cell[opposite(i)] + 2.0 * bc.rho * w[i] * (1.0 + 4.5 * cu * cu - 1.5 * usq);
+        } else {
+          const double* st = src.state.data() + std::size_t(press.source[l]) * PressureSources::width;
+          const double rho = st[0];
+          const double* u = bc.extrapolate_velocity ? st + 4 : st + 1;
+          const double vx = u[0], vy = u[1], vz = u[2];
+          // p[a][b] is symmetric bit for bit (the same sums in the same order).
+          const double p[3][3] = {{st[7], st[10], st[11]}, {st[10], st[8], st[12]}, {st[11], st[12], st[9]}};
+          const int ci[3] = {cx[i], cy[i], cz[i]};
+          double qp = -(p[0][0] + p[1][1] + p[2][2]) / 3.0;
+          for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) qp += ci[a] * ci[b] * p[a][b];
+          const double rho_s = 2.0 * bc.rho - rho;
+          const double cv = cx[i] * vx + cy[i] * vy + cz[i] * vz;
+          const double vsq = vx * vx + vy * vy + vz * vz;
+          const double feq_s = w[i] * rho_s * (1.0 + 3.0 * cv + 4.5 * cv * cv - 1.5 * vsq);
+          v = feq_s + 4.5 * w[i] * qp;
+        }
+        press.in[l] = v;
+        press.out[l] = lost;
+        post(i, x - off[i]) = v;
+      },
+      1024);
 }
 
-// Pull-stream, moments, collide for one cell n; post-collision populations in c.f.
+// The raw slots of one step: f_q(n) = in[q][n + in_shift[q]] and f*_q(n) goes to
+// out[q][n + out_shift[q]] (both views of the lattice's single array set).
+struct StepSlots {
+  const double* in[Q];
+  Index in_shift[Q];
+  double* out[Q];
+  Index out_shift[Q];
+  explicit StepSlots(Lattice& lat) {
+    const ConstSlots i = lat.step_input();
+    const Slots o = lat.step_output();
+    for (std::size_t q = 0; q < std::size_t(Q); ++q) {
+      in[q] = i.base[q];
+      in_shift[q] = i.shift[q];
+      out[q] = o.base[q];
+      out_shift[q] = o.shift[q];
+    }
+  }
+};
+
+// Stream (load f_q(n)), moments, collide for one cell n; post-collision populations in c.f.
 template <class Op, class Force>
-[[gnu::always_inline]] inline void update_cell(const double* const* s, const Index* o, Index n, const Op& op,
-                        const Force& force, Cell& c) {
-  static_for<Q>([&](auto I) { c.f[I] = s[I][n - o[I]]; });
+[[gnu::always_inline]] inline void update_cell(const StepSlots& k, Index n, const Op& op, const Force& force,
+                                               Cell& c) {
+  static_for<Q>([&](auto I) { c.f[I] = k.in[I][n + k.in_shift[I]]; });
   force.at(n, c.Fx, c.Fy, c.Fz);
   moments(c.f, c.Fx, c.Fy, c.Fz, c.rho, c.ux, c.uy, c.uz);
   c.n = n;
   op.template collide<Force::active>(c);
 }
 
-// Store policy of the kernel. Ordinary stores make the CPU read each destination line
-// before overwriting it (write-allocate: 456 B per cell update instead of 304 B).
-// StreamingStores computes 8 cells into a local block and writes it with non-temporal
-// stores on aligned 64-byte lines, which skip the write-allocate.
-struct OrdinaryStores {};
-struct StreamingStores {};
+[[gnu::always_inline]] inline void store_cell(const StepSlots& k, Index n, const double (&f)[Q]) {
+  static_for<Q>([&](auto I) { k.out[I][n + k.out_shift[I]] = f[I]; });
+}
 
-// Pull-stream, moments, collide, store, over [begin, end) of one run.
+// Stream, moments, collide, store, over [begin, end) of one run. In place: the cells of
+// a run touch disjoint slots (lattice.hpp), hence ivdep.
 template <class Op, class Force>
-inline void stream_collide_run(const double* const* src, double* const* dst, const Index* off,
-                               Index begin, Index end, const Op& op, const Force& force,
-                               OrdinaryStores = {}) {
-  const double* s[Q];
-  double* d[Q];
-  Index o[Q];
-  for (int i = 0; i < Q; ++i) {
-    s[i] = src[i];
-    d[i] = dst[i];
-    o[i] = off[i];
-  }
+inline void stream_collide_run(const StepSlots& slots, Index begin, Index end, const Op& op, const Force& force) {
+  const StepSlots k = slots;  // a local copy: the pointers stay in registers
 #pragma GCC ivdep
   for (Index n = begin; n < end; ++n) {
     Cell c;
-    update_cell(s, o, n, op, force, c);
-    static_for<Q>([&](auto I) { d[I][n] = c.f[I]; });
+    update_cell(k, n, op, force, c);
+    store_cell(k, n, c.f);
   }
 }
 
-#if defined(__AVX512F__)
 template <class Op, class Force>
-inline void stream_collide_run(const double* const* src, double* const* dst, const Index* off,
-                               Index begin, Index end, const Op& op, const Force& force,
-                               StreamingStores) {
-  const double* s[Q];
-  double* d[Q];
-  Index o[Q];
-  for (int i = 0; i < Q; ++i) {
-    s[i] = src[i];
-    d[i] = dst[i];
-    o[i] = off[i];
-  }
-  // Head up to the first 64-byte line of dst (all dst arrays share the alignment).
-  Index n = begin;
-  const auto misalign = [&](Index m) { return (reinterpret_cast<std::uintptr_t>(d[0] + m) & 63u); };
-  for (; n < end && misalign(n) != 0; ++n) {
-    Cell c;
-    update_cell(s, o, n, op, force, c);
-    static_for<Q>([&](auto I) { d[I][n] = c.f[I]; });
-  }
-  for (; n + 8 <= end; n += 8) {
-    alignas(64) double out[Q][8];
-#pragma GCC ivdep
-    for (int l = 0; l < 8; ++l) {
-      Cell c;
-      update_cell(s, o, n + l, op, force, c);
-      static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
-    }
-    static_for<Q>([&](auto I) { _mm512_stream_pd(d[I] + n, _mm512_load_pd(out[I])); });
-  }
-  for (; n < end; ++n) {
-    Cell c;
-    update_cell(s, o, n, op, force, c);
-    static_for<Q>([&](auto I) { d[I][n] = c.f[I]; });
-  }
-  _mm_sfence();
-}
-#endif
-
-template <class Op, class Force, class Stores = OrdinaryStores>
-void stream_collide(Lattice& lat, const Op& op, const Force& force, Stores stores = {}) {
-  const double* src[Q];
-  double* dst[Q];
-  Index off[Q];
-  for (int i = 0; i < Q; ++i) {
-    src[i] = lat.f(i);
-    dst[i] = lat.f_next(i);
-    off[i] = lat.offset(i);
-  }
+void stream_collide(Lattice& lat, const Op& op, const Force& force) {
+  const StepSlots slots(lat);
   const std::vector<Run>& runs = lat.runs();
   const std::size_t grain =
       std::max<std::size_t>(1, 8192 / std::size_t(std::max(1, lat.size().nx)));
   parallel_for(
-      runs.size(),
-      [&](std::size_t r) {
-        stream_collide_run(src, dst, off, runs[r].begin, runs[r].end, op, force, stores);
-      },
+      runs.size(), [&](std::size_t r) { stream_collide_run(slots, runs[r].begin, runs[r].end, op, force); },
       grain);
 }
 
-// A full step: boundaries, stream-collide, swap. Finalizes the lattice if needed.
-template <class Op, class Force, class Stores = OrdinaryStores>
-void step(Lattice& lat, const Op& op, const Force& force, Stores stores = {}) {
+// A full step: boundaries, stream-collide, advance. Finalizes the lattice if needed.
+template <class Op, class Force>
+void step(Lattice& lat, const Op& op, const Force& force) {
   if (!lat.finalized()) lat.finalize();
   apply_boundaries(lat, force);
-  stream_collide(lat, op, force, stores);
-  lat.swap();
+  stream_collide(lat, op, force);
+  lat.advance();
 }
 
 }  // namespace softsand::lbm

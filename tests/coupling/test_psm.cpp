@@ -21,14 +21,15 @@ namespace {
 std::array<double, 3> fluid_momentum(const lbm::Lattice& lat) {
   std::array<double, 3> m{0, 0, 0};
   const auto& s = lat.size();
+  const lbm::ConstSlots post = lat.post_collision();
   for (int k = 0; k < s.nz; ++k)
     for (int j = 0; j < s.ny; ++j)
       for (int i = 0; i < s.nx; ++i) {
         const Index n = lat.index(i, j, k);
         for (int q = 0; q < lbm::Q; ++q) {
-          m[0] += lbm::cx[q] * lat.f(q)[n];
-          m[1] += lbm::cy[q] * lat.f(q)[n];
-          m[2] += lbm::cz[q] * lat.f(q)[n];
+          m[0] += lbm::cx[q] * post(q, n);
+          m[1] += lbm::cy[q] * post(q, n);
+          m[2] += lbm::cz[q] * post(q, n);
         }
       }
   return m;

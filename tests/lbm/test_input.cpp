@@ -64,7 +64,7 @@ TEST_CASE("a pressure boundary on no cells is refused") {
 TEST_CASE("a lattice too big for memory is refused before allocation, with the bytes") {
   const LatticeSize huge{20000, 20000, 20000};
   const std::size_t need = memory_estimate(huge);
-  CHECK(need > std::size_t(2) * 19 * 8 * 20000ull * 20000ull * 20000ull);
+  CHECK(need > std::size_t(19) * 8 * 20000ull * 20000ull * 20000ull);  // one population set (in place)
   try {
     Lattice lat(huge);
     FAIL("accepted a 20000^3 lattice");

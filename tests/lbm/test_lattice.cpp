@@ -67,22 +67,25 @@ TEST_CASE("results are bitwise identical on 1 and 2 threads") {
   }
 }
 
-TEST_CASE("non-temporal and ordinary stores agree to round-off") {
-  // Not bitwise: with FMA contraction (g++ default for C++) the 8-cell blocks of the
-  // streaming kernel and the plain loop may round differently. Each kernel on its own is
-  // bitwise reproducible for any thread count (test above).
-  std::vector<double> res[2];
-  for (int v = 0; v < 2; ++v) {
-    Lattice lat({23, 17, 9});
-    build_scene(lat);
-    Solver s(lat, {CollisionKind::regularized, 0.7}, {1e-6, 0, 2e-6}, {}, {v == 1});
-    s.run(12);
-    res[v] = lat.save_populations();
+TEST_CASE("in place: the two parities of the AA pattern give the same bits") {
+  // The same scene started in the local and in the shifted state (the latter after one
+  // step from a restored copy of the initial state): after the same number of steps the
+  // post-collision populations agree bit for bit, so neither kernel nor the boundary and
+  // periodic passes depend on the parity.
+  for (auto kind : {CollisionKind::bgk, CollisionKind::trt, CollisionKind::regularized}) {
+    Lattice a({23, 17, 9}), b({23, 17, 9});
+    build_scene(a);
+    build_scene(b);
+    Solver sa(a, {kind, 0.7}, {1e-6, 0, 2e-6}), sb(b, {kind, 0.7}, {1e-6, 0, 2e-6});
+    sa.run(1);
+    sb.run(1);
+    b.load_populations(b.save_populations());  // b: back to the local layout, a stays shifted
+    REQUIRE(a.shifted() != b.shifted());
+    sa.run(11);
+    sb.run(11);
+    const auto pa = a.save_populations(), pb = b.save_populations();
+    CHECK(std::memcmp(pa.data(), pb.data(), pa.size() * sizeof(double)) == 0);
   }
-  double worst = 0;
-  for (std::size_t i = 0; i < res[0].size(); ++i)
-    worst = std::max(worst, std::abs(res[0][i] - res[1][i]));
-  CHECK(worst < 1e-14);
 }
 
 namespace {
@@ -131,7 +134,7 @@ TEST_CASE("a restored checkpoint continues bitwise identically") {
   Lattice lat({23, 17, 9});
   build_scene(lat);
   Solver s(lat, {CollisionKind::trt, 0.7}, {1e-6, 0, 2e-6});
-  s.run(20);
+  s.run(21);
   const auto saved = lat.save_populations();
   s.run(25);
   const auto direct = lat.save_populations();
@@ -140,12 +143,12 @@ TEST_CASE("a restored checkpoint continues bitwise identically") {
   build_scene(lat2);
   lat2.load_populations(saved);
   Solver s2(lat2, {CollisionKind::trt, 0.7}, {1e-6, 0, 2e-6});
-  s2.set_steps_done(20);
+  s2.set_steps_done(21);
   s2.run(25);
   const auto restarted = lat2.save_populations();
   REQUIRE(direct.size() == restarted.size());
   CHECK(std::memcmp(direct.data(), restarted.data(), direct.size() * sizeof(double)) == 0);
-  CHECK(s2.steps_done() == 45);
+  CHECK(s2.steps_done() == 46);
   CHECK_THROWS_AS(lat2.load_populations(std::vector<double>(10)), InputError);
 }
 
@@ -192,7 +195,7 @@ TEST_CASE("watchdog: a non-finite cell is caught with its coordinates; fields re
   Lattice lat({8, 6, 4});
   Solver s(lat, {CollisionKind::trt, 0.8}, {0, 0, 0}, {5, 0.5, 0.4});
   s.run(3);
-  lat.f(3)[lat.index(5, 2, 1)] = std::numeric_limits<double>::quiet_NaN();
+  lat.set_population(3, lat.index(5, 2, 1), std::numeric_limits<double>::quiet_NaN());
   const auto rep = s.scan();
   CHECK_FALSE(rep.ok);
   CHECK(rep.i == 5);
