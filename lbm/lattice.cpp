@@ -271,6 +271,18 @@ void Lattice::fill_periodic_ghosts() {
           const int v = int(vs);
           for (int u = 0; u < p[b]; ++u) {
             const Index base = u * stride[b] + Index(v) * stride[c];
+            if (a == 0 && u + 4 < p[b])  // x faces: one miss per slot (stream_collide.hpp)
+              for (int q = 0; q < 5; ++q) {
+                const Index ahead = base + 4 * stride[b];
+                if (inside(plus[q], u + 4, v)) {
+                  __builtin_prefetch(&post(plus[q], ahead + lo_src));
+                  __builtin_prefetch(&post(plus[q], ahead), 1);
+                }
+                if (inside(minus[q], u + 4, v)) {
+                  __builtin_prefetch(&post(minus[q], ahead + stride[a]));
+                  __builtin_prefetch(&post(minus[q], ahead + hi_dst), 1);
+                }
+              }
             for (int q = 0; q < 5; ++q) {
               if (inside(plus[q], u, v)) post(plus[q], base) = post(plus[q], base + lo_src);
               if (inside(minus[q], u, v)) post(minus[q], base + hi_dst) = post(minus[q], base + stride[a]);

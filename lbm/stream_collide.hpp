@@ -36,6 +36,12 @@ template <class Force, class View>
   moments(cell, -Fx, -Fy, -Fz, rho, ux, uy, uz);
 }
 
+// The boundary cells of x faces lie one per row: every slot a link touches is a cache
+// (and, without huge pages, TLB) miss, and the loop bodies are long enough that the CPU
+// does not run far ahead on its own. The passes prefetch the slots of the link (or
+// source) `ahead` iterations on (perf: 83% of the pressure-link time sat on one load).
+inline constexpr std::size_t boundary_prefetch_ahead = 8;
+
 template <class Force>
 void apply_boundaries(Lattice& lat, const Force& force) {
   lat.fill_periodic_ghosts();
@@ -46,6 +52,11 @@ void apply_boundaries(Lattice& lat, const Force& force) {
   parallel_for(
       walls.size(),
       [&](std::size_t l) {
+        if (const std::size_t p = l + boundary_prefetch_ahead; p < walls.size()) {
+          const int ip = walls.dir[p];
+          __builtin_prefetch(&post(opposite(ip), walls.cell[p]));
+          __builtin_prefetch(&post(ip, walls.cell[p] - off[ip]), 1);
+        }
         const Index n = walls.cell[l];
         const int i = walls.dir[l];
         const BoundaryCondition& bc = lat.boundary(walls.bc[l]);
@@ -71,6 +82,11 @@ void apply_boundaries(Lattice& lat, const Force& force) {
   parallel_for(
       src.size(),
       [&](std::size_t r) {
+        if (const std::size_t p = r + 2; p < src.size()) {
+          for (int q = 0; q < Q; ++q) __builtin_prefetch(&post(q, src.m[p]));
+          if (src.m2[p] >= 0 && src.extrapolate[p])
+            for (int q = 0; q < Q; ++q) __builtin_prefetch(&post(q, src.m2[p]));
+        }
         const Index m = src.m[r];
         double cell[Q], rho, ux, uy, uz;
         post_moments(post, m, force, cell, rho, ux, uy, uz);
@@ -107,6 +123,11 @@ void apply_boundaries(Lattice& lat, const Force& force) {
   parallel_for(
       press.size(),
       [&](std::size_t l) {
+        if (const std::size_t p = l + boundary_prefetch_ahead; p < press.size()) {
+          const int ip = press.dir[p];
+          __builtin_prefetch(&post(opposite(ip), press.cell[p]));
+          __builtin_prefetch(&post(ip, press.cell[p] - off[ip]), 1);
+        }
         const int i = press.dir[l];
         const Index x = press.cell[l];
         const BoundaryCondition& bc = lat.boundary(press.bc[l]);
