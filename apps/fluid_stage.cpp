@@ -68,7 +68,9 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
   // Per grain: the map's cell entries (~ (d/dx + 1)^3 cut or covered cells of 24 bytes)
   // and force/torque/position arrays.
   const double cells_per_grain = std::pow(plan.subcycling.cells_per_diameter + 1.0, 3);
-  plan.memory_bytes = lbm::memory_estimate(size) + std::size_t(double(grains) * (cells_per_grain * 24 + 200));
+  // Plus the coupling's per-cell tables over the padded box (coupling/particle_map.hpp).
+  plan.memory_bytes = lbm::memory_estimate(size) + std::size_t(double(grains) * (cells_per_grain * 24 + 200)) +
+                      std::size_t(lbm::padded_cells(size)) * coupling::ParticleMap::bytes_per_padded_cell;
 
   std::ostringstream t;
   t.precision(4);

@@ -21,8 +21,10 @@ ParticleMap::ParticleMap(const lbm::Lattice& lattice, MapOptions options) : lat_
   const auto& s = lattice.size();
   grid_.n = {s.nx, s.ny, s.nz};
   for (int a = 0; a < 3; ++a) grid_.periodic[a] = lattice.periodic(a);
-  start_.assign(std::size_t(lattice.padded_cells()) + 1, 0);
   padded_ = lattice.padded_cells();
+  first_.assign(std::size_t(padded_), 0);
+  count_.assign(std::size_t(padded_), 0);
+  eps_sum_.assign(std::size_t(padded_), 0.0);
   s_b_.assign(std::size_t(padded_), -1.0);
   for (auto* v : {&s_usx_, &s_usy_, &s_usz_, &s_fx_, &s_fy_, &s_fz_}) v->assign(std::size_t(padded_), 0.0);
 }
@@ -108,21 +110,23 @@ void ParticleMap::rebuild_tables(double tau) {
         }
       },
       64);
-  // cell-major: counting sort, entries of a cell in particle order
-  const std::size_t cells = std::size_t(lat_.padded_cells());
-  std::fill(start_.begin(), start_.end(), 0);
-  // scratch kept between calls (an 8 MB vector per step costs more in page faults than
-  // in arithmetic)
-  eps_sum_.resize(cells);
-  std::fill(eps_sum_.begin(), eps_sum_.end(), 0.0);
-  std::vector<double>& eps_sum = eps_sum_;
-  for (std::size_t k = 0; k < m; ++k) {
-    ++start_[std::size_t(p_cell_[k]) + 1];
-    eps_sum[std::size_t(p_cell_[k])] += p_eps_[k];
+  // cell-major: counting sort over the covered cells only, entries of a cell in particle
+  // order (eps sums in particle-major order, as B needs them)
+  for (const Index c : covered_) {
+    count_[std::size_t(c)] = 0;
+    eps_sum_[std::size_t(c)] = 0.0;
   }
-  for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
-  cursor_.assign(start_.begin(), start_.end() - 1);
-  std::vector<std::int32_t>& cursor = cursor_;
+  covered_.clear();
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t c = std::size_t(p_cell_[k]);
+    if (count_[c]++ == 0) covered_.push_back(Index(c));
+    eps_sum_[c] += p_eps_[k];
+  }
+  std::int32_t next = 0;
+  for (const Index c : covered_) {
+    first_[std::size_t(c)] = next;
+    next += count_[std::size_t(c)];
+  }
   c_particle_.resize(m);
   c_slot_.resize(m);
   // kernel slots: the dense slots of the previous single-entry cells back to "no entry"
@@ -142,22 +146,25 @@ void ParticleMap::rebuild_tables(double tau) {
   for (std::size_t i = 0; i < n; ++i)
     for (std::int32_t k = p_start_[i]; k < p_start_[i + 1]; ++k) {
       const std::size_t cell = std::size_t(p_cell_[std::size_t(k)]);
-      const std::int32_t pos = cursor[cell]++;
+      const std::int32_t pos = first_[cell]++;  // the cursor; set back below
       p_pos_[std::size_t(k)] = pos;
       c_particle_[std::size_t(pos)] = std::int32_t(i);
-      const double sum = eps_sum[cell];
+      const double sum = eps_sum_[cell];
       const double b = psm_weight(std::min(1.0, sum), tau, opt_.weighting);
-      const Index slot = start_[cell + 1] - start_[cell] == 1 ? Index(cell) : padded_ + Index(pos);
+      const Index slot = count_[cell] == 1 ? Index(cell) : padded_ + Index(pos);
       p_slot_[std::size_t(k)] = slot;
       c_slot_[std::size_t(pos)] = slot;
       s_b_[std::size_t(slot)] = b * p_eps_[std::size_t(k)] / sum;
     }
   multi_.clear();
-  for (std::size_t c = 0; c < cells; ++c)
-    if (start_[c + 1] - start_[c] > 1) {
-      multi_.push_back(Index(c));
-      s_b_[c] = -2.0;  // the dense kernel hands these cells to the exact per-entry code
+  for (const Index c : covered_) {
+    first_[std::size_t(c)] -= count_[std::size_t(c)];
+    if (count_[std::size_t(c)] > 1) {
+      multi_.push_back(c);
+      s_b_[std::size_t(c)] = -2.0;  // the dense kernel hands these cells to the exact per-entry code
     }
+  }
+  std::sort(multi_.begin(), multi_.end());
   velocities_valid_ = false;
 }
 
@@ -218,8 +225,8 @@ void ParticleMap::sum_forces(double force_scale, std::vector<Vec3>& force, std::
 
 PsmTables ParticleMap::tables() {
   const std::ptrdiff_t P = std::ptrdiff_t(padded_);
-  return {start_.data(),      s_b_.data() + P,  s_usx_.data() + P, s_usy_.data() + P, s_usz_.data() + P,
-          s_fx_.data() + P,   s_fy_.data() + P, s_fz_.data() + P};
+  return {first_.data(),    count_.data(),    s_b_.data() + P,  s_usx_.data() + P, s_usy_.data() + P,
+          s_usz_.data() + P, s_fx_.data() + P, s_fy_.data() + P, s_fz_.data() + P};
 }
 
 PsmDenseTables ParticleMap::dense_tables() {

@@ -7,8 +7,11 @@
 //    rebuilt per particle, only for particles whose position changed since they were last
 //    mapped (bitwise, or by more than MapOptions::remap_distance), all of them after the DEM
 //    reordered or deleted particles;
-//  * cell-major (entries of padded cell n are [start[n], start[n+1]), in particle order):
-//    a counting sort of the particle-major list, rebuilt when any particle was remapped.
+//  * cell-major (entries of padded cell n are [first[n], first[n] + count[n]), in particle
+//    order; the cells in the order the particle-major list first reaches them): a counting
+//    sort of the particle-major list, rebuilt when any particle was remapped. The rebuild
+//    costs O(entries): it touches only the cells covered now and before, never a sweep of
+//    the lattice (the per-cell arrays are reset at the previously covered cells only).
 // The kernel's data (B, u_s, force) live in one slot per entry: for a cell with exactly one
 // entry the slot is the padded cell index itself (the dense per-cell arrays of PsmDense,
 // B < 0 in cells without entries), for cells with two or more entries it is
@@ -44,6 +47,10 @@ struct MapOptions {
 
 class ParticleMap {
  public:
+  // Bytes per padded lattice cell of the per-cell tables (B, u_s, force: 7 doubles; first,
+  // count; the eps sum), for `softsand check`'s memory figure.
+  static constexpr std::size_t bytes_per_padded_cell = 7 * sizeof(double) + 2 * sizeof(std::int32_t) + sizeof(double);
+
   ParticleMap(const lbm::Lattice& lattice, MapOptions options);
 
   // Remaps moved particles and rebuilds the cell-major tables if anything changed.
@@ -94,7 +101,8 @@ class ParticleMap {
   std::vector<std::int32_t> p_pos_;  // cell-major slot of each particle-major entry
   std::vector<Index> p_slot_;        // kernel slot of each particle-major entry
   // cell-major
-  std::vector<std::int32_t> start_;
+  std::vector<std::int32_t> first_, count_;  // per padded cell (count 0: no entry)
+  std::vector<Index> covered_;       // cells with entries, in first-reached order
   std::vector<std::int32_t> c_particle_;
   std::vector<Index> c_slot_;        // kernel slot of each cell-major entry
   std::vector<Index> multi_;         // cells with two or more entries
@@ -107,8 +115,7 @@ class ParticleMap {
   double dt_set_ = -1;
   bool velocities_valid_ = false;
   double tau_ = -1;
-  std::vector<double> eps_sum_;        // scratch of rebuild_tables
-  std::vector<std::int32_t> cursor_;   // scratch of rebuild_tables
+  std::vector<double> eps_sum_;        // per padded cell, nonzero only at covered_
 };
 
 }  // namespace softsand::coupling

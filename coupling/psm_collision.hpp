@@ -39,7 +39,8 @@
 //    loop (1 ulp seen against the former scalar kernel; cells without entries and with
 //    two or more are bitwise unchanged).
 // Per-entry data of Psm<Op> are cell-major (CSR over padded cell indices): entries
-// [start[n], start[n+1]) belong to cell n, in particle-index order. Both kernels write
+// [first[n], first[n] + count[n]) belong to cell n, in particle-index order (first[n] is
+// only meaningful where count[n] > 0). Both kernels write
 // only the force slots of their own cell, so a parallel stream-collide stays
 // deterministic.
 #include <algorithm>
@@ -57,7 +58,8 @@ namespace softsand::coupling {
 
 // What the kernel reads and writes, per cell-major entry (all arrays owned by ParticleMap).
 struct PsmTables {
-  const std::int32_t* start = nullptr;  // padded cells + 1
+  const std::int32_t* first = nullptr;  // per padded cell: its first cell-major entry
+  const std::int32_t* count = nullptr;  // per padded cell: its number of entries
   const double* b = nullptr;            // B_s
   const double* usx = nullptr;          // solid velocity at the cell centre (lattice units)
   const double* usy = nullptr;
@@ -144,7 +146,7 @@ struct Psm {
   template <bool Forced>
   [[gnu::always_inline]] void collide(lbm::Cell& c) const {
     using namespace softsand::lbm;
-    const std::int32_t b = t.start[c.n], e = t.start[c.n + 1];
+    const std::int32_t b = t.first[c.n], e = b + t.count[c.n];
     if (b == e) {
       base.template collide<Forced>(c);
       return;

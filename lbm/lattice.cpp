@@ -53,6 +53,10 @@ std::size_t memory_estimate(LatticeSize size) {
   return std::size_t(total);
 }
 
+Index padded_cells(LatticeSize size) {
+  return round_up(Index(size.nx) + 2, kAlign) * (Index(size.ny) + 2) * (Index(size.nz) + 2);
+}
+
 std::size_t available_memory() {
   std::ifstream in("/proc/meminfo");
   std::string key;

@@ -89,6 +89,9 @@ struct LatticeSize {
 // Bytes the lattice will allocate (one population set over the padded box, flags, and
 // an allowance for link and run lists), computed before any allocation.
 std::size_t memory_estimate(LatticeSize size);
+// Cells of the padded box (ghost layer, rows rounded up to 8): the length of per-cell arrays
+// indexed by the padded linear index (the coupling's tables).
+Index padded_cells(LatticeSize size);
 // Memory the system says is available (MemAvailable), or 0 if unknown.
 std::size_t available_memory();
 
