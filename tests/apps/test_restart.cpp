@@ -20,6 +20,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using softsand::Checkpoint;
@@ -52,8 +53,9 @@ Result run(const std::string& args, const std::string& env = "") {
 std::string at(const std::string& stage_step) { return "SOFTSAND_TEST_INTERRUPT_AT=" + stage_step; }
 
 fs::path scratch(const std::string& name) {
+  // The process id in the name: other checkouts may run the same tests at the same time.
   std::string leaf = "softsand_restart_";
-  leaf.append(name);
+  leaf.append(name).append("_").append(std::to_string(::getpid()));
   const fs::path d = fs::temp_directory_path() / leaf;
   fs::remove_all(d);
   fs::create_directories(d);
