@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -44,8 +45,10 @@ Result run(const std::string& args) {
 }
 
 fs::path scratch(const std::string& name) {
-  std::string leaf = "softsand_cli_";  // appended: g++ 12 warns falsely on literal + string
-  leaf.append(name);
+  // Appended (g++ 12 warns falsely on literal + string); the process id in the name: other
+  // checkouts may run the same tests at the same time.
+  std::string leaf = "softsand_cli_";
+  leaf.append(name).append("_").append(std::to_string(::getpid()));
   const fs::path d = fs::temp_directory_path() / leaf;
   fs::remove_all(d);
   fs::create_directories(d);
