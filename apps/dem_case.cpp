@@ -1,16 +1,22 @@
 #include "apps/dem_case.hpp"
 
+#include "apps/text_format.hpp"
 #include "core/error.hpp"
 #include "dem/particle_io.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 namespace softsand::app {
 namespace {
 
 Vec3 vec(const std::vector<double>& v) { return Vec3(v[0], v[1], v[2]); }
+
+std::string join_names(const std::vector<std::string>& names) {
+  std::string j;
+  for (const std::string& n : names) j.append(j.empty() ? "" : ", ").append(n);
+  return j.empty() ? "none" : j;
+}
 
 int read_axis(ConfigNode& n, std::string_view key, std::string_view def) {
   const std::string a = n.choice(key, {"x", "y", "z"}, def, "axis of the shape");
@@ -197,12 +203,7 @@ StageSpec read_stage(ConfigNode s, const std::vector<WallSpec>& walls, const std
   s.document("remove_walls", "list of: names of walls");
   st.strain_wall = s.text("strain_wall", "", "wall whose displacement defines the axial strain (stage 'strain')");
   if (!st.strain_wall.empty() && std::find(names.begin(), names.end(), st.strain_wall) == names.end())
-    s.fail("strain_wall", "'" + st.strain_wall + "' is not a wall of the case (walls: " +
-                              (names.empty() ? std::string("none") : [&] {
-                                std::string j;
-                                for (const auto& n : names) j += (j.empty() ? "" : ", ") + n;
-                                return j;
-                              }()) + ")");
+    s.fail("strain_wall", "'" + st.strain_wall + "' is not a wall of the case (walls: " + join_names(names) + ")");
   st.keep_inside = read_optional_region(s, "keep_inside", "delete grains outside this region (at the start of the stage)");
   st.until = read_until(s.child("until", "end condition"));
   st.output_every = s.quantity("vtk_every", dim::time, 0.0, Range::non_negative(),
@@ -279,11 +280,8 @@ DemCase load_dem_case(ConfigNode root) {
   c.time.dt = t.quantity("dt", dim::time, 0.0, Range::closed(0.0, 1.0),
                          "the time step when mode is fixed (from 1e-12 s; 0 when mode is auto)");
   if (c.time.mode == "fixed" && !(c.time.dt >= 1e-12))
-    t.fail("dt", "a fixed time step must be in [1e-12, 1] s (got " + [&] {
-      char b[32];
-      std::snprintf(b, sizeof b, "%g", c.time.dt);
-      return std::string(b);
-    }() + " s; a smaller step would need more steps than any run can take)");
+    t.fail("dt", "a fixed time step must be in [1e-12, 1] s (got " + fmt("%g", c.time.dt) +
+                     " s; a smaller step would need more steps than any run can take)");
   c.time.safety = t.number("safety", 1.0, Range::closed(0.01, 1.0), "factor applied to the automatic time step");
   c.time.skin = t.quantity("skin", dim::length, 2e-4, Range::positive(), "Verlet skin of the neighbour lists");
   c.time.gravity = t.boolean("gravity", false, "gravity along -z (the paper runs without)");

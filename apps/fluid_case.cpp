@@ -1,10 +1,10 @@
 #include "apps/fluid_case.hpp"
 
+#include "apps/text_format.hpp"
 #include "core/error.hpp"
 #include "lbm/lattice.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <unistd.h>
 
 namespace softsand::app {
@@ -19,11 +19,7 @@ double physical_memory_bytes() {
   return pages > 0 && page > 0 ? double(pages) * double(page) : 0.0;
 }
 
-std::string mib(double bytes) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.4g MiB", bytes / 1048576.0);
-  return b;
-}
+std::string mib(double bytes) { return fmt("%.4g MiB", bytes / 1048576.0); }
 
 // Gauge pressures up to 1 GPa either way: far beyond any injection, and a bound that `check`
 // and `run` share (check's stability report refused -1e300 Pa that run accepted).
@@ -117,11 +113,7 @@ std::optional<FluidSpec> load_fluid_spec(ConfigNode& root, const Vec3& domain_lo
     // Checked before the cell count is converted to an int (a 1 nm spacing overflowed it).
     constexpr double max_per_axis = 1 << 20;
     if (n > max_per_axis)
-      l.fail("spacing", "the lattice box is " + [&] {
-        char b[32];
-        std::snprintf(b, sizeof b, "%.4g", n);
-        return std::string(b);
-      }() + " cells along " + "xyz"[a] +
+      l.fail("spacing", "the lattice box is " + fmt("%.4g", n) + " cells along " + "xyz"[a] +
                             "; at most " + std::to_string(int(max_per_axis)) + " per axis (use a coarser spacing)");
     cells *= std::round(n);
     // Whole cells only: a wall half-way between the last cell and the ghost layer must sit
@@ -137,11 +129,8 @@ std::optional<FluidSpec> load_fluid_spec(ConfigNode& root, const Vec3& domain_lo
                                            : double(lbm::memory_estimate({s.cells[0], s.cells[1], s.cells[2]}));
   if (const double have = physical_memory_bytes(); have > 0 && need > have)
     l.fail("spacing", "the lattice of " + std::to_string(s.cells[0]) + " x " + std::to_string(s.cells[1]) + " x " +
-                          std::to_string(s.cells[2]) + " = " + [&] {
-                            char b[32];
-                            std::snprintf(b, sizeof b, "%.3g", cells);
-                            return std::string(b);
-                          }() + " cells needs " + mib(need) + ", more than this machine's " + mib(have) +
+                          std::to_string(s.cells[2]) + " = " + fmt("%.3g", cells) + " cells needs " + mib(need) +
+                          ", more than this machine's " + mib(have) +
                           " of memory (memory scales with spacing^-3: use a coarser spacing or a smaller box)");
   l.finish();
 

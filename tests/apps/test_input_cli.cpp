@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -50,8 +51,9 @@ Result shell(const std::string& cmd) {
 Result run(const std::string& args) { return shell(quote(kExe) + " " + args); }
 
 fs::path scratch(const std::string& name) {
+  // Per process: test runs of other checkouts on the same machine share /tmp.
   std::string leaf = "softsand_input_";
-  leaf.append(name);
+  leaf.append(std::to_string(::getpid())).append("_").append(name);
   const fs::path d = fs::temp_directory_path() / leaf;
   fs::remove_all(d);
   fs::create_directories(d);

@@ -17,6 +17,7 @@
 #include <memory>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -154,12 +155,12 @@ void agree_on_mutants(const std::string& case_name, const std::vector<std::strin
   const fs::path src = kSrc / "tests" / "cases" / case_name;
   const YAML::Node original = YAML::LoadFile(src.string());
   std::string leaf = "softsand_fuzz_";
-  leaf.append(src.stem().string());
+  leaf.append(std::to_string(::getpid())).append("_").append(src.stem().string());  // /tmp is shared
   const fs::path d = fs::temp_directory_path() / leaf;
   fs::remove_all(d);
   fs::create_directories(d);
   for (const std::string& f : side_files) fs::copy_file(kSrc / "tests" / "cases" / f, d / f);
-  int n = 0, refused = 0;
+  int n = 0, refused = 0, disagreed = 0;
   for (const Mutant& m : mutants(original)) {
     const fs::path file = d / cat({"m", std::to_string(n), ".yaml"});
     std::ofstream(file) << emit(m.doc);
@@ -175,12 +176,14 @@ void agree_on_mutants(const std::string& case_name, const std::vector<std::strin
     CHECK((c == 2) == (r == 2));
     CHECK((c == 0 || c == 2));
     refused += c == 2;
+    disagreed += (c == 2) != (r == 2) || c == 1 || r == 1 || c == -1 || r == -1;
     fs::remove_all(out);
     ++n;
   }
   MESSAGE(case_name, ": ", n, " mutants, ", refused, " refused by check and run alike");
   CHECK(n > 50);
   CHECK(refused > n / 2);  // most mutants break the case; a loader that accepts anything fails here
+  if (disagreed == 0) fs::remove_all(d);  // the mutants are kept for inspection when one fails
 }
 
 }  // namespace

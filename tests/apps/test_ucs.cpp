@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -49,7 +50,8 @@ Csv read_csv(const fs::path& p) {
 }  // namespace
 
 TEST_CASE("ucs: miniature protocol over Ch = 0, 1e5, 3e5 Pa") {
-  const fs::path out = fs::temp_directory_path() / "softsand_ucs_mini";
+  // One folder per process: test runs of other checkouts on the same machine use the same name.
+  const fs::path out = fs::temp_directory_path() / ("softsand_ucs_mini_" + std::to_string(::getpid()));
   fs::remove_all(out);
   std::string cmd = "'";
   cmd.append(SOFTSAND_EXE).append("' sweep '").append(SOFTSAND_SOURCE);
