@@ -228,7 +228,7 @@ template <class Op, class Force>
       static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
     }
     static_for<Q>([&](auto I) {
-      double* d = k.out[I] + n + k.out_shift[I];
+      double* d = k.out[I] + n;
       for (int l = 0; l < 8; ++l) d[l] = out[I][l];
     });
   }

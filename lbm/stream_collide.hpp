@@ -163,21 +163,20 @@ void apply_boundaries(Lattice& lat, const Force& force) {
       1024);
 }
 
-// The raw slots of one step: f_q(n) = in[q][n + in_shift[q]] and f*_q(n) goes to
-// out[q][n + out_shift[q]] (both views of the lattice's single array set).
+// The raw slots of one step: f_q(n) = in[q][n] and f*_q(n) goes to out[q][n] (both
+// views of the lattice's single array set, the shift folded into the pointer: 38
+// pointers, not 38 pointers and 38 shifts, compete for the registers of the kernel
+// loop). A shifted pointer stays inside the allocation: the shift is below one array's
+// stride and direction 0, the first array, is never shifted.
 struct StepSlots {
   const double* in[Q];
-  Index in_shift[Q];
   double* out[Q];
-  Index out_shift[Q];
   explicit StepSlots(Lattice& lat) {
     const ConstSlots i = lat.step_input();
     const Slots o = lat.step_output();
     for (std::size_t q = 0; q < std::size_t(Q); ++q) {
-      in[q] = i.base[q];
-      in_shift[q] = i.shift[q];
-      out[q] = o.base[q];
-      out_shift[q] = o.shift[q];
+      in[q] = i.base[q] + i.shift[q];
+      out[q] = o.base[q] + o.shift[q];
     }
   }
 };
@@ -186,7 +185,7 @@ struct StepSlots {
 template <class Op, class Force>
 [[gnu::always_inline]] inline void update_cell(const StepSlots& k, Index n, const Op& op, const Force& force,
                                                Cell& c) {
-  static_for<Q>([&](auto I) { c.f[I] = k.in[I][n + k.in_shift[I]]; });
+  static_for<Q>([&](auto I) { c.f[I] = k.in[I][n]; });
   force.at(n, c.Fx, c.Fy, c.Fz);
   moments(c.f, c.Fx, c.Fy, c.Fz, c.rho, c.ux, c.uy, c.uz);
   c.n = n;
@@ -194,7 +193,7 @@ template <class Op, class Force>
 }
 
 [[gnu::always_inline]] inline void store_cell(const StepSlots& k, Index n, const double (&f)[Q]) {
-  static_for<Q>([&](auto I) { k.out[I][n + k.out_shift[I]] = f[I]; });
+  static_for<Q>([&](auto I) { k.out[I][n] = f[I]; });
 }
 
 // Stream, moments, collide, store, over [begin, end) of one run. In place: the cells of
