@@ -45,9 +45,9 @@ std::size_t memory_estimate(LatticeSize size) {
   // Boundary links: up to 5 per face cell on the box faces (interior solids add more;
   // they are counted when built, this is the allowance for the outer walls).
   const double faces = 2.0 * (px * py + py * pz + px * pz);
-  // Per link: cell, direction, id, the two flux values, and for pressure links the two
-  // neighbours, the source row and a share of the source state.
-  const double links = 5.0 * faces * (sizeof(Index) + 2 + 2 * sizeof(double));
+  // Per link: cell, direction, id (pressure and moving-wall links also keep their two
+  // flux values, their neighbours and a share of a source row: a small part of the links).
+  const double links = 5.0 * faces * (sizeof(Index) + 2);
   const double total = populations + flags + runs + links + 64.0 * sizeof(double);
   if (total > 1.8e19) return std::size_t(-1);
   return std::size_t(total);
@@ -372,9 +372,12 @@ void Lattice::finalize() {
     pl.source[l] = it->second;
   }
   sources_.state.assign(sources_.size() * PressureSources::width, 0.0);
+  bool moving = false;
+  for (const Flag id : wall_links_.bc) moving = moving || bcs_[id].kind == BoundaryKind::moving_wall;
   for (LinkList* list : {&wall_links_, &pressure_links_}) {
-    list->in.assign(list->size(), 0.0);
-    list->out.assign(list->size(), 0.0);
+    const std::size_t n = (list == &pressure_links_ || moving) ? list->size() : 0;
+    list->in.assign(n, 0.0);
+    list->out.assign(n, 0.0);
   }
   for (std::size_t id = 2; id < bcs_.size(); ++id) {
     if (bcs_[id].kind == BoundaryKind::no_slip || links_per_bc[id] > 0) continue;

@@ -115,7 +115,9 @@ struct LinkList {
   std::vector<std::int32_t> source;  // pressure links: row in PressureSources, -1 for abb
   // Written by the boundary pass of each step (lbm/flux.hpp): the population the
   // boundary returned to x (f_i(x), mass in) and the one x streamed into the boundary
-  // (f*_{-i}(x), mass out).
+  // (f*_{-i}(x), mass out). Empty for a wall list without moving walls: a resting
+  // bounce-back link returns what it received (no flux), and the plates of a Hele-Shaw
+  // cell have millions of links.
   std::vector<double> in, out;
   std::size_t size() const { return cell.size(); }
 };

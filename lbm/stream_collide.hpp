@@ -49,6 +49,7 @@ void apply_boundaries(Lattice& lat, const Force& force) {
   Index off[Q];
   for (int i = 0; i < Q; ++i) off[i] = lat.offset(i);
   LinkList& walls = lat.wall_links();
+  const bool record = !walls.in.empty();  // only with moving walls (lattice.hpp)
   parallel_for(
       walls.size(),
       [&](std::size_t l) {
@@ -68,8 +69,10 @@ void apply_boundaries(Lattice& lat, const Force& force) {
           const double cu = cx[i] * bc.u[0] + cy[i] * bc.u[1] + cz[i] * bc.u[2];
           v += 6.0 * w[i] * rho * cu;
         }
-        walls.in[l] = v;
-        walls.out[l] = lost;
+        if (record) {
+          walls.in[l] = v;
+          walls.out[l] = lost;
+        }
         post(i, n - off[i]) = v;
       },
       1024);
