@@ -303,11 +303,15 @@ nlohmann::json DemScene::measure() const {
     // Shrink the bounding box by one mean radius so that the ragged surface layer does
     // not dilute the bulk value.
     const double rm = dem::radius_stats(P.radius).mean;
-    const Vec3 pad = Vec3::Constant(rm);
+    // A pack no thicker than two radii along an axis (a monolayer) keeps its full extent
+    // there: the shrunk box would be empty.
+    Vec3 pad = Vec3::Constant(rm);
+    for (int a = 0; a < 3; ++a)
+      if (hi[a] - lo[a] <= 2 * rm) pad[a] = 0;
     // After a cylinder cut the bulk is that cylinder (a box would count its empty corners).
     const dem::Region bulk =
-        cut_radius_ > rm ? dem::Region::cylinder(cut_centre_, cut_axis_, cut_radius_ - rm, lo[cut_axis_] + rm,
-                                                 hi[cut_axis_] - rm)
+        cut_radius_ > rm ? dem::Region::cylinder(cut_centre_, cut_axis_, cut_radius_ - rm, lo[cut_axis_] + pad[cut_axis_],
+                                                 hi[cut_axis_] - pad[cut_axis_])
                          : dem::Region::box(lo + pad, hi - pad);
     const double phi = dem::packing_fraction(*sys_, bulk);
     m["phi"] = phi;

@@ -296,3 +296,24 @@ TEST_CASE("scripts/heleshaw_sweep.py: exact folder names and exit codes 1 for fa
   CHECK(r.code == 2);
   CHECK(!has(r.output, "Traceback"));
 }
+
+TEST_CASE("input: a monolayer of grains runs to the end and reports its packing fraction") {
+  // The end-of-stage bulk box is the grains' box shrunk by a radius; a pack one grain thick
+  // made it empty, and the run stopped after its stage with "box region needs hi > lo".
+  const fs::path d = scratch("monolayer");
+  std::string yaml = slurp(kSrc / "tests" / "cases" / "shapes_b.yaml");
+  const std::string from = "name: shapes_b";
+  REQUIRE(yaml.find(from) != std::string::npos);
+  yaml.replace(yaml.find(from), from.size(), "name: monolayer");
+  std::ofstream(d / "case.yaml") << yaml;
+  std::ofstream(d / "shapes_b.csv") << "id,type,x,y,z,radius\n"
+                                       "0,0,-0.001,-0.001,0.0006,0.0005\n1,0,0.001,-0.001,0.0006,0.0005\n"
+                                       "2,0,-0.001,0.001,0.0006,0.0005\n3,0,0.001,0.001,0.0006,0.0005\n";
+  const Result r = run("run " + quote((d / "case.yaml").string()) + " --out " + quote((d / "run").string()));
+  CAPTURE(r.output);
+  REQUIRE(r.code == 0);
+  const std::string summary = slurp(d / "run" / "summary.json");
+  CHECK(summary.find("\"phi\"") != std::string::npos);
+  CHECK(summary.find("\"status\": \"completed\"") != std::string::npos);
+  fs::remove_all(d);
+}
