@@ -1,6 +1,7 @@
 #include "dem/time_step.hpp"
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "dem/dem_system.hpp"
 #include "dem/measure.hpp"
 
@@ -112,6 +113,106 @@ TimeStepReport recommend_time_step(const DemSystem& system, const TimeStepOption
     source = "current packing (measured mean overlap; coordination max(measured, assumed))";
   }
   return estimate(system.materials(), rmin, rmean, z, overlap, opt, source);
+}
+
+ContactStepLimit contact_stability_limit(const DemSystem& system) {
+  const ParticleStore& p = system.particles();
+  const PairList& L = system.pairs();
+  const WallContactList& W = system.wall_contacts();
+  const MaterialTable& mt = system.materials();
+  const std::size_t n = p.size();
+  ContactStepLimit out;
+  out.limit = out.limit_normal = out.limit_tangential = std::numeric_limits<Real>::infinity();
+  if (n == 0 || L.start.size() != n + 1) return out;
+  const bool walls = W.p_start.size() == n + 1;
+  // The owner of each pair, for the reverse side.
+  std::vector<std::int32_t> owner(L.size());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::int32_t k = L.start[i]; k < L.start[i + 1]; ++k) owner[static_cast<std::size_t>(k)] = static_cast<std::int32_t>(i);
+  struct Acc {
+    Real ln = std::numeric_limits<Real>::infinity(), lt = ln;
+    Index contacts = 0;
+  };
+  constexpr std::size_t block = 1024;
+  const std::size_t nb = (n + block - 1) / block;
+  std::vector<Acc> acc(nb);
+  parallel_for(
+      nb,
+      [&](std::size_t b) {
+        Acc a;
+        for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
+          const Real mi = p.mass[i];
+          const std::size_t ti = static_cast<std::size_t>(p.type[i]);
+          Real kn = 0, kt = 0, damp = 0;
+          auto pair = [&](std::size_t q, std::size_t other) {
+            const Real dn = L.rec[q].dn;
+            if (!(dn > 0)) return;
+            const PairCoeffs& c = mt.pp(ti, static_cast<std::size_t>(p.type[other]));
+            const Real reff = p.radius[i] * p.radius[other] / (p.radius[i] + p.radius[other]);
+            const Real sn = 2 * c.y_eff * std::sqrt(reff * dn);
+            const Real w = 1 / mi + 1 / std::sqrt(mi * p.mass[other]);
+            kn += sn * w;
+            kt += c.st_over_sn * sn * w;
+            damp = std::max(damp, c.damp);
+          };
+          for (std::int32_t k = L.start[i]; k < L.start[i + 1]; ++k) {
+            const std::size_t q = static_cast<std::size_t>(k);
+            pair(q, static_cast<std::size_t>(L.j[q]));
+            a.contacts += L.rec[q].dn > 0;
+          }
+          for (std::int32_t k = L.rev_start[i]; k < L.rev_start[i + 1]; ++k) {
+            const std::size_t q = static_cast<std::size_t>(L.rev[static_cast<std::size_t>(k)]);
+            pair(q, static_cast<std::size_t>(owner[q]));
+          }
+          if (walls)
+            for (std::int32_t k = W.p_start[i]; k < W.p_start[i + 1]; ++k) {
+              const std::size_t e = static_cast<std::size_t>(W.p_list[static_cast<std::size_t>(k)]);
+              if (!(W.dn[e] > 0)) continue;
+              ++a.contacts;
+              std::size_t w = 0;
+              while (w + 1 < W.wall_start.size() && static_cast<std::size_t>(W.wall_start[w + 1]) <= e) ++w;
+              const PairCoeffs& c = mt.pw(ti, static_cast<std::size_t>(system.walls()[w].material_type));
+              const Real sn = 2 * c.y_eff * std::sqrt(p.radius[i] * W.dn[e]);
+              kn += sn / mi;
+              kt += c.st_over_sn * sn / mi;
+              damp = std::max(damp, c.damp);
+            }
+          if (kn <= 0) continue;
+          const Real zeta_n = 0.5 * damp, zeta_t = std::sqrt(3.5) * zeta_n;
+          a.ln = std::min(a.ln, damped_central_difference_limit(std::sqrt(kn), zeta_n));
+          a.lt = std::min(a.lt, damped_central_difference_limit(std::sqrt(3.5 * kt), zeta_t));
+        }
+        acc[b] = a;
+      },
+      1);
+  for (const Acc& a : acc) {
+    out.limit_normal = std::min(out.limit_normal, a.ln);
+    out.limit_tangential = std::min(out.limit_tangential, a.lt);
+    out.contacts += a.contacts;
+  }
+  out.limit = std::min(out.limit_normal, out.limit_tangential);
+  return out;
+}
+
+AdaptiveTimeStep::AdaptiveTimeStep(const AdaptiveStepOptions& opt) : opt_(opt) {
+  if (opt_.every < 1) throw InputError("dem: the adaptive time step needs an update interval >= 1 step");
+  if (!(opt_.safety > 0 && opt_.safety <= 1)) throw InputError("dem: the adaptive time step safety must be in (0, 1]");
+  if (!(opt_.max_growth >= 1)) throw InputError("dem: the adaptive time step growth bound must be >= 1");
+  if (!(opt_.dt_max > 0) || !std::isfinite(opt_.dt_max)) throw InputError("dem: the adaptive time step needs dt_max > 0");
+}
+
+Real AdaptiveTimeStep::next_dt(Real current, Real limit) const {
+  const Real target = std::min(opt_.safety * limit, opt_.dt_max);  // limit may be infinite
+  return std::min(target, opt_.max_growth * current);
+}
+
+bool AdaptiveTimeStep::after_step(DemSystem& system) {
+  if (system.step_count() % opt_.every != 0) return false;
+  const Real dt = system.settings().dt;
+  const Real next = next_dt(dt, contact_stability_limit(system).limit);
+  if (next == dt) return false;
+  system.set_time_step(next);
+  return true;
 }
 
 std::string check_time_step(Real dt, const TimeStepReport& r) {

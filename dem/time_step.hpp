@@ -58,6 +58,50 @@ TimeStepReport recommend_time_step(const MaterialTable& materials, Real r_min, R
 // coordination (at least opt.coordination is not assumed then) and mean overlap are used.
 TimeStepReport recommend_time_step(const DemSystem& system, const TimeStepOptions& opt = {});
 
+// The stability limit of the pack as it is now (the same damped multi-contact limit as
+// above, but per particle from its actual contacts instead of an assumed z and overlap):
+// for particle i with touching contacts c (grains and walls), Gershgorin on M^-1/2 K M^-1/2,
+//   omega_n^2 = sum_c Sn_c (1/m_i + 1/sqrt(m_i m_c)),  Sn_c = 2 Y* sqrt(R* delta_c)
+//   omega_t^2 = 3.5 sum_c St_c (1/m_i + 1/sqrt(m_i m_c)), St_c = (4 G*/Y*) Sn_c
+// (a wall has no 1/sqrt(m_i m_c) term), the damping ratio of i's most damped contact, and
+// the limit is the smallest over particles of both branches. SJKR cohesion lowers the
+// stiffness (-2 pi R* Ch), so leaving it out errs on the safe side. Deterministic: exact
+// minima over fixed blocks, the same value at any thread count. Infinite without contacts.
+struct ContactStepLimit {
+  Real limit = 0;             // s
+  Real limit_normal = 0;      // s
+  Real limit_tangential = 0;  // s
+  Index contacts = 0;         // touching grain-grain and grain-wall contacts
+};
+ContactStepLimit contact_stability_limit(const DemSystem& system);
+
+// A time step taken from the pack itself (as Yade's GlobalStiffnessTimeStepper): every
+// `every` steps (of the system's step count, so a restart keeps the schedule) the step is
+// set to safety x contact_stability_limit(), at most max_growth x the previous step and at
+// most dt_max (without contacts the limit is infinite: dt_max then holds, e.g. the Hertz
+// contact time at the impact speed / 20). A falling limit is followed at once. The state
+// is the system's dt (checkpointed with it) and the step count.
+struct AdaptiveStepOptions {
+  Index every = 50;        // steps between updates
+  Real safety = 0.7;       // dt = safety x limit
+  Real max_growth = 1.1;   // dt grows at most by this factor per update
+  Real dt_max = 0;         // s (> 0)
+};
+
+class AdaptiveTimeStep {
+ public:
+  explicit AdaptiveTimeStep(const AdaptiveStepOptions& opt);
+  // Call after each step; updates the system's dt when the step count is a multiple of
+  // `every`. Returns true if it changed the dt.
+  bool after_step(DemSystem& system);
+  // The next dt for a current dt and a measured limit (the rule above, on its own).
+  Real next_dt(Real current, Real limit) const;
+  const AdaptiveStepOptions& options() const { return opt_; }
+
+ private:
+  AdaptiveStepOptions opt_;
+};
+
 // Refuses (InputError) a dt above the stability limit; returns a warning text (empty if
 // none) when dt is above the recommended value or above t_c/20.
 std::string check_time_step(Real dt, const TimeStepReport& report);
