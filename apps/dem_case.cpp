@@ -241,7 +241,12 @@ DemCase load_dem_case(ConfigNode root) {
       if (c.walls[i].name == c.walls[j].name) throw InputError("walls: the name '" + c.walls[i].name + "' is used twice");
 
   ConfigNode t = root.child("time", "time stepping");
-  c.time.mode = t.choice("mode", {"auto", "fixed"}, "auto", "automatic (stability limit) or fixed time step");
+  c.time.mode = t.choice("mode", {"auto", "fixed", "adaptive"}, "auto",
+                         "auto: one step for the whole run from the stability limit of an assumed dense packing; "
+                         "fixed: dt; adaptive: starts at the auto step, then every adapt_every steps safety x the "
+                         "stability limit of the current contacts (their stiffness at their overlap, coordination, "
+                         "damping), growing by at most max_growth per update, at most the Hertz contact time at "
+                         "impact_speed / 20");
   c.time.dt = t.quantity("dt", dim::time, 0.0, Range::non_negative(), "the time step when mode is fixed");
   if (c.time.mode == "fixed" && c.time.dt <= 0) t.fail("dt", "a fixed time step needs dt > 0");
   c.time.safety = t.number("safety", 1.0, Range::closed(0.01, 1.0), "factor applied to the automatic time step");
@@ -253,6 +258,11 @@ DemCase load_dem_case(ConfigNode root) {
       t.number("expected_overlap", 0.0, Range::closed(0.0, 0.5),
                "typical overlap / mean radius assumed by the automatic time step (0: from the largest cohesion "
                "of the stages; deeper overlaps mean stiffer contacts and a smaller stable step)");
+  c.time.adapt_every = t.integer("adapt_every", 50, Range::closed(1, 100000),
+                                 "adaptive mode: steps between updates of the time step");
+  c.time.max_growth = t.number("max_growth", 1.1, Range::closed(1.0, 2.0),
+                               "adaptive mode: largest factor by which the time step may grow at one update (a "
+                               "falling limit is followed at once)");
   c.time.max_overlap_ratio =
       t.number("max_overlap_ratio", 0.4, Range::open(0.0, 1.0),
                "watchdog: an overlap above this fraction of the smaller radius stops the run (soft grains "

@@ -85,13 +85,15 @@ struct StageSpec {
 };
 
 struct TimeSpec {
-  std::string mode;       // auto or fixed
+  std::string mode;       // auto, fixed or adaptive
   double dt = 0;          // fixed step
   double safety = 1.0;    // multiplies the automatic step
   double skin = 2e-4;
   bool gravity = false;
   double impact_speed = 0.5;  // largest expected relative speed, for the Hertz time
   double expected_overlap = 0;     // typical overlap / mean radius for the time step (0: auto)
+  long long adapt_every = 50;      // adaptive: steps between updates of the step
+  double max_growth = 1.1;         // adaptive: largest growth factor of the step per update
   double max_overlap_ratio = 0.4;
   long long watchdog_every = 20;  // steps between full watchdog checks  // watchdog: overlap / smaller radius that means a blow-up
 };

@@ -183,7 +183,28 @@ void DemScene::build() {
   sys_->set_time_step(dt_);
   dt_report_ = rep.text + "\ntime step used: " + fmt("%.4g", dt_) + " s (" + case_.time.mode + ", " +
                fmt("%.3f", dt_ / rep.rayleigh) + " of the Rayleigh time)";
+  adaptive_.reset();
+  if (case_.time.mode == "adaptive") {
+    make_adaptive(std::max(dt_, rep.contact_time / 20.0));
+    const dem::AdaptiveStepOptions& ao = adaptive_->options();
+    dt_report_ += "\nadaptive: starts at " + fmt("%.4g", dt_) + " s, then every " + std::to_string(ao.every) +
+                  " steps " + fmt("%.3g", ao.safety) +
+                  " x the stability limit of the current contacts, growing by at most " + fmt("%.3g", ao.max_growth) +
+                  "x per update; expected range " + fmt("%.4g", dt_) + " - " + fmt("%.4g", ao.dt_max) + " s (" +
+                  fmt("%.3f", dt_ / rep.rayleigh) + " - " + fmt("%.3f", ao.dt_max / rep.rayleigh) +
+                  " t_R; the upper end is the Hertz contact time at the impact speed / 20). The step counts below "
+                  "are at the starting step (an upper bound).";
+  }
   if (!warning.empty()) dt_report_ += "\nwarning: " + warning;
+}
+
+void DemScene::make_adaptive(double dt_max) {
+  dem::AdaptiveStepOptions ao;
+  ao.every = case_.time.adapt_every;
+  ao.safety = 0.7 * case_.time.safety;
+  ao.max_growth = case_.time.max_growth;
+  ao.dt_max = dt_max;
+  adaptive_.emplace(ao);
 }
 
 std::vector<Index> DemScene::wall_group(const std::string& name) const {
@@ -378,6 +399,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
     cols.push_back("load_" + name + "_n");
   }
   if (strain_id >= 0) cols.insert(cols.begin() + 1, {"strain", "axial_stress_pa", "top_force_n"});
+  cols.push_back("dt_s");  // the step that led to the row (changes in time.mode adaptive)
   const std::string csv_name = strain_id >= 0 ? "stress_strain.csv" : ("stage_" + s.name + ".csv");
   CsvSeries csv(ctx.dir / csv_name, cols);
   for (const auto& row : pr.rows) csv.add(row);
@@ -410,6 +432,9 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
       sys_->wall(id).servo.target_force = r.from + a * (r.to - r.from);
     }
     sys_->step();
+    pr.dt_min = std::min(pr.dt_min, sys_->settings().dt);
+    pr.dt_max = std::max(pr.dt_max, sys_->settings().dt);
+    if (adaptive_) adaptive_->after_step(*sys_);  // the next step's dt, from the contacts now
     ++n;
     const double t = sys_->time();
     // Moving along its own normal (into the sample) compresses.
@@ -428,6 +453,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
       }
       row.push_back(kinetic_energy());
       for (const std::string& g : groups) row.push_back(group_load(g));
+      row.push_back(sys_->settings().dt);
       csv.add(row);
       pr.rows.push_back(row);
       if (csv.rows() % 50 == 0) csv.flush();
@@ -451,7 +477,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
       reason = "strain reached";
       break;
     }
-    if (t >= t_end - 0.5 * dt) {
+    if (t >= t_end - 0.5 * sys_->settings().dt) {
       if (s.until.kind == "time") {
         reason = "time reached";
         break;
@@ -473,6 +499,8 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   entry["simulated_time_s"] = sys_->time() - t0;
   entry["wall_time_s"] = wall_s;
   entry["steps_per_s"] = wall_s > 0 ? (n - n_start) / wall_s : 0.0;
+  entry["dt_min_s"] = pr.dt_max > 0 ? pr.dt_min : sys_->settings().dt;
+  entry["dt_max_s"] = pr.dt_max > 0 ? pr.dt_max : sys_->settings().dt;
   entry["measurements"] = measure();
   if (strain_id >= 0) {
     entry["final_strain"] = strain;
@@ -627,6 +655,8 @@ void DemScene::save(Checkpoint& ck) const {
       coh.insert(coh.end(), {materials_.pp(i, j).cohesion, materials_.pw(i, j).cohesion});
   ck.put("scene/cohesion", coh);
   ck.put_scalar("scene/dt", dt_);
+  ck.put_scalar("scene/dt_current", sys_->settings().dt);  // differs from dt in adaptive mode
+  if (adaptive_) ck.put_scalar("scene/dt_adaptive_max", adaptive_->options().dt_max);
   ck.put_scalar("scene/stress_area", stress_area_);
   ck.put("scene/cut", std::vector<double>{cut_radius_, cut_centre_.x(), cut_centre_.y(), cut_centre_.z(),
                                           static_cast<double>(cut_axis_)});
@@ -648,6 +678,7 @@ void DemScene::save(Checkpoint& ck) const {
     ck.put("stage/rows", rows);
     ck.put_scalar_int("stage/row_width", pr.rows.empty() ? 0 : static_cast<std::int64_t>(pr.rows[0].size()));
     ck.put_text("stage/entry", pr.entry.dump());
+    ck.put("stage/dt_range", std::vector<double>{pr.dt_min, pr.dt_max});
     std::vector<std::int64_t> ramp_ids;
     std::vector<double> ramp_values;
     for (const auto& [id, r] : ramps_) {
@@ -693,7 +724,13 @@ void DemScene::load(const Checkpoint& ck) {
     }
   sys_->set_materials(materials_);
   dt_ = ck.scalar("scene/dt");
-  sys_->set_time_step(dt_);
+  sys_->set_time_step(ck.has("scene/dt_current") ? ck.scalar("scene/dt_current") : dt_);
+  adaptive_.reset();
+  if (case_.time.mode == "adaptive") {
+    if (!ck.has("scene/dt_adaptive_max"))
+      throw InputError("the checkpoint was not written in time.mode adaptive; restart it with the mode it ran in");
+    make_adaptive(ck.scalar("scene/dt_adaptive_max"));
+  }
   stress_area_ = ck.scalar("scene/stress_area");
   const auto& cut = ck.reals("scene/cut");
   cut_radius_ = cut.at(0);
@@ -730,6 +767,11 @@ void DemScene::load(const Checkpoint& ck) {
     for (std::size_t i = 0; width > 0 && i + width <= rows.size(); i += width)
       pr.rows.emplace_back(rows.begin() + static_cast<std::ptrdiff_t>(i), rows.begin() + static_cast<std::ptrdiff_t>(i + width));
     pr.entry = nlohmann::json::parse(ck.text("stage/entry"));
+    if (ck.has("stage/dt_range")) {
+      const auto& r = ck.reals("stage/dt_range");
+      pr.dt_min = r.at(0);
+      pr.dt_max = r.at(1);
+    }
     const auto ids = ck.ints("stage/ramp_ids");
     const auto& rv = ck.reals("stage/ramp_values");
     for (std::size_t i = 0; i < ids.size(); ++i)

@@ -5,10 +5,12 @@
 #include "apps/run_context.hpp"
 #include "core/checkpoint.hpp"
 #include "dem/dem_system.hpp"
+#include "dem/time_step.hpp"
 
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +49,7 @@ class DemScene {
 
  private:
   void create_system();
+  void make_adaptive(double dt_max);  // time.mode adaptive, with the case's settings
   // Fluid stages (apps/fluid_scene_stage.cpp): the coupled LBM-DEM run of stage k, the
   // fluid built on first use, and the fluid part of `check`.
   nlohmann::json run_fluid_stage(std::size_t k, RunContext& ctx);
@@ -72,8 +75,9 @@ class DemScene {
   std::unique_ptr<dem::DemSystem> sys_;
   dem::MaterialTable materials_;
   std::map<std::string, std::vector<Index>> walls_by_name_;
-  double dt_ = 0;
+  double dt_ = 0;  // the step of fixed and auto mode; adaptive mode: the starting step
   std::string dt_report_;
+  std::optional<dem::AdaptiveTimeStep> adaptive_;  // time.mode adaptive
   double stress_area_ = 0;  // m^2, cross-section of the last cylinder cut
   double cut_radius_ = 0;   // m, that cylinder (0: no cut yet)
   Vec3 cut_centre_ = Vec3::Zero();
@@ -94,6 +98,7 @@ class DemScene {
     double h0 = 0;
     Vec3 strain_origin = Vec3::Zero();
     double peak_stress = -1e300, strain_at_peak = 0, peak_time = 0;
+    double dt_min = 1e300, dt_max = 0;      // time steps taken in the stage, s
     std::vector<std::vector<double>> rows;  // CSV rows so far
     nlohmann::json entry;                   // summary entry so far (settings applied, deletions)
   };
