@@ -176,7 +176,16 @@ void DemScene::build() {
   std::string warning;
   if (case_.time.mode == "fixed") {
     dt_ = case_.time.dt;
-    warning = dem::check_time_step(dt_, rep);  // refuses a dt above the stability limit
+    try {
+      warning = dem::check_time_step(dt_, rep);  // refuses a dt above the stability limit
+    } catch (const InputError& e) {
+      // Say what the limit assumes and how to change it (the estimate is for an assumed pack).
+      throw InputError(std::string(e.what()) + "\nThis limit assumes " + fmt("%g", opt.coordination) +
+                       " contacts per grain at a typical overlap of " + fmt("%.3g", 100 * opt.overlap_ratio) +
+                       "% of the mean radius (time.expected_overlap; when 0, from the largest cohesion and servo "
+                       "stress of the stages). If the scene's overlaps are smaller, lower time.expected_overlap, or "
+                       "use time.mode: adaptive to take the step from the actual contacts as the run goes.");
+    }
   } else {
     dt_ = rep.recommended;
   }
