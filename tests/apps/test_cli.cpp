@@ -5,6 +5,8 @@
 // ctest label (tests/CMakeLists.txt): end-to-end runs of the softsand program.
 TEST_SUITE_BEGIN("apps");
 
+#include "cli_test_util.hpp"
+
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -23,48 +25,13 @@ namespace {
 const std::string kExe = SOFTSAND_EXE;
 const fs::path kSrc = SOFTSAND_SOURCE;
 
-// 'text' for the shell (built with append: g++ 12 warns falsely on "literal" + string).
-std::string quote(const std::string& text) {
-  std::string q(1, '\'');
-  q.append(text);
-  q.push_back('\'');
-  return q;
-}
+using softsand::test::has;
+using softsand::test::quote;
+using softsand::test::Result;
+using softsand::test::slurp;
 
-struct Result {
-  int code;
-  std::string output;  // stdout and stderr
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = quote(kExe) + " " + args + " 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe.get())) out += buf.data();
-  const int status = pclose(pipe.release());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-fs::path scratch(const std::string& name) {
-  // Appended (g++ 12 warns falsely on literal + string); the process id in the name: other
-  // checkouts may run the same tests at the same time.
-  std::string leaf = "softsand_cli_";
-  leaf.append(name).append("_").append(std::to_string(::getpid()));
-  const fs::path d = fs::temp_directory_path() / leaf;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+Result run(const std::string& args) { return softsand::test::run_program(kExe, args); }
+fs::path scratch(const std::string& name) { return softsand::test::scratch("softsand_cli_", name); }
 
 const fs::path kMini = kSrc / "tests" / "cases" / "ucs_mini.yaml";
 

@@ -6,6 +6,8 @@
 // ctest label (tests/CMakeLists.txt): end-to-end runs of the softsand program.
 TEST_SUITE_BEGIN("apps");
 
+#include "cli_test_util.hpp"
+
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -27,47 +29,13 @@ const fs::path kSrc = SOFTSAND_SOURCE;
 const fs::path kMini = kSrc / "tests" / "cases" / "ucs_mini.yaml";
 const fs::path kFluidMini = kSrc / "tests" / "cases" / "heleshaw_mini.yaml";
 
-std::string quote(const std::string& text) {
-  std::string q(1, '\'');
-  q.append(text);
-  q.push_back('\'');
-  return q;
-}
+using softsand::test::quote;
+using softsand::test::Result;
+using softsand::test::shell;
+using softsand::test::slurp;
 
-struct Result {
-  int code;
-  std::string output;  // stdout and stderr
-};
-
-// Runs a shell command line (stdout and stderr captured) and returns its exit code.
-Result shell(const std::string& cmd) {
-  const std::string full = cmd + " 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(full.c_str(), "r"), pclose);
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe.get())) out += buf.data();
-  const int status = pclose(pipe.release());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-Result run(const std::string& args) { return shell(quote(kExe) + " " + args); }
-
-fs::path scratch(const std::string& name) {
-  // Per process: test runs of other checkouts on the same machine share /tmp.
-  std::string leaf = "softsand_input_";
-  leaf.append(std::to_string(::getpid())).append("_").append(name);
-  const fs::path d = fs::temp_directory_path() / leaf;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+Result run(const std::string& args) { return softsand::test::run_program(kExe, args); }
+fs::path scratch(const std::string& name) { return softsand::test::scratch("softsand_input_", name); }
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 

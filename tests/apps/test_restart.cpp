@@ -12,6 +12,8 @@
 #include <doctest/doctest.h>
 // ctest label (tests/CMakeLists.txt): end-to-end runs of the softsand program.
 TEST_SUITE_BEGIN("apps");
+
+#include "cli_test_util.hpp"
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -29,49 +31,19 @@ using softsand::Checkpoint;
 
 namespace {
 
-std::string quote(const std::string& text) {
-  std::string q(1, '\'');
-  q.append(text);
-  q.push_back('\'');
-  return q;
-}
-
-struct Result {
-  int code;
-  std::string output;
-};
+using softsand::test::has;
+using softsand::test::quote;
+using softsand::test::Result;
+using softsand::test::slurp;
 
 // `env` is put before the command (e.g. "SOFTSAND_TEST_INTERRUPT_AT=compact:200").
 Result run(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + (env.empty() ? "" : " ") + quote(SOFTSAND_EXE) + " " + args + " 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe.get())) out += buf.data();
-  const int status = pclose(pipe.release());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return softsand::test::run_program(SOFTSAND_EXE, args, env);
 }
 
 std::string at(const std::string& stage_step) { return "SOFTSAND_TEST_INTERRUPT_AT=" + stage_step; }
 
-fs::path scratch(const std::string& name) {
-  // The process id in the name: other checkouts may run the same tests at the same time.
-  std::string leaf = "softsand_restart_";
-  leaf.append(name).append("_").append(std::to_string(::getpid()));
-  const fs::path d = fs::temp_directory_path() / leaf;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+fs::path scratch(const std::string& name) { return softsand::test::scratch("softsand_restart_", name); }
 
 nlohmann::json summary(const fs::path& dir) { return nlohmann::json::parse(slurp(dir / "summary.json")); }
 

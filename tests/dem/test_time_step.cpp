@@ -6,6 +6,8 @@
 #include "dem_test_util.hpp"
 
 #include <doctest/doctest.h>
+// ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
+TEST_SUITE_BEGIN("unit");
 #include <tbb/task_arena.h>
 
 #include <cmath>
