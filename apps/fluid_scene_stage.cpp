@@ -4,6 +4,7 @@
 #include "apps/fluid_stage.hpp"
 
 #include "apps/text_format.hpp"
+#include "coupling/fracture_pattern.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/signals.hpp"
@@ -35,6 +36,30 @@ Diameters diameters(const dem::DemSystem& sys, const DemCase& c) {
     d.mean = c.particles.insert->diameter.mean;
   }
   return d;
+}
+
+// Where the fracture pattern is measured from, on the slice grid: the axis of the inlet (the
+// boundary of the stage's first pressure control, when it is a cylinder along z; otherwise
+// the grid's centre), its radius, the distance from the axis to the nearest side of the grid
+// (the cell radius), and spurs shorter than a mean grain radius.
+coupling::PatternFrame pattern_frame(const FluidSpec& fluid, const FluidStageSpec& stage,
+                                     const coupling::FractureGrid& g, double mean_diameter) {
+  const double hx = (g.hi.x() - g.lo.x()) / g.n[0], hy = (g.hi.y() - g.lo.y()) / g.n[1];
+  double cx = 0.5 * (g.lo.x() + g.hi.x()), cy = 0.5 * (g.lo.y() + g.hi.y()), r_inlet = 0;
+  if (!stage.pressures.empty())
+    for (const FluidBoundarySpec& b : fluid.boundaries)
+      if (b.name == stage.pressures.front().boundary && b.inside && b.inside->kind == "cylinder" && b.inside->axis == 2) {
+        cx = b.inside->centre.x();
+        cy = b.inside->centre.y();
+        r_inlet = b.inside->radius;
+      }
+  coupling::PatternFrame f;
+  f.centre_i = (cx - g.lo.x()) / hx - 0.5;  // cell i has its centre at lo + (i + 1/2) h
+  f.centre_j = (cy - g.lo.y()) / hy - 0.5;
+  f.inlet_radius = r_inlet / hx;
+  f.cell_radius = std::max(1.0, std::min({cx - g.lo.x(), g.hi.x() - cx, cy - g.lo.y(), g.hi.y() - cy}) / hx);
+  f.min_branch_cells = std::max(1, static_cast<int>(std::lround(0.5 * mean_diameter / hx)));
+  return f;
 }
 
 }  // namespace
@@ -262,6 +287,19 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
     entry["open_clusters_before"] = a.clusters_before;
     entry["open_clusters_after"] = a.clusters_after;
     entry["largest_open_cluster_cells"] = a.largest_after;
+    // The shape of the opened region (coupling/fracture_pattern.hpp).
+    const coupling::PatternFrame frame =
+        pattern_frame(fl.spec(), s.fluid, fl.spec().fracture->grid, diameters(*sys_, case_).mean);
+    const coupling::FracturePattern pat = coupling::measure_pattern(
+        coupling::opened_region(fl.fracture_baseline(), after, static_cast<int>(std::lround(frame.centre_i)),
+                                static_cast<int>(std::lround(frame.centre_j)), fl.spec().fracture->grid.min_cluster),
+        after.nx, after.ny, frame);
+    entry["fracture_branches"] = pat.branches;
+    entry["fracture_tips"] = pat.tips;
+    entry["fracture_junctions"] = pat.junctions;
+    entry["fracture_radial_reach"] = pat.radial_reach;
+    entry["fracture_angular_coverage"] = pat.angular_coverage;
+    entry["fracture_dimension"] = pat.dimension;
     if (!ctx.dry) {
       const std::string png = "fracture_" + s.name + ".png";
       coupling::write_fracture_png(ctx.dir / png, after, &fl.fracture_baseline(), fl.spec().fracture->image_scale);
@@ -290,7 +328,8 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   if (ctx.summary) {
     nlohmann::json& top = *ctx.summary;
     for (const char* key : {"inlet_pressure_pa", "inflow_rate_m3s", "outflow_rate_m3s", "fracture_area_cells",
-                            "fracture_area_m2"})
+                            "fracture_area_m2", "fracture_branches", "fracture_tips", "fracture_radial_reach",
+                            "fracture_angular_coverage", "fracture_dimension"})
       if (entry.contains(key)) top[key] = entry[key];
     top["sigma_pa"] = entry["sigma_pa_before"];
   }

@@ -200,19 +200,45 @@ double box_counting_dimension(const Mask& m, const Image& im) {
 
 }  // namespace
 
-Mask opened_region(const FractureSlice& before, const FractureSlice& after) {
-  if (before.nx != after.nx || before.ny != after.ny || before.cls.size() != after.cls.size())
+Mask opened_region(const FractureSlice& before, const FractureSlice& after, int centre_i, int centre_j,
+                   int min_piece) {
+  if (before.nx != after.nx || before.ny != after.ny || before.cls.size() != after.cls.size() ||
+      after.cls.size() != std::size_t(after.nx) * std::size_t(after.ny))
     throw InputError("fracture pattern: the slices before and after injection are of different grids");
   const Image im{after.nx, after.ny};
-  std::vector<std::uint8_t> open(after.cls.size(), 0);
-  for (std::size_t q = 0; q < open.size(); ++q) open[q] = after.cls[q] == CellClass::open_fluid;
+  const std::size_t n = after.cls.size();
+  auto open = [](const FractureSlice& sl, std::size_t q) { return sl.cls[q] == CellClass::open_fluid; };
+  // The borehole: the open cluster of the slice before injection that holds the centre.
+  std::vector<std::uint8_t> was_open(n, 0);
+  for (std::size_t q = 0; q < n; ++q) was_open[q] = open(before, q);
+  std::vector<int> before_label;
+  label_components(was_open, im, before_label);
+  const int hole = im.inside(centre_i, centre_j) ? before_label[im.at(centre_i, centre_j)] : -1;
+  // What opened (open now, not before) and what is left of the borehole, joined.
+  std::vector<std::uint8_t> grown(n, 0), is_new(n, 0);
+  for (std::size_t q = 0; q < n; ++q) is_new[q] = open(after, q) && !was_open[q];
+  // Opened pieces of min_piece cells or fewer are the jitter of grains at the pore walls.
+  std::vector<int> new_label;
+  const int pieces = label_components(is_new, im, new_label);
+  std::vector<int> piece_cells(pieces, 0);
+  for (std::size_t q = 0; q < n; ++q)
+    if (new_label[q] >= 0) ++piece_cells[new_label[q]];
+  for (std::size_t q = 0; q < n; ++q) {
+    is_new[q] = is_new[q] && piece_cells[new_label[q]] > min_piece;
+    grown[q] = is_new[q] || (hole >= 0 && before_label[q] == hole && open(after, q));
+  }
   std::vector<int> label;
-  const int k = label_components(open, im, label);
-  std::vector<std::uint8_t> grew(k, 0);
-  for (std::size_t q = 0; q < open.size(); ++q)
-    if (open[q] && before.cls[q] != CellClass::open_fluid) grew[label[q]] = 1;
-  Mask region(open.size(), 0);
-  for (std::size_t q = 0; q < open.size(); ++q) region[q] = open[q] && grew[label[q]];
+  const int k = label_components(grown, im, label);
+  std::vector<std::uint8_t> has_new(k, 0), has_hole(k, 0);
+  for (std::size_t q = 0; q < n; ++q) {
+    if (label[q] < 0) continue;
+    if (is_new[q]) has_new[label[q]] = 1;
+    if (hole >= 0 && before_label[q] == hole) has_hole[label[q]] = 1;
+  }
+  // Without a borehole at the centre every opened piece counts; with one, those grown from it.
+  Mask region(n, 0);
+  for (std::size_t q = 0; q < n; ++q)
+    region[q] = label[q] >= 0 && has_new[label[q]] && (hole < 0 || has_hole[label[q]]);
   return region;
 }
 
@@ -278,7 +304,7 @@ FracturePattern measure_pattern(const Mask& region, int nx, int ny, const Patter
       ++out.region_cells;
       const double dx = i - f.centre_i, dy = j - f.centre_j, r = std::hypot(dx, dy);
       reach = std::max(reach, r);
-      if (r > 2 * f.inlet_radius && r > 0) {
+      if (r > f.inlet_radius + f.min_branch_cells && r > 0) {
         const double deg = std::atan2(dy, dx) * 180.0 / std::numbers::pi;
         const double half = 0.5 / r * 180.0 / std::numbers::pi;  // half the cell's angular width
         for (int k = int(std::floor(deg - half)); k <= int(std::floor(deg + half)); ++k) sector[((k % 360) + 360) % 360] = 1;

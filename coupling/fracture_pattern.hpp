@@ -4,9 +4,12 @@
 // The paper's second finding is about this shape (consolidated packs fracture in branched
 // patterns, weak ones widen the borehole); its fracture area alone cannot tell the two apart.
 //
-// The opened region: the open clusters of the slice after injection (fracture_area.hpp) that
-// hold at least one cell not open before. It includes the borehole it grew from; isolated
-// pores that did not change are left out.
+// The opened region: the cells open after injection (fracture_area.hpp) that were not open
+// before, in pieces of more than min_piece cells (smaller ones are grains jittering at the
+// pore walls; the default is the fracture grid's cluster size), joined to what is left of the borehole they grew from (the open cluster of the
+// slice before injection that holds the inlet's centre), keeping the pieces that touch the
+// borehole. Pores that opened or widened elsewhere, and the open space outside the cell, are
+// left out; a slice where nothing opened has an empty region (all measures zero).
 //
 // Measures, all on the slice grid (cells, x fastest):
 //   tips, branches  from the skeleton of the region (Zhang & Suen 1984 thinning, then the
@@ -20,9 +23,9 @@
 //                   branch and 0 tips, a ring 1 and 0, a star of N >= 3 arms N and N.
 //   radial_reach    largest centre distance of a region cell over the cell radius.
 //   angular_coverage fraction of the 360 one-degree sectors around the centre that the
-//                   region's cells beyond twice the inlet radius overlap (each cell spans
-//                   the angle of its width at its distance): 1 for a borehole widened to more
-//                   than twice its radius, about the arms' angular width for fingers.
+//                   region's cells farther than the inlet radius plus min_branch_cells
+//                   overlap (each cell spans the angle of its width at its distance): 1 for
+//                   a borehole widened all round, about the arms' angular width for fingers.
 //   dimension       box-counting dimension: slope of log N(s) against log(1/s) over box sizes
 //                   s = 1, 2, 4, ... up to a quarter of the region's extent (about 2 for a
 //                   filled disc, 1 for a thin line; 0 when the region is too small to fit).
@@ -38,7 +41,7 @@ namespace softsand::coupling {
 // Where the pattern is measured from, in slice cells (cell (i, j) has its centre at (i, j)).
 struct PatternFrame {
   double centre_i = 0, centre_j = 0;  // inlet axis
-  double inlet_radius = 0;            // cells: sectors count region cells beyond twice this
+  double inlet_radius = 0;            // cells (see angular_coverage)
   double cell_radius = 1;             // cells: the Hele-Shaw cell (the reach is relative to it)
   int min_branch_cells = 4;           // shorter spurs are removed (about half a grain)
 };
@@ -56,8 +59,10 @@ struct FracturePattern {
 // Binary image helpers (value 1 = in the region), nx * ny cells, x fastest.
 using Mask = std::vector<std::uint8_t>;
 
-// The opened region of a measured slice pair (see above). Throws InputError on mismatched slices.
-Mask opened_region(const FractureSlice& before, const FractureSlice& after);
+// The opened region of a measured slice pair (see above); (centre_i, centre_j) is the cell of
+// the inlet's axis. Throws InputError on mismatched slices.
+Mask opened_region(const FractureSlice& before, const FractureSlice& after, int centre_i, int centre_j,
+                   int min_piece = 10);
 
 // Zhang-Suen skeleton of a mask (1-cell wide, 8-connected, connectivity kept).
 Mask skeleton(const Mask& m, int nx, int ny);

@@ -118,6 +118,23 @@ TEST_CASE("heleshaw: miniature injection keeps grains in, balances mass, fractur
   MESSAGE("fracture area: " << a_low << " cells at 1 kPa, " << a_high << " cells at 10 kPa");
   CHECK(a_low == 0);
   CHECK(a_high > 10);
+  // The shape of what opened (coupling/fracture_pattern.hpp): nothing at 1 kPa; at 10 kPa a
+  // region reaching past the inlet, with at least one branch.
+  const nlohmann::json sl = summary(low), sh = summary(high);
+  for (const char* k : {"fracture_branches", "fracture_tips", "fracture_radial_reach", "fracture_angular_coverage",
+                        "fracture_dimension"}) {
+    CHECK_MESSAGE(sl.contains(k), "summary lacks " << k);
+    CHECK_MESSAGE(sh.contains(k), "summary lacks " << k);
+  }
+  CHECK(sl["fracture_branches"] == 0);
+  CHECK(sl["fracture_radial_reach"] == 0.0);
+  CHECK(sh["fracture_branches"].get<int>() >= 1);
+  CHECK(sh["fracture_radial_reach"].get<double>() > 0);
+  CHECK(sh["fracture_radial_reach"].get<double>() <= 1.5);
+  CHECK(sh["fracture_angular_coverage"].get<double>() > 0);
+  MESSAGE("pattern at 10 kPa: " << sh["fracture_branches"] << " branches, " << sh["fracture_tips"] << " tips, reach "
+                                << sh["fracture_radial_reach"] << ", coverage " << sh["fracture_angular_coverage"]
+                                << ", dimension " << sh["fracture_dimension"]);
   // Darcy below fracture: the inflow is proportional to the pressure; at 10 kPa the pack
   // has opened, so the inflow grows at least in proportion.
   const double q_low = summary(low)["inflow_rate_m3s"], q_high = summary(high)["inflow_rate_m3s"];
@@ -158,7 +175,8 @@ TEST_CASE("heleshaw: miniature injection keeps grains in, balances mass, fractur
               "' --set stages.3.pressures.0.value=10kPa --threads 2 --out '" + (out / "resumed").string() + "'") == 0);
   CHECK(slurp(out / "resumed" / "fluid_inject.csv") == csv);
   const nlohmann::json rs = summary(out / "resumed");
-  for (const char* k : {"fracture_area_cells", "inflow_rate_m3s", "outflow_rate_m3s", "inlet_pressure_pa"})
+  for (const char* k : {"fracture_area_cells", "inflow_rate_m3s", "outflow_rate_m3s", "inlet_pressure_pa",
+                        "fracture_branches", "fracture_tips", "fracture_dimension"})
     CHECK_MESSAGE(rs[k] == hs[k], k);
   fs::remove_all(out);
 }

@@ -4,6 +4,7 @@
 // ctest label (tests/CMakeLists.txt); slow validation cases carry "physics" instead.
 TEST_SUITE_BEGIN("unit");
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -135,21 +136,32 @@ TEST_CASE("fracture pattern - a thin line has dimension 1, an empty mask measure
   CHECK(z.dimension == 0);
 }
 
-TEST_CASE("fracture pattern - the opened region keeps grown clusters and drops unchanged pores") {
+TEST_CASE("fracture pattern - the opened region is what grew from the borehole") {
   FractureSlice before, after;
   before.nx = after.nx = 20;
   before.ny = after.ny = 1;
   before.cls.assign(20, CellClass::grain);
-  // Before: a borehole (cells 0-3) and a pore (cells 10-12). After: the borehole grew to 0-6.
+  // Before: a borehole (cells 0-3) and a pore (cells 10-12). After: the borehole grew to 0-6,
+  // the pore to 10-13, and cells 16-18 opened on their own.
   for (int i : {0, 1, 2, 3, 10, 11, 12}) before.cls[i] = CellClass::open_fluid;
   after.cls = before.cls;
-  for (int i : {4, 5, 6}) after.cls[i] = CellClass::open_fluid;
-  const Mask r = opened_region(before, after);
+  for (int i : {4, 5, 6, 13, 16, 17, 18}) after.cls[i] = CellClass::open_fluid;
+  const Mask r = opened_region(before, after, 1, 0, 2);
   for (int i = 0; i < 20; ++i) CHECK(r[i] == (i <= 6 ? 1 : 0));
+  // Nothing opened: an empty region, though the borehole is there.
+  const Mask none = opened_region(before, before, 1, 0, 2);
+  CHECK(std::count(none.begin(), none.end(), 1) == 0);
+  // No borehole at the centre (cell 8 is grain): every opened piece counts, but not what
+  // was open before (the pore's one new cell, 13, is below the piece size).
+  const Mask all = opened_region(before, after, 8, 0, 2);
+  for (int i = 0; i < 20; ++i) CHECK(all[i] == ((i >= 4 && i <= 6) || (i >= 16 && i <= 18) ? 1 : 0));
+  // Pieces of min_piece cells or fewer are jitter: with 3, nothing opened.
+  const Mask jitter = opened_region(before, after, 1, 0, 3);
+  CHECK(std::count(jitter.begin(), jitter.end(), 1) == 0);
   FractureSlice other = after;
   other.nx = 10;
   other.ny = 2;
-  CHECK_THROWS_AS(opened_region(before, other), InputError);
+  CHECK_THROWS_AS(opened_region(before, other, 1, 0, 2), InputError);
 }
 
 TEST_CASE("fracture pattern - bad input and the displaced-grain count") {
