@@ -2,6 +2,8 @@
 // Shared helpers of the DEM tests: the LIGGGHTS reference numbers and small scenes.
 #include "dem/collision_recorder.hpp"
 #include "dem/dem_system.hpp"
+#include "dem/insertion.hpp"
+#include "core/rng.hpp"
 
 #include <cstdlib>
 #include <fstream>
@@ -63,6 +65,32 @@ inline Domain box_domain(double half) {
   d.lo = Vec3::Constant(-half);
   d.hi = Vec3::Constant(half);
   return d;
+}
+
+// A cohesive pack (Ch = 2e5 Pa) settling under gravity on a floor below a servo lid, periodic
+// in x and y, with random initial speeds: the scene of the determinism and restart tests.
+inline DemSystem walled_scene(Index n, double dt = 4e-6) {
+  Domain d;
+  d.lo = Vec3(0, 0, -0.001);
+  d.hi = Vec3(0.016, 0.016, 0.045);
+  d.periodic = {true, true, false};
+  DemSettings st;
+  st.dt = dt;
+  st.gravity = true;
+  DemSystem s(d, paper_material(0.3, 0.5, 2e5), st);
+  s.add_wall(Wall::plane(Vec3::Zero(), Vec3::UnitZ()));
+  s.add_wall(Wall::plane(Vec3(0, 0, 0.041), -Vec3::UnitZ()).with_servo({0.5, 0.05, 0.1}));
+  InsertionSpec ins;
+  ins.region = Region::box(Vec3(0, 0, 0.0), Vec3(0.016, 0.016, 0.040));
+  ins.count = n;
+  ins.size = SizeDistribution::paper();
+  ins.seed = 3;
+  insert_particles(s, ins);
+  const CounterRng rng(5, 1);
+  ParticleStore& p = s.particles_mut();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int a = 0; a < 3; ++a) p.v[i][a] = 0.05 * (2 * rng.uniform(3 * p.id[i] + a) - 1);
+  return s;
 }
 
 using softsand::dem::CollisionRecorder;

@@ -42,29 +42,7 @@ DemSystem gas(double e, double mu, double side, Index n, double dt, double speed
 }
 
 // A cohesive settling scene with walls: periodic in x and y, floor, servo lid, gravity.
-DemSystem walled_scene(Index n) {
-  Domain d;
-  d.lo = Vec3(0, 0, -0.001);
-  d.hi = Vec3(0.016, 0.016, 0.045);
-  d.periodic = {true, true, false};
-  DemSettings st;
-  st.dt = 4e-6;
-  st.gravity = true;
-  DemSystem s(d, test::paper_material(0.3, 0.5, 2e5), st);
-  s.add_wall(Wall::plane(Vec3::Zero(), Vec3::UnitZ()));
-  s.add_wall(Wall::plane(Vec3(0, 0, 0.041), -Vec3::UnitZ()).with_servo({0.5, 0.05, 0.1}));
-  InsertionSpec ins;
-  ins.region = Region::box(Vec3(0, 0, 0.0), Vec3(0.016, 0.016, 0.040));
-  ins.count = n;
-  ins.size = SizeDistribution::paper();
-  ins.seed = 3;
-  insert_particles(s, ins);
-  const CounterRng rng(5, 1);
-  ParticleStore& p = s.particles_mut();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (int a = 0; a < 3; ++a) p.v[i][a] = 0.05 * (2 * rng.uniform(3 * p.id[i] + a) - 1);
-  return s;
-}
+using test::walled_scene;
 
 template <class T>
 bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {

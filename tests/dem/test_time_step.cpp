@@ -19,30 +19,8 @@ using namespace softsand::dem;
 
 namespace {
 
-// A cohesive settling pack with a floor and a servo lid (as the determinism test of test_system).
-DemSystem settling_pack(Index n, double dt) {
-  Domain d;
-  d.lo = Vec3(0, 0, -0.001);
-  d.hi = Vec3(0.016, 0.016, 0.045);
-  d.periodic = {true, true, false};
-  DemSettings st;
-  st.dt = dt;
-  st.gravity = true;
-  DemSystem s(d, test::paper_material(0.3, 0.5, 2e5), st);
-  s.add_wall(Wall::plane(Vec3::Zero(), Vec3::UnitZ()));
-  s.add_wall(Wall::plane(Vec3(0, 0, 0.041), -Vec3::UnitZ()).with_servo({0.5, 0.05, 0.1}));
-  InsertionSpec ins;
-  ins.region = Region::box(Vec3(0, 0, 0.0), Vec3(0.016, 0.016, 0.040));
-  ins.count = n;
-  ins.size = SizeDistribution::paper();
-  ins.seed = 3;
-  insert_particles(s, ins);
-  const CounterRng rng(5, 1);
-  ParticleStore& p = s.particles_mut();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (int a = 0; a < 3; ++a) p.v[i][a] = 0.05 * (2 * rng.uniform(3 * p.id[i] + a) - 1);
-  return s;
-}
+// The cohesive settling pack of the determinism tests (dem_test_util.hpp).
+DemSystem settling_pack(Index n, double dt) { return test::walled_scene(n, dt); }
 
 bool same_doubles(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
