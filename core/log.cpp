@@ -43,11 +43,7 @@ void Log::file_only(const std::string& message) {
   std::fputc('\n', file_);
   std::fflush(file_);
 }
-// A message that already carries the prefix (texts built for reports start with it) is not
-// prefixed twice.
-void Log::warn(const std::string& message) {
-  write(message.rfind("warning: ", 0) == 0 ? message : "warning: " + message);
-}
+void Log::warn(const std::string& message) { write("warning: " + message); }
 
 void Log::progress(const std::string& stage, double t, double t_end, long long steps) {
   const auto now = std::chrono::steady_clock::now();
