@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 packages=(
   cmake g++ make pkg-config git
   libeigen3-dev libtbb-dev libhdf5-dev libvtk9-dev libyaml-cpp-dev doctest-dev nlohmann-json3-dev
-  gnuplot-nox
+  gnuplot-nox python3
 )
 missing=()
 for p in "${packages[@]}"; do

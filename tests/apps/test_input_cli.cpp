@@ -230,7 +230,8 @@ TEST_CASE("sweep: a sweep whose runs failed exits non-zero and names them") {
 }
 
 TEST_CASE("scripts/heleshaw_sweep.py: exact folder names and exit codes 1 for failed runs and 2 for usage") {
-  if (shell("python3 --version").code != 0) return;  // the script needs python3
+  // scripts/setup.sh installs python3; without it this test must fail, not pass unrun.
+  REQUIRE_MESSAGE(shell("python3 --version").code == 0, "python3 is missing (scripts/setup.sh installs it)");
   const fs::path d = scratch("hs_script");
   // A stand-in for softsand that records its arguments and fails: every preparation fails.
   write(d / "fake.sh", "#!/bin/sh\necho \"$@\" >> " + (d / "args.txt").string() + "\nexit 3\n");
