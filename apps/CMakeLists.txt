@@ -20,6 +20,8 @@ add_library(softsand_app STATIC
   bench.cpp
   plot.cpp
   sweep.cpp
+  sweep_common.cpp
+  sweep_heleshaw.cpp
   verify.cpp
   verify_stability.cpp
   verify_coupled_studies.cpp

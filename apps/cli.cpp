@@ -44,15 +44,25 @@ coupled_permeability, coupled_settling, coupled_stiff, stability_dem, stability_
 Exit code 1 when an order misses its expected value or a silent failure was found.
 )";
   if (topic == "sweep")
-    return R"(usage: softsand sweep SWEEP.yaml [--out DIR] [--overwrite] [--threads N]
+    return R"(usage: softsand sweep SWEEP.yaml [--out DIR] [--overwrite | --resume] [--threads N]
 
-Runs a case over lists of lateral piston forces and cohesions (the paper's UCS against
-Ch*Phi_c study). The leading `shared_stages` stages run once per force and every cohesion
-continues from their checkpoint. Writes sweep.csv (F_lat, Ch, phi, z_c, Phi_c, Sigma, UCS,
-strain at peak, status), sweep.json with the fitted power law UCS = a (Ch Phi_c)^b, and the
-plots ucs_vs_ch.png and ucs_vs_ch_phic.png. Each run keeps its own folder.
-Exit code 0 only when every run gave a UCS; otherwise the failed runs are named and the
-code is 3 when one became unstable, else 2.
+Runs a case over two lists of values; the sweep file says which study:
+* `lateral_force` and `cohesion` (the paper's UCS against Ch*Phi_c study): the leading
+  `shared_stages` stages run once per force and every cohesion continues from their
+  checkpoint. Writes sweep.csv (F_lat, Ch, phi, z_c, Phi_c, Sigma, UCS, strain at peak,
+  status), sweep.json with the fitted power law UCS = a (Ch Phi_c)^b, and the plots
+  ucs_vs_ch.png and ucs_vs_ch_phic.png.
+* `cohesion` and `inlet_pressure` (the paper's fluid-driven fracture study): one
+  preparation per cohesion (the leading `shared_stages` stages; with `equal_sigma`, the
+  piston force is tuned per cohesion until the pack's Sigma is the target), every inlet
+  pressure continues from its checkpoint. Writes sweep.csv (Ch, F_lat, Sigma, p_i, p_i/Sigma,
+  fracture area and pattern measures, flow), sweep.json, fracture_montage.png (the fracture
+  patterns, pressure increasing left to right, cohesion top to bottom) and a plot of each
+  measure against p_i/Sigma (and against the UCS, with `ucs_fit`).
+Each run keeps its own folder. --resume continues an interrupted sweep in its --out folder:
+finished runs are kept, the others run again from their preparation.
+Exit code 0 only when every run gave a result; otherwise the failed runs are named and the
+code is 3 when one became unstable, else 2 (130 when interrupted).
 )";
   if (topic == "check")
     return R"(usage: softsand check CASE.yaml [--set path.to.key=value ...]
@@ -158,6 +168,9 @@ Options parse_command_line(int argc, char** argv) {
                          "] on this machine (at most 4 per core, at least 64), got '" + v + "'");
     } else if (a == "--overwrite") {
       o.overwrite = true;
+    } else if (a == "--resume") {
+      if (o.command != "sweep") throw InputError("--resume is an option of softsand sweep only");
+      o.resume = true;
     } else if (a == "--json") {
       o.json = true;
     } else if (a == "--quick") {

@@ -15,6 +15,7 @@ struct Options {
   std::vector<std::string> overrides;  // --set path=value
   int threads = 0;                     // 0: all cores
   bool overwrite = false;
+  bool resume = false;  // sweep: continue an earlier sweep folder, keeping its finished runs
   bool json = false;
   bool quick = false;
   std::vector<std::string> positional;  // e.g. bench target

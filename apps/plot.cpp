@@ -12,14 +12,36 @@ namespace softsand::app {
 namespace fs = std::filesystem;
 
 namespace {
-// Quotes a text for a gnuplot string literal.
+// Quotes a text for a gnuplot string literal (a line break becomes gnuplot's \n).
 std::string gq(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
     if (c == '"' || c == '\\') out += '\\';
     out += c;
   }
   return out + "\"";
+}
+
+// Runs a gnuplot script that writes `tmp_png`; moves it to `png` on success.
+bool run_gnuplot(const std::string& script, const fs::path& tmp_png, const fs::path& png, std::string* why) {
+  FILE* gp = popen("gnuplot 2>/dev/null", "w");
+  bool ok = gp != nullptr;
+  if (gp) {
+    ok = std::fputs(script.c_str(), gp) >= 0;
+    ok = (pclose(gp) == 0) && ok;
+  }
+  std::error_code ec;
+  if (!ok || !fs::exists(tmp_png)) {
+    fs::remove(tmp_png, ec);
+    if (why) *why = "gnuplot failed to draw " + png.string();
+    return false;
+  }
+  commit_file(tmp_png, png);
+  return true;
 }
 }  // namespace
 
@@ -53,21 +75,45 @@ bool write_png_plot(const fs::path& png, const PlotSpec& spec, std::string* why)
               spec.series[k].style + " lw 2 title " + gq(spec.series[k].title);
   }
   script += "\n";
-  FILE* gp = popen("gnuplot 2>/dev/null", "w");
-  bool ok = gp != nullptr;
-  if (gp) {
-    ok = std::fputs(script.c_str(), gp) >= 0;
-    ok = (pclose(gp) == 0) && ok;
-  }
+  const bool ok = run_gnuplot(script, tmp_png, png, why);
   std::error_code ec;
   fs::remove(data, ec);
-  if (!ok || !fs::exists(tmp_png)) {
-    fs::remove(tmp_png, ec);
-    if (why) *why = "gnuplot failed to draw " + png.string();
+  return ok;
+}
+
+bool write_png_montage(const fs::path& png, const MontageSpec& spec, std::string* why) {
+  if (spec.rows < 1 || spec.cols < 1 || spec.tiles.size() != std::size_t(spec.rows) * std::size_t(spec.cols)) {
+    if (why) *why = "montage " + png.string() + ": the tiles do not fill the grid";
     return false;
   }
-  commit_file(tmp_png, png);
-  return true;
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    if (why) *why = "gnuplot is not installed (apt-get install gnuplot-nox); no PNG written";
+    return false;
+  }
+  const fs::path tmp_png = temporary_name(png);
+  const int w = spec.cols * spec.tile_pixels + 120, h = spec.rows * (spec.tile_pixels + 60) + 60;
+  std::string script = "set terminal pngcairo size " + std::to_string(w) + "," + std::to_string(h) +
+                       " noenhanced font 'Sans,10'\n";
+  script += "set output " + gq(tmp_png.string()) + "\n";
+  script += "set multiplot layout " + std::to_string(spec.rows) + "," + std::to_string(spec.cols) + " title " +
+            gq(spec.title) + " font 'Sans,13'\n";
+  script += "unset key\nunset tics\nunset border\nset size ratio -1\n";
+  for (int r = 0; r < spec.rows; ++r)
+    for (int c = 0; c < spec.cols; ++c) {
+      const MontageTile& t = spec.tiles[std::size_t(r) * std::size_t(spec.cols) + std::size_t(c)];
+      script += "set title " + gq(t.title) + "\nset xlabel " + gq(t.caption) + "\n";
+      script += "set ylabel " + gq(c == 0 && std::size_t(r) < spec.row_labels.size() ? spec.row_labels[std::size_t(r)] : "") +
+                "\n";
+      std::error_code ec;
+      if (!t.image.empty() && fs::is_regular_file(t.image, ec)) {
+        script += "set autoscale xy\nplot " + gq(t.image.string()) + " binary filetype=png with rgbimage\n";
+      } else {
+        script += "set xrange [0:1]\nset yrange [0:1]\nset label 1 'no result' at 0.5,0.5 center\n"
+                  "plot 2 notitle\nunset label 1\n";
+      }
+    }
+  script += "unset multiplot\n";
+  return run_gnuplot(script, tmp_png, png, why);
 }
 
 }  // namespace softsand::app

@@ -23,3 +23,23 @@ struct PlotSpec {
 bool write_png_plot(const std::filesystem::path& png, const PlotSpec& spec, std::string* why);
 
 }  // namespace softsand::app
+
+namespace softsand::app {
+
+// A grid of images (the fracture patterns of a sweep) with a title over each tile and a
+// caption under it, and a label at the left of each row. A tile without an image (a run
+// that failed) shows its caption on an empty tile.
+struct MontageTile {
+  std::filesystem::path image;  // PNG; empty or missing: an empty tile
+  std::string title, caption;
+};
+struct MontageSpec {
+  std::string title;
+  int rows = 0, cols = 0;
+  std::vector<MontageTile> tiles;       // row-major, rows * cols
+  std::vector<std::string> row_labels;  // one per row
+  int tile_pixels = 300;
+};
+bool write_png_montage(const std::filesystem::path& png, const MontageSpec& spec, std::string* why);
+
+}  // namespace softsand::app

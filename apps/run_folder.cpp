@@ -21,13 +21,14 @@ const std::regex& output_names() {
       "(particles|walls)_[0-9]+\\.vtp|fluid_slice_[0-9]+\\.vti|"
       "(stage|fluid)_[^/]+\\.csv|fracture_[^/]+\\.(png|vti)|checkpoint_[^/]+\\.h5|"
       // sweep folders
-      "sweep\\.(csv|json)|ucs_vs_ch(_phic)?\\.png|stress_strain(_norm)?_F[0-9]+\\.png");
+      "sweep\\.(csv|json)|ucs_vs_ch(_phic)?\\.png|stress_strain(_norm)?_F[0-9]+\\.png|"
+      "[a-z_]+_vs_(p_over_sigma|ucs)\\.png");
   return re;
 }
 
 // A marked sub-folder softsand made inside a sweep folder.
 bool is_run_subfolder(const std::string& name) {
-  static const std::regex re("prep_F[0-9]+|run_F[0-9]+_Ch[0-9]+");
+  static const std::regex re("prep_F[0-9]+|run_F[0-9]+_Ch[0-9]+|prep_Ch[0-9]+(_try[0-9]+)?|inject_Ch[0-9]+_p[0-9]+");
   return std::regex_match(name, re);
 }
 

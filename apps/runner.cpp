@@ -6,6 +6,8 @@
 #include "apps/restart_check.hpp"
 #include "apps/run_folder.hpp"
 #include "apps/sweep.hpp"
+#include "apps/sweep_common.hpp"
+#include "apps/sweep_heleshaw.hpp"
 #include "apps/version.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
@@ -96,10 +98,26 @@ void plot_stress_strain(const fs::path& dir, const std::string& title) {
 
 bool is_sweep_file(const std::string& file) {
   CaseFile c = CaseFile::load(file, {}, "sweep");
-  return c.root().has("lateral_force") && c.root().has("case");
+  return (c.root().has("lateral_force") || c.root().has("inlet_pressure")) && c.root().has("case");
 }
 
 int check_case(const Options& o) {
+  if (is_sweep_file(o.case_file) && is_heleshaw_sweep(o.case_file)) {
+    // A fracture sweep: validate it, then check its case at the first cohesion and pressure.
+    const HeleShawSweepSpec s = load_heleshaw_sweep(o.case_file);
+    Options base = o;
+    base.case_file = s.case_file;
+    base.overrides.push_back(s.cohesion_key + "=" + sweep_number(s.cohesions.at(0)));
+    base.overrides.push_back(s.pressure_key + "=" + sweep_number(s.pressures.at(0)));
+    if (s.equal_sigma) base.overrides.push_back(s.equal_sigma->force_key + "=" + sweep_number(s.equal_sigma->first_force));
+    std::printf("sweep %s: %zu cohesions x %zu inlet pressures over %s (a preparation of %lld stage(s) per cohesion%s)\n",
+                o.case_file.c_str(), s.cohesions.size(), s.pressures.size(), s.case_file.c_str(), s.shared_stages,
+                (s.equal_sigma ? ", repeated up to " + std::to_string(s.equal_sigma->max_preparations) +
+                                     " times for equal Sigma"
+                               : std::string())
+                    .c_str());
+    return check_case(base);
+  }
   if (is_sweep_file(o.case_file)) {
     // A sweep: validate it, then check its case at the first values of the sweep.
     const SweepSpec s = load_sweep(o.case_file);
@@ -123,7 +141,9 @@ int check_case(const Options& o) {
 int print_keys(const Options& o) {
   for (const std::string& f : o.positional) {
     // Sweep files (they name a case to vary) and case files have their own keys.
-    if (is_sweep_file(f)) {
+    if (is_sweep_file(f) && is_heleshaw_sweep(f)) {
+      load_heleshaw_sweep(f);
+    } else if (is_sweep_file(f)) {
       load_sweep(f);
     } else {
       CaseFile c = CaseFile::load(f);

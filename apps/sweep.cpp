@@ -1,5 +1,8 @@
 #include "apps/sweep.hpp"
 
+#include "apps/sweep_common.hpp"
+#include "apps/sweep_heleshaw.hpp"
+
 #include "apps/plot.hpp"
 #include "apps/dem_case.hpp"
 #include "apps/runner.hpp"
@@ -81,32 +84,20 @@ SweepSpec load_sweep(const std::string& file) {
   CaseFile cf = CaseFile::load(file, {}, "sweep");
   ConfigNode r = cf.root();
   SweepSpec s;
-  s.name = r.text("name", "sweep", "name of the sweep (output folder)");
-  const std::string rel = r.text("case", "the case file that is swept (relative to this file)");
-  s.case_file = (fs::path(file).parent_path() / rel).string();
-  {
-    std::error_code ec;
-    if (fs::equivalent(s.case_file, file, ec))
-      r.fail("case", "'" + rel + "' is this sweep file itself; a sweep's case must be a case file");
-  }
-  ConfigNode f = r.child("lateral_force", "the piston force values");
-  s.force_key = f.text("key", "key path of the piston force in the case (as for --set)");
-  s.forces = f.quantity_list("values", dim::force, Range::non_negative(), "piston forces");
+  const SweepCommonKeys k = read_common_sweep_keys(r, file);
+  s.name = k.name, s.case_file = k.case_file, s.cohesion_key = k.cohesion_key, s.cohesions = k.cohesions;
+  s.shared_stages = k.shared_stages, s.measure_stage = k.measure_stage, s.result_stage = k.result_stage;
+  ConfigNode f = r.child("lateral_force", "UCS study: the piston force values");
+  s.force_key = f.text("key", "UCS study: key path of the piston force in the case (as for --set)");
+  s.forces = f.quantity_list("values", dim::force, Range::non_negative(), "UCS study: piston forces");
   f.finish();
-  ConfigNode c = r.child("cohesion", "the cohesion values");
-  s.cohesion_key = c.text("key", "key path of the cementation stage's cohesion (as for --set)");
-  s.cohesions = c.quantity_list("values", dim::pressure, Range::non_negative(), "cohesion energy densities Ch");
-  c.finish();
-  s.shared_stages = r.integer("shared_stages", 1, Range::at_least(0),
-                              "leading stages run once per force and shared by all cohesions");
-  s.measure_stage = r.text("measure_stage", "stage whose final measurements give phi, z_c, Phi_c and Sigma");
-  s.result_stage = r.text("result_stage", "stage whose peak axial stress is the UCS");
+  const std::string& rel = k.case_as_written;
   r.finish();
   // The swept case, so that a wrong stage name is an input error here and not zeros in
   // sweep.csv after hours of runs. A sweep of a sweep (or any cycle) is refused: a case has
   // no `lateral_force`.
   CaseFile inner = CaseFile::load(s.case_file);
-  if (inner.root().has("lateral_force") || inner.root().has("cohesion"))
+  if (inner.root().has("lateral_force") || inner.root().has("cohesion") || inner.root().has("inlet_pressure"))
     r.fail("case", "'" + rel + "' is a sweep file, not a case file (a sweep cannot sweep a sweep)");
   const DemCase dc = load_dem_case(inner.root());
   std::vector<std::string> stages;
@@ -129,18 +120,7 @@ SweepSpec load_sweep(const std::string& file) {
 
 namespace {
 
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.10g", v);
-  return b;
-}
-
-const nlohmann::json* find_stage(const nlohmann::json& summary, const std::string& name) {
-  if (!summary.contains("stages")) return nullptr;
-  for (const auto& st : summary["stages"])
-    if (st.value("name", "") == name) return &st;
-  return nullptr;
-}
+std::string fmt(double v) { return sweep_number(v); }
 
 // The strain and axial stress columns of a run's stress_strain.csv (empty when absent).
 void read_curve(const fs::path& p, std::vector<double>& strain, std::vector<double>& stress) {
@@ -165,37 +145,13 @@ void read_curve(const fs::path& p, std::vector<double>& strain, std::vector<doub
   }
 }
 
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) return {};
-  try {
-    return nlohmann::json::parse(in);
-  } catch (...) {
-    return {};
-  }
-}
-
-// Runs one case invocation, turning its errors into a status so the sweep goes on.
-std::string run_one(Options o, int threads) {
-  try {
-    const int rc = run_case(o, threads);
-    if (rc == static_cast<int>(ExitCode::interrupted)) return "interrupted";
-    return rc == 0 ? "ok" : "failed";
-  } catch (const InstabilityError& e) {
-    Log::get().warn(std::string("run became unstable: ") + e.what());
-    return "unstable";
-  } catch (const InputError& e) {
-    Log::get().warn(std::string("run failed: ") + e.what());
-    return "failed";
-  }
-}
-
 }  // namespace
 
 int run_sweep(const Options& o, int threads) {
+  if (is_heleshaw_sweep(o.case_file)) return run_heleshaw_sweep(o, threads);
   const SweepSpec s = load_sweep(o.case_file);
   const fs::path dir = o.out_dir.empty() ? fs::path("runs") / s.name : fs::path(o.out_dir);
-  prepare_run_folder(dir, o.overwrite, {o.case_file});
+  prepare_sweep_folder(dir, o);
   // Stage names of the swept case (the continuations start from the last shared stage).
   CaseFile base = CaseFile::load(s.case_file, o.overrides);
   const DemCase dc = load_dem_case(base.root());
@@ -228,7 +184,7 @@ int run_sweep(const Options& o, int threads) {
       p.overwrite = false;
       p.until_stage = shared_name;
       log.info("sweep: preparation with " + fset);
-      const std::string prep_status = run_one(p, threads);
+      const std::string prep_status = run_or_keep(p, threads, o.resume, "stopped_after_stage");
       if (prep_status == "interrupted") {
         interrupted = true;
         break;
@@ -253,8 +209,8 @@ int run_sweep(const Options& o, int threads) {
       r.restart = prep_checkpoint;
       r.until_stage.clear();
       log.info("sweep: " + fset + ", " + r.overrides.back());
-      const std::string status = run_one(r, threads);
-      const nlohmann::json summary = read_json(fs::path(r.out_dir) / "summary.json");
+      const std::string status = run_or_keep(r, threads, o.resume, "completed");
+      const nlohmann::json summary = read_summary(r.out_dir);
       const nlohmann::json* m = find_stage(summary, s.measure_stage);
       const nlohmann::json* u = find_stage(summary, s.result_stage);
       nlohmann::json row{{"lateral_force_n", s.forces[fi]}, {"cohesion_pa", s.cohesions[ci]}, {"status", status},

@@ -7,8 +7,9 @@
 # 1.5 mm gap). The paper's N = 1e4 grains do not fit: 1e4 grains of 1.15 mm would cover
 # 1.4 times the cell's area in one layer; 5,800 fill it at an area fraction of ~0.8 after
 # compaction (the paper's numbers fit together only for ~0.86 mm grains and a 1/6 spacing of
-# 0.14 mm, i.e. a 670 x 670 x 11 grid). Lateral force 0.4 N per piston: ~6.5 kPa on the
-# compacted faces (~40 mm x 1.5 mm), the paper's lowest UCS confinement.
+# 0.14 mm, i.e. a 670 x 670 x 11 grid). Lateral force 1.0 N per piston: 0.4 N gave a mean
+# stress Sigma of only 2.6 kPa before injection (the force spreads over a cell twice the size
+# of heleshaw_small's), 1.0 N puts Sigma in the range of the small cases (6-11 kPa).
 #
 # The fluid: as in heleshaw_small.yaml (0.2 Pa s instead of 0.1 cP, tau = 0.6; see there).
 # Not run in CI; `softsand check cases/heleshaw_paper.yaml` prints its run time and memory.
@@ -46,7 +47,7 @@ stages:
   - name: compact
     cohesion: 0 Pa
     walls:
-      - {wall: pistons, servo: {force: 0.4 N, max_speed: 0.1 m/s}}
+      - {wall: pistons, servo: {force: 1.0 N, max_speed: 0.1 m/s}}
     until: {static: {kinetic_energy_per_grain: 1e-11 J}, max_time: 3 s}
   - name: cement
     cohesion: 1e5 Pa

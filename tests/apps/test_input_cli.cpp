@@ -1,7 +1,7 @@
 // Input the executable must refuse up front (issue 12, part B): `check` and `run` refuse the
 // same things with exit code 2 and a message naming the file, the key and the allowed range;
 // names that become paths, top-level keys, absurd values, files that are not case or particle
-// files, sweeps that fail or point at themselves, and scripts/heleshaw_sweep.py's exit codes.
+// files, sweeps that fail or point at themselves.
 #include <doctest/doctest.h>
 // ctest label (tests/CMakeLists.txt): end-to-end runs of the softsand program.
 TEST_SUITE_BEGIN("apps");
@@ -227,43 +227,6 @@ TEST_CASE("sweep: a sweep whose runs failed exits non-zero and names them") {
   CHECK(r.code == 2);
   CHECK(has(r.output, "1 run(s) failed"));
   CHECK(has(r.output, "prep_F0"));
-}
-
-TEST_CASE("scripts/heleshaw_sweep.py: exact folder names and exit codes 1 for failed runs and 2 for usage") {
-  // scripts/setup.sh installs python3; without it this test must fail, not pass unrun.
-  REQUIRE_MESSAGE(shell("python3 --version").code == 0, "python3 is missing (scripts/setup.sh installs it)");
-  const fs::path d = scratch("hs_script");
-  // A stand-in for softsand that records its arguments and fails: every preparation fails.
-  write(d / "fake.sh", "#!/bin/sh\necho \"$@\" >> " + (d / "args.txt").string() + "\nexit 3\n");
-  fs::permissions(d / "fake.sh", fs::perms::owner_all);
-  const std::string script = quote((kSrc / "scripts" / "heleshaw_sweep.py").string());
-  const std::string kase = quote(kFluidMini.string());
-  Result r = shell("python3 " + script + " " + kase + " --cohesions 123456.7 123456.8 100000 --pressures 1e3 --exe " +
-                   quote((d / "fake.sh").string()) + " --out " + quote((d / "out").string()));
-  INFO(r.output);
-  CHECK(r.code == 1);
-  CHECK(has(r.output, "3 failed"));
-  CHECK(fs::exists(d / "out" / "prep_Ch123456.7.log"));
-  CHECK(fs::exists(d / "out" / "prep_Ch123456.8.log"));
-  CHECK(fs::exists(d / "out" / "prep_Ch100000.log"));
-  CHECK(has(slurp(d / "args.txt"), "=123456.7Pa"));
-  for (const std::string& bad : {std::string("--cohesions abc --pressures 1e3"),
-                                 std::string("--cohesions nan --pressures 1e3"),
-                                 std::string("--cohesions 1e5 1e5 --pressures 1e3"),
-                                 std::string("--cohesions 1e5 --pressures 1e3 --threads 0")}) {
-    r = shell("python3 " + script + " " + kase + " " + bad + " --exe " + quote((d / "fake.sh").string()) +
-              " --out " + quote((d / "bad").string()));
-    INFO(bad, ": ", r.output);
-    CHECK(r.code == 2);
-    CHECK(!has(r.output, "Traceback"));
-  }
-  r = shell("python3 " + script + " " + kase + " --cohesions 1e5 --pressures 1e3 --exe /nonexistent --out " +
-            quote((d / "bad").string()));
-  CHECK(r.code == 2);
-  CHECK(!has(r.output, "Traceback"));
-  r = shell("python3 " + script + " " + kase + " --merge /nonexistent --out " + quote((d / "bad2").string()));
-  CHECK(r.code == 2);
-  CHECK(!has(r.output, "Traceback"));
 }
 
 TEST_CASE("input: a monolayer of grains runs to the end and reports its packing fraction") {
