@@ -5,6 +5,7 @@ softsand_add_test_exe(test_dem
   test_walls.cpp
   test_input.cpp
   test_time_step.cpp
+  test_bonds.cpp
 )
 target_link_libraries(test_dem PRIVATE softsand_dem)
 
