@@ -11,6 +11,11 @@ add_library(softsand_app STATIC
   cli.cpp
   dem_case.cpp
   dem_scene.cpp
+  dem_stage.cpp
+  scene_checkpoint.cpp
+  stage_progress.cpp
+  stage_runner.cpp
+  wall_shapes.cpp
   fluid_case.cpp
   fluid_stage.cpp
   fluid_scene_stage.cpp

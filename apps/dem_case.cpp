@@ -18,12 +18,21 @@ std::string join_names(const std::vector<std::string>& names) {
   return j.empty() ? "none" : j;
 }
 
+}  // namespace
+
 int read_axis(ConfigNode& n, std::string_view key, std::string_view def) {
   const std::string a = n.choice(key, {"x", "y", "z"}, def, "axis of the shape");
   return a == "x" ? 0 : a == "y" ? 1 : 2;
 }
 
-}  // namespace
+std::string_view stage_end_name(StageEnd kind) {
+  switch (kind) {
+    case StageEnd::quiescent: return "static";
+    case StageEnd::time: return "time";
+    case StageEnd::strain: return "strain";
+  }
+  return "?";
+}
 
 namespace {
 
@@ -106,35 +115,14 @@ dem::Material read_material(ConfigNode m) {
 WallSpec read_wall(ConfigNode w, std::size_t ntypes) {
   WallSpec s;
   s.name = w.text("name", "name used by stages to move or remove the wall");
-  s.kind = w.which_of({"plane", "rectangle", "cylinder", "octagon"}, "wall shape");
+  const std::string shape = w.which_of(wall_shape_names(), "wall shape");
+  for (const WallShapeKind& k : wall_shapes())
+    if (k.name == shape) s.shape = &k;
   s.material_type = static_cast<int>(
       w.index("material", 0, ntypes, "materials", "material type of the wall (index into materials)"));
   s.fluid_transparent = w.boolean("fluid_transparent", false, "lets fluid through (screens), grains not");
-  ConfigNode g = w.child(s.kind, "wall geometry");
-  if (s.kind == "plane" || s.kind == "rectangle") {
-    s.point = vec(g.quantity_vector(s.kind == "plane" ? "point" : "centre", 3, dim::length,
-                                    s.kind == "plane" ? "a point of the plane" : "centre of the rectangle"));
-    s.normal = vec(g.quantity_vector("normal", 3, dim::none, "normal pointing towards the grains"));
-    if (s.normal.norm() == 0) g.fail("normal", "the normal must not be zero");
-    if (s.kind == "rectangle") {
-      s.u_axis = vec(g.quantity_vector("u_axis", 3, dim::none, "first in-plane axis"));
-      s.half_u = g.quantity("half_u", dim::length, Range::positive(), "half extent along u_axis");
-      s.half_v = g.quantity("half_v", dim::length, Range::positive(), "half extent along normal x u_axis");
-    }
-  } else {
-    s.point = vec(g.quantity_vector("centre", 3, dim::length, {0, 0, 0}, "a point on the axis"));
-    s.axis = read_axis(g, "axis", "z");
-    s.from = g.quantity("from", dim::length, Range::any(), "start along the axis");
-    s.to = g.quantity("to", dim::length, Range::any(), "end along the axis");
-    if (s.kind == "cylinder") {
-      s.radius = g.quantity("radius", dim::length, Range::positive(), "cylinder radius");
-      s.inside = g.boolean("grains_inside", true, "grains inside the cylinder (true) or outside (false)");
-    } else {
-      s.radius = g.quantity("inradius", dim::length, Range::positive(), "centre-to-face distance of the octagon");
-      s.side_factor = g.number("side_factor", 1.0, Range::closed(0.5, 1.0),
-                               "piston width relative to the octagon side (< 1 leaves gaps at the corners)");
-    }
-  }
+  ConfigNode g = w.child(shape, "wall geometry");
+  s.shape->read(g, s);
   g.finish();
   w.finish();
   return s;
@@ -144,10 +132,13 @@ WallControl read_control(ConfigNode c, const std::vector<std::string>& wall_name
   WallControl w;
   w.wall = c.choice("wall", wall_names, "name of the wall (from the walls section)");
   c.document("wall", "one of: names of walls");
-  w.motion = c.which_of({"fixed", "velocity", "servo"}, "motion law");
-  if (w.motion == "velocity") {
+  const std::string motion = c.which_of({"fixed", "velocity", "servo"}, "motion law");
+  w.motion = motion == "velocity" ? dem::WallMotion::velocity
+             : motion == "servo"  ? dem::WallMotion::servo
+                                  : dem::WallMotion::fixed;
+  if (w.motion == dem::WallMotion::velocity) {
     w.velocity = vec(c.quantity_vector("velocity", 3, dim::velocity, "constant wall velocity"));
-  } else if (w.motion == "servo") {
+  } else if (w.motion == dem::WallMotion::servo) {
     ConfigNode s = c.child("servo", "force-controlled wall");
     w.force = s.quantity("force", dim::force, Range::non_negative(),
                          "compressive force to hold (per wall: each piston of an octagon pushes with it)");
@@ -166,10 +157,11 @@ WallControl read_control(ConfigNode c, const std::vector<std::string>& wall_name
 
 UntilSpec read_until(ConfigNode u) {
   UntilSpec s;
-  s.kind = u.which_of({"static", "time", "strain"}, "end condition of the stage");
-  if (s.kind == "time") {
+  const std::string kind = u.which_of({"static", "time", "strain"}, "end condition of the stage");
+  s.kind = kind == "time" ? StageEnd::time : kind == "strain" ? StageEnd::strain : StageEnd::quiescent;
+  if (s.kind == StageEnd::time) {
     s.time = u.quantity("time", dim::time, Range{0.0, 1e4, true, false}, "simulated duration of the stage");
-  } else if (s.kind == "strain") {
+  } else if (s.kind == StageEnd::strain) {
     s.strain = u.number("strain", Range::positive(), "axial strain at which the stage ends");
   } else {
     ConfigNode st = u.child("static", "quiescence: kinetic energy low and servo walls on target");
@@ -212,8 +204,9 @@ StageSpec read_stage(ConfigNode s, const std::vector<WallSpec>& walls, const std
                                "simulated time between rows of the stage's CSV time series (0: 200 rows)");
   st.checkpoint = s.boolean("checkpoint", true, "write an HDF5 checkpoint at the end of the stage");
   st.fluid = read_fluid_stage(s, fluid);
-  if (st.fluid.on && st.until.kind != "time")
-    s.fail("until", "a fluid stage ends after a time (until: {time: ...}), not on '" + st.until.kind + "'");
+  if (st.fluid.on && st.until.kind != StageEnd::time)
+    s.fail("until", "a fluid stage ends after a time (until: {time: ...}), not on '" +
+                        std::string(stage_end_name(st.until.kind)) + "'");
   s.finish();
   return st;
 }

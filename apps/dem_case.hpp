@@ -4,6 +4,7 @@
 // is documented in docs/case_reference.md, generated from this loader.
 #include "apps/fluid_case.hpp"
 #include "apps/region_spec.hpp"
+#include "apps/wall_shapes.hpp"
 #include "core/config.hpp"
 #include "core/types.hpp"
 #include "dem/material.hpp"
@@ -12,6 +13,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace softsand::app {
@@ -37,7 +39,7 @@ struct ParticlesSpec {
 
 struct WallSpec {
   std::string name;
-  std::string kind;  // plane, rectangle, cylinder, octagon
+  const WallShapeKind* shape = nullptr;  // its row of apps/wall_shapes.cpp
   Vec3 point = Vec3::Zero(), normal = Vec3::UnitZ(), u_axis = Vec3::UnitX();
   double half_u = 0, half_v = 0;
   int axis = 2;
@@ -51,7 +53,7 @@ struct WallSpec {
 // What a stage does to one named wall (for an octagon: to each of its 8 pistons).
 struct WallControl {
   std::string wall;
-  std::string motion;      // fixed, velocity, servo
+  dem::WallMotion motion = dem::WallMotion::fixed;
   Vec3 velocity = Vec3::Zero();
   double force = 0;        // servo target (compressive, N)
   double max_speed = 0;    // servo speed limit, m/s
@@ -59,8 +61,14 @@ struct WallControl {
   double ramp_time = 0;    // servo: ramp the target from its current value over this time
 };
 
+// How a stage ends (`until:`); parsed once by the loader, the stage runner builds one end
+// criterion from it (apps/stage_runner.hpp; apps/README.md says how to add a kind).
+enum class StageEnd { quiescent, time, strain };
+// The case-file word of a kind, for messages ("static", "time", "strain").
+std::string_view stage_end_name(StageEnd kind);
+
 struct UntilSpec {
-  std::string kind;  // static, time, strain
+  StageEnd kind = StageEnd::quiescent;
   double time = 0;
   double strain = 0;
   double max_time = 0;          // static: give up (error) after this simulated time
@@ -94,8 +102,8 @@ struct TimeSpec {
   double expected_overlap = 0;     // typical overlap / mean radius for the time step (0: auto)
   long long adapt_every = 50;      // adaptive: steps between updates of the step
   double max_growth = 1.1;         // adaptive: largest growth factor of the step per update
-  double max_overlap_ratio = 0.4;
-  long long watchdog_every = 20;  // steps between full watchdog checks  // watchdog: overlap / smaller radius that means a blow-up
+  double max_overlap_ratio = 0.4;  // watchdog: overlap / smaller radius that means a blow-up
+  long long watchdog_every = 20;   // steps between full watchdog checks
 };
 
 struct DemCase {
@@ -113,5 +121,8 @@ struct DemCase {
 
 // Reads the whole DEM case and refuses anything unknown or inconsistent.
 DemCase load_dem_case(ConfigNode root);
+
+// Reads `key: x|y|z` (an axis of a shape) as 0, 1 or 2.
+int read_axis(ConfigNode& n, std::string_view key, std::string_view def);
 
 }  // namespace softsand::app

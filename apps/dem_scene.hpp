@@ -1,8 +1,13 @@
 #pragma once
-// A DEM scene built from a case: the DemSystem, its named walls, and the stage protocol
-// (cohesion switches, wall motion laws, wall removal, cutting, end conditions, recording).
+// A scene built from a case: the DemSystem, its named walls, the time step, and what the
+// stages change on it (cohesion, wall motion laws, removed walls, the cut sample). Its
+// stages run through the stage runner (apps/stage_runner.hpp): DEM stages are assembled in
+// apps/dem_stage.cpp, fluid stages in apps/fluid_scene_stage.cpp; the checkpoint is
+// apps/scene_checkpoint.cpp.
 #include "apps/dem_case.hpp"
 #include "apps/run_context.hpp"
+#include "apps/stage_progress.hpp"
+#include "apps/stage_runner.hpp"
 #include "core/checkpoint.hpp"
 #include "dem/dem_system.hpp"
 #include "dem/time_step.hpp"
@@ -15,9 +20,6 @@
 #include <vector>
 
 namespace softsand::app {
-
-// Thrown out of a stage when SIGINT/SIGTERM arrived; the runner checkpoints and exits 130.
-struct Interrupted {};
 
 class FluidStage;  // apps/fluid_stage.hpp
 
@@ -37,7 +39,9 @@ class DemScene {
   bool stage_active() const { return progress_.active; }
   const DemCase& spec() const { return case_; }
 
-  // Complete state (particles, contacts, walls and their servo state, stage bookkeeping).
+  // Complete state (particles, contacts, walls and their servo state, stage bookkeeping),
+  // in checkpoint format kCheckpointFormat (apps/scene_checkpoint.cpp).
+  static constexpr std::int64_t kCheckpointFormat = 2;
   void save(Checkpoint& ck) const;
   void load(const Checkpoint& ck);
 
@@ -49,19 +53,7 @@ class DemScene {
   double dt() const { return dt_; }
   std::string dt_report() const { return dt_report_; }
 
- private:
-  void create_system();
-  void make_adaptive(double dt_max);  // time.mode adaptive, with the case's settings
-  // Fluid stages (apps/fluid_scene_stage.cpp): the coupled LBM-DEM run of stage k, the
-  // fluid built on first use, and the fluid part of `check`.
-  nlohmann::json run_fluid_stage(std::size_t k, RunContext& ctx);
-  void ensure_fluid();
-  std::string fluid_check_report(int threads) const;
-  std::vector<double> stage_pressures() const;
-  void write_fluid_vtk(RunContext& ctx);
-  double expected_overlap_ratio() const;  // typical overlap / mean radius, for the time step  // the DemSystem with the case's walls, no grains
-  void apply_stage_settings(const StageSpec& s, nlohmann::json& entry);
-  void apply_cohesion(std::optional<double> pp, std::optional<double> pw);
+  // Measures of the scene now (the stages' recorders and end criteria use them).
   std::vector<Index> wall_group(const std::string& name) const;
   double group_load(const std::string& name) const;  // summed compressive load, N
   double kinetic_energy() const;
@@ -70,8 +62,24 @@ class DemScene {
     std::size_t free_moving = 0;   // grains with no contact and more than the per-grain threshold
   };
   Quiescence quiescence(double grain_threshold) const;
+  // Every servo wall holds its target within tolerance, and no servo ramp is still running.
   bool servos_on_target(double tolerance) const;
   nlohmann::json measure() const;
+
+ private:
+  void create_system();  // the DemSystem with the case's walls, no grains
+  void make_adaptive(double dt_max);  // time.mode adaptive, with the case's settings
+  // Fluid stages (apps/fluid_scene_stage.cpp): the coupled LBM-DEM run of stage k, the
+  // fluid built on first use, and the fluid part of `check`.
+  nlohmann::json run_fluid_stage(std::size_t k, RunContext& ctx);
+  void ensure_fluid();
+  std::string fluid_check_report(int threads) const;
+  std::vector<double> stage_pressures() const;
+  void write_fluid_vtk(RunContext& ctx);
+  double expected_overlap_ratio() const;  // typical overlap / mean radius, for the time step
+  void apply_stage_settings(const StageSpec& s, nlohmann::json& entry);
+  void apply_cohesion(std::optional<double> pp, std::optional<double> pw);
+  void begin_stage(std::size_t k);
 
   DemCase case_;
   std::unique_ptr<dem::DemSystem> sys_;
@@ -85,27 +93,7 @@ class DemScene {
   Vec3 cut_centre_ = Vec3::Zero();
   int cut_axis_ = 2;
   int vtk_count_ = 0;
-  // Servo ramps of the current stage: wall id -> (start load, end load, start time, duration).
-  struct Ramp { double from, to, t0, duration; };
-  std::map<Index, Ramp> ramps_;
-
-  // Progress of the stage being run, kept here (not in locals) so that a checkpoint taken
-  // on SIGINT resumes the stage exactly where it stopped.
-  struct StageProgress {
-    bool active = false;
-    std::int64_t stage = -1;
-    std::int64_t steps = 0;
-    double t0 = 0;
-    Index strain_wall = -1;
-    double h0 = 0;
-    Vec3 strain_origin = Vec3::Zero();
-    double peak_stress = -1e300, strain_at_peak = 0, peak_time = 0;
-    double dt_min = 1e300, dt_max = 0;      // time steps taken in the stage, s
-    std::vector<std::vector<double>> rows;  // CSV rows so far
-    nlohmann::json entry;                   // summary entry so far (settings applied, deletions)
-  };
-  StageProgress progress_;
-  void begin_stage(std::size_t k);
+  StageProgress progress_;  // the stage being run (a checkpoint on SIGINT resumes it)
   std::unique_ptr<FluidStage> fluid_;  // built when the first fluid stage starts
   int fluid_vtk_count_ = 0;
 };

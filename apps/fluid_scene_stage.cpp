@@ -1,13 +1,13 @@
 // DemScene's fluid stages: the resolved LBM-DEM coupling run on the scene's grains, with
 // the fluid's time series, slice images and the paper's measurements (inflow, fracture).
 #include "apps/dem_scene.hpp"
+#include "apps/cost_model.hpp"
 #include "apps/fluid_stage.hpp"
 
 #include "apps/text_format.hpp"
 #include "coupling/fracture_pattern.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
-#include "core/signals.hpp"
 #include "core/table.hpp"
 #include "dem/measure.hpp"
 
@@ -92,14 +92,14 @@ std::string DemScene::fluid_check_report(int threads) const {
   const FluidPlan plan = plan_fluid(spec, dt_, d.min, d.mean, sys_->particles().size(), stage_pressures());
   std::ostringstream os;
   os << plan.text;
-  // Cost model of a coupled step: ~15 million lattice cells (boundary cells included) per
-  // second per thread with PSM, from the CPU time of cases/heleshaw_small.yaml (53 ms of CPU
-  // per coupled step on 819k cells, 1,500 grains, 3 DEM sub-steps), plus the DEM sub-steps
-  // at 150 ns per grain-step.
+  // Cost model of a coupled step (apps/cost_model.hpp): the lattice cells, plus the DEM
+  // sub-steps of the grains.
   const int th = threads > 0 ? threads : 2;
+  const double efficiency = cost_model::kParallelEfficiency;
   const double cells = double(spec.cells[0]) * spec.cells[1] * spec.cells[2];
-  const double lbm_s = cells / (15e6 * 0.9 * th);
-  const double dem_s = double(sys_->particles().size()) * plan.subcycling.substeps * 150e-9 / (0.9 * th);
+  const double lbm_s = cells / (cost_model::kLbmCellsPerSecond * efficiency * th);
+  const double dem_s = double(sys_->particles().size()) * plan.subcycling.substeps *
+                       (cost_model::kDemNsPerGrainStep * 1e-9) / (efficiency * th);
   double steps = 0;
   for (const StageSpec& s : case_.stages)
     if (s.fluid.on) steps += s.until.time / plan.units.dt();
@@ -134,6 +134,36 @@ void DemScene::write_fluid_vtk(RunContext& ctx) {
   ++fluid_vtk_count_;
 }
 
+namespace {
+
+// One coupled LBM-DEM step (with its DEM sub-steps), the inlet pressure ramps before it,
+// and the fluid's watchdog and the progress line every check_every steps.
+class CoupledStepper : public Stepper {
+ public:
+  CoupledStepper(FluidStage& fl, const dem::DemSystem& dem, std::string stage, double t0, double span)
+      : fl_(fl), dem_(dem), stage_(std::move(stage)), t0_(t0), span_(span),
+        check_every_(std::max<Index>(1, static_cast<Index>(fl.spec().check_every))) {}
+  void before_step() override { fl_.apply_ramps(dem_.time()); }
+  void step() override { fl_.system().step(); }
+  double time() const override { return dem_.time(); }
+  double step_size() const override { return fl_.system().units().dt(); }
+  void after_step(Index n) override {
+    if (n % check_every_ != 0) return;
+    fl_.system().check_fluid();
+    Log::get().progress(stage_, dem_.time() - t0_, span_, n);
+  }
+  void finish() override { fl_.system().check_fluid(); }
+
+ private:
+  FluidStage& fl_;
+  const dem::DemSystem& dem_;
+  std::string stage_;
+  double t0_, span_;
+  Index check_every_;
+};
+
+}  // namespace
+
 nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   const StageSpec& s = case_.stages.at(k);
   Log& log = Log::get();
@@ -149,27 +179,13 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   if (!resuming)
     for (const PressureControl& c : s.fluid.pressures) fl.start_ramp(c.boundary, c.pressure, sys_->time(), c.ramp_time);
 
-  std::vector<std::string> cols = {"time_s"};
-  for (const std::string& n : fl.pressure_names()) cols.push_back("pressure_" + n + "_pa");
-  for (const std::string& n : fl.pressure_names()) cols.push_back("inflow_" + n + "_m3s");
-  cols.insert(cols.end(), {"storage_m3s", "kinetic_energy_j", "grains"});
-  if (fl.measures_fracture()) cols.insert(cols.end(), {"fracture_area_cells", "fracture_area_m2", "open_clusters"});
-  CsvSeries csv(ctx.dir / ("fluid_" + s.name + ".csv"), cols);
-  for (const auto& row : pr.rows) csv.add(row);
-
   const double dt = cs.units().dt();
   const double t0 = pr.t0;
   const double t_end = t0 + s.until.time;  // fluid stages end on time (dem_case.cpp)
   const double record_dt = s.record_every > 0 ? s.record_every : (t_end - t0) / 200.0;
-  const Index record_every = std::max<Index>(1, static_cast<Index>(std::llround(record_dt / dt)));
-  const Index vtk_every = s.output_every > 0 ? std::max<Index>(1, static_cast<Index>(std::llround(s.output_every / dt))) : 0;
-  const Index check_every = std::max<Index>(1, static_cast<Index>(fl.spec().check_every));
-  Index& n = pr.steps;
-  const Index n_start = n;
-  if (!resuming) {
-    write_vtk(ctx);
-    write_fluid_vtk(ctx);
-  }
+  const Index record_every = steps_per(record_dt, dt);
+  const Index vtk_every = s.output_every > 0 ? steps_per(s.output_every, dt) : 0;
+
   // The inflow and storage of the last recorded row; taken from the rows so far, so that a
   // stage resumed from a checkpoint reports the same figures as the uninterrupted one.
   std::map<std::string, double> last_inflow;
@@ -180,52 +196,39 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
     for (std::size_t b = 0; b < n_boundaries; ++b) last_inflow[fl.pressure_names()[b]] = r.at(1 + n_boundaries + b);
     last_storage = r.at(1 + 2 * n_boundaries);
   }
-  while (true) {
-    fl.apply_ramps(sys_->time());
-    const bool record = (n + 1) % record_every == 0;
-    const double mass_before = record ? fl.fluid_mass() : 0.0;
-    cs.step();
-    ++n;
-    const double t = sys_->time();
-    if (n % check_every == 0) {
-      cs.check_fluid();
-      log.progress(s.name, t - t0, t_end - t0, n);
-    }
-    if (record) {
-      last_inflow = fl.inflow();
-      last_storage = fl.storage_rate(mass_before);
-      std::vector<double> row = {t - t0};
-      for (const std::string& nm : fl.pressure_names()) row.push_back(fl.pressure(nm));
-      for (const std::string& nm : fl.pressure_names()) row.push_back(last_inflow.at(nm));
-      row.insert(row.end(), {last_storage, kinetic_energy(), double(sys_->particles().size())});
-      if (fl.measures_fracture()) {
-        const coupling::FractureArea a = fl.fracture_area();
-        row.insert(row.end(), {double(a.cells), a.m2, double(a.clusters_after)});
-      }
-      csv.add(row);
-      pr.rows.push_back(row);
-      if (csv.rows() % 50 == 0) csv.flush();
-    }
-    if (vtk_every > 0 && n % vtk_every == 0) {
-      write_vtk(ctx);
-      write_fluid_vtk(ctx);
-    }
-    if (t >= t_end - 0.5 * dt) break;
-    // Polled once the step is complete (its row recorded, the end test done): the
-    // checkpoint then continues with the next step exactly as the uninterrupted run.
-    if (interrupt_after_step(s.name, n)) {
-      csv.flush();
-      throw Interrupted{};
-    }
-  }
-  // The stage ended on this step: a signal (or the test trigger) now stops the run before
-  // the next stage (runner), the stage being complete.
-  interrupt_after_step(s.name, n);
-  cs.check_fluid();
-  log.end_progress();
-  csv.flush();
-  write_vtk(ctx);
-  write_fluid_vtk(ctx);
+  std::vector<std::string> cols = {"time_s"};
+  for (const std::string& n : fl.pressure_names()) cols.push_back("pressure_" + n + "_pa");
+  for (const std::string& n : fl.pressure_names()) cols.push_back("inflow_" + n + "_m3s");
+  cols.insert(cols.end(), {"storage_m3s", "kinetic_energy_j", "grains"});
+  if (fl.measures_fracture()) cols.insert(cols.end(), {"fracture_area_cells", "fracture_area_m2", "open_clusters"});
+  double mass_before = 0;  // the fluid mass before a recorded step (its storage rate)
+  CsvRecorder csv(
+      ctx.dir / ("fluid_" + s.name + ".csv"), cols, record_every, pr.rows,
+      [&](const StepInfo& at) {
+        last_inflow = fl.inflow();
+        last_storage = fl.storage_rate(mass_before);
+        std::vector<double> row = {at.t - t0};
+        for (const std::string& nm : fl.pressure_names()) row.push_back(fl.pressure(nm));
+        for (const std::string& nm : fl.pressure_names()) row.push_back(last_inflow.at(nm));
+        row.insert(row.end(), {last_storage, kinetic_energy(), double(sys_->particles().size())});
+        if (fl.measures_fracture()) {
+          const coupling::FractureArea a = fl.fracture_area();
+          row.insert(row.end(), {double(a.cells), a.m2, double(a.clusters_after)});
+        }
+        return row;
+      },
+      [&] { mass_before = fl.fluid_mass(); });
+  SnapshotRecorder vtk(vtk_every, [&] {
+    write_vtk(ctx);
+    write_fluid_vtk(ctx);
+  });
+  Recorder* const recorders[] = {&csv, &vtk};
+  TimeReached time_end(t_end);
+  EndCriterion* const ends[] = {&time_end};
+  CoupledStepper stepper(fl, *sys_, s.name, t0, t_end - t0);
+  Index& n = pr.steps;
+  const Index n_start = n;
+  const std::string reason = run_stage_loop(s.name, n, resuming, stepper, recorders, ends);
 
   // After the fluid: plain DEM stages go on at the scene's step without fluid forces.
   sys_->set_time_step(dt_);
@@ -235,7 +238,7 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   nlohmann::json entry = pr.entry;
-  entry["end_reason"] = "time reached";
+  entry["end_reason"] = reason;
   entry["steps"] = n;
   entry["coupled_steps"] = n;
   entry["dem_substeps"] = cs.subcycling().substeps;

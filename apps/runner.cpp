@@ -155,6 +155,12 @@ int run_case(const Options& o, int threads) {
   std::size_t first_stage = 0;
   if (!o.restart.empty()) {
     restart = Checkpoint::load(o.restart);
+    if (!restart->has("checkpoint_format") || restart->scalar_int("checkpoint_format") != DemScene::kCheckpointFormat)
+      throw InputError("--restart " + o.restart + ": the checkpoint is of format " +
+                       (restart->has("checkpoint_format") ? std::to_string(restart->scalar_int("checkpoint_format"))
+                                                          : std::string("1 (softsand before named checkpoint fields)")) +
+                       "; this softsand reads format " + std::to_string(DemScene::kCheckpointFormat) +
+                       " only: rerun the case, or restart with the softsand that wrote it");
     if (restart->text("case_name") != c.dem.name)
       throw InputError("--restart " + o.restart + ": the checkpoint is of case '" + restart->text("case_name") +
                        "', not '" + c.dem.name + "'");

@@ -84,7 +84,7 @@ TEST_CASE("heleshaw: miniature injection keeps grains in, balances mass, fractur
   };
   const fs::path low = inject("low", "1kPa"), high = inject("high", "10kPa");
 
-  const Containment before = containment(prep, "dem/");
+  const Containment before = containment(prep, "dem.");
   REQUIRE(before.grains == 300);
   CHECK(before.outside_pistons == 0);
   CHECK(before.inside_inlet == 0);
@@ -93,7 +93,7 @@ TEST_CASE("heleshaw: miniature injection keeps grains in, balances mass, fractur
     REQUIRE(s["status"] == "completed");
     const nlohmann::json& st = s["stages"].back();
     // No grain leaves through the fluid-transparent screens.
-    const Containment after = containment(dir / "checkpoint_inject.h5", "dem/");
+    const Containment after = containment(dir / "checkpoint_inject.h5", "dem.");
     CHECK(after.grains == before.grains);
     CHECK(after.outside_pistons == 0);
     CHECK(after.inside_inlet == 0);

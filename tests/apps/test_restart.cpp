@@ -1,7 +1,7 @@
 // Runs, interrupts, restarts and checkpoints, end to end through the executable: exact
 // interrupts (SOFTSAND_TEST_INTERRUPT_AT, never a wall-clock delay) at a static end and a
 // time end continue bit for bit; a restart refuses a case its checkpoint was not made with;
-// a damaged checkpoint is refused; a full disk while checkpointing exits 4 cleanly;
+// a damaged checkpoint or one of another format is refused; a full disk while checkpointing exits 4 cleanly;
 // --overwrite replaces only softsand's own run folders.
 #include "apps/restart_check.hpp"
 #include "apps/run_folder.hpp"
@@ -53,7 +53,7 @@ const std::string kShort = kMini + " --set stages.0.until.max_time=0.6 --threads
 
 // The grains of a checkpoint, bit for bit.
 softsand::dem::DemState grains(const fs::path& h5) {
-  return softsand::dem::get_dem_state(Checkpoint::load(h5), "dem/");
+  return softsand::dem::get_dem_state(Checkpoint::load(h5), "dem.");
 }
 void check_same_grains(const fs::path& a, const fs::path& b) {
   const auto x = grains(a), y = grains(b);
@@ -189,6 +189,14 @@ TEST_CASE("restart: a damaged checkpoint is refused, never a silently different 
   Result t = run("run " + kShort + " --restart " + quote(bad.string()) + " --out " + quote((d / "t").string()));
   CHECK(t.code == 2);
   CHECK(has(t.output, "truncated or corrupt"));
+  // Intact but of another format (1: before the named fields): refused, naming it, exit 2.
+  Checkpoint other = original;
+  other.put_scalar_int("checkpoint_format", 1);
+  other.save(bad);
+  Result f = run("run " + kShort + " --restart " + quote(bad.string()) + " --out " + quote((d / "f").string()));
+  CHECK(f.code == 2);
+  CHECK(has(f.output, "the checkpoint is of format 1"));
+  CHECK_FALSE(fs::exists(d / "f"));
   fs::remove_all(d);
 }
 

@@ -68,10 +68,10 @@ TEST_CASE("ucs: miniature protocol over Ch = 0, 1e5, 3e5 Pa") {
   // (c) the cut keeps exactly the grains whose centres were inside the 5 mm cylinder.
   const softsand::Checkpoint before = softsand::Checkpoint::load(out / "run_F0_Ch2" / "checkpoint_unload.h5");
   const softsand::Checkpoint after = softsand::Checkpoint::load(out / "run_F0_Ch2" / "checkpoint_core.h5");
-  const auto& xb = before.reals("dem/x");
+  const auto& xb = before.reals("dem.x");
   std::size_t inside = 0;
   for (std::size_t i = 0; i + 2 < xb.size(); i += 3) inside += std::hypot(xb[i], xb[i + 1]) <= 5e-3 ? 1 : 0;
-  const std::size_t kept = after.reals("dem/x").size() / 3;
+  const std::size_t kept = after.reals("dem.x").size() / 3;
   CHECK(kept == inside);
   CHECK(kept < xb.size() / 3);
   CHECK(kept > 100);

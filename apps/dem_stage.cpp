@@ -1,0 +1,271 @@
+// DemScene's DEM stages: the pieces the stage runner runs them with (the DEM step, the CSV
+// series, the stress-strain peak, snapshots, the end criteria of `until:`), and the summary
+// entry of a stage.
+#include "apps/dem_scene.hpp"
+
+#include "apps/text_format.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "dem/measure.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+namespace softsand::app {
+
+namespace {
+
+// Steps between progress lines and between tests of quiescence (which count contacts).
+constexpr Index kCheckEvery = 50;
+
+class DemStepper : public Stepper {
+ public:
+  DemStepper(dem::DemSystem& sys, StageProgress& pr, std::optional<dem::AdaptiveTimeStep>& adaptive,
+             std::string stage, double expected_span)
+      : sys_(sys), pr_(pr), adaptive_(adaptive), stage_(std::move(stage)), expected_span_(expected_span) {}
+
+  // Servo ramps: the target moves linearly to its final value.
+  void before_step() override {
+    for (const auto& [id, r] : pr_.ramps) {
+      const double a = std::clamp((sys_.time() - r.t0) / r.duration, 0.0, 1.0);
+      sys_.wall(id).servo.target_force = r.from + a * (r.to - r.from);
+    }
+  }
+  void step() override {
+    sys_.step();
+    pr_.dt_min = std::min(pr_.dt_min, sys_.settings().dt);
+    pr_.dt_max = std::max(pr_.dt_max, sys_.settings().dt);
+    if (adaptive_) adaptive_->after_step(sys_);  // the next step's dt, from the contacts now
+  }
+  double time() const override { return sys_.time(); }
+  double step_size() const override { return sys_.settings().dt; }
+  void after_step(Index n) override {
+    if (n % kCheckEvery == 0) Log::get().progress(stage_, sys_.time() - pr_.t0, expected_span_, n);
+  }
+
+ private:
+  dem::DemSystem& sys_;
+  StageProgress& pr_;
+  std::optional<dem::AdaptiveTimeStep>& adaptive_;
+  std::string stage_;
+  double expected_span_;  // s of simulated time the stage is expected to take (-1: unknown)
+};
+
+// Axial strain from the displacement of the strain wall along its own normal (moving into
+// the sample compresses), over the reference height.
+struct StrainGauge {
+  const dem::DemSystem& sys;
+  Index wall;
+  Vec3 origin, normal;
+  double h0;
+  double strain() const { return (sys.wall(wall).origin - origin).dot(normal) / h0; }
+};
+
+class StrainReached : public EndCriterion {
+ public:
+  StrainReached(const StrainGauge& g, double target) : gauge_(g), target_(target) {}
+  Verdict after_step(const StepInfo&) override {
+    return gauge_.strain() >= target_ ? Verdict::end("strain reached") : Verdict{};
+  }
+
+ private:
+  const StrainGauge& gauge_;
+  double target_;
+};
+
+// The packing is static: little kinetic energy in the grains in contact and every servo
+// on its target, tested every kCheckEvery steps once min_time has passed.
+class Quiescent : public EndCriterion {
+ public:
+  Quiescent(const DemScene& scene, const UntilSpec& u, double t0, std::size_t grains, nlohmann::json& entry)
+      : scene_(scene), until_(u), t0_(t0), threshold_(u.ke_per_particle * std::max<std::size_t>(1, grains)),
+        entry_(entry) {}
+  Verdict after_step(const StepInfo& s) override {
+    if (s.n % kCheckEvery != 0 || s.t - t0_ < until_.min_time) return {};
+    const DemScene::Quiescence q = scene_.quiescence(until_.ke_per_particle);
+    if (q.energy_in_contact < threshold_ && scene_.servos_on_target(until_.force_tolerance)) {
+      entry_["free_moving_grains_at_end"] = q.free_moving;
+      return Verdict::end("static");
+    }
+    return {};
+  }
+
+ private:
+  const DemScene& scene_;
+  const UntilSpec& until_;
+  double t0_, threshold_;
+  nlohmann::json& entry_;
+};
+
+// The highest axial stress at a recorded row, and the sample at it (particles_peak.vtp,
+// overwritten while the stress rises).
+class PeakRecorder : public Recorder {
+ public:
+  PeakRecorder(Index every, std::function<double()> stress, const StrainGauge& g, StressPeak& peak,
+               std::function<void()> write_sample)
+      : every_(every), stress_(std::move(stress)), gauge_(g), peak_(peak), write_sample_(std::move(write_sample)) {}
+  void after_step(const StepInfo& s) override {
+    if (s.n % every_ != 0) return;
+    const double stress = stress_();
+    if (stress > peak_.stress) {
+      peak_ = StressPeak{stress, gauge_.strain(), s.t};
+      write_sample_();
+    }
+  }
+
+ private:
+  Index every_;
+  std::function<double()> stress_;
+  const StrainGauge& gauge_;
+  StressPeak& peak_;
+  std::function<void()> write_sample_;
+};
+
+}  // namespace
+
+void DemScene::begin_stage(std::size_t k) {
+  const StageSpec& s = case_.stages.at(k);
+  StageProgress& pr = progress_;
+  pr = StageProgress{};
+  pr.active = true;
+  pr.stage = static_cast<std::int64_t>(k);
+  pr.entry["name"] = s.name;
+  apply_stage_settings(s, pr.entry);
+  sys_->setup();
+  pr.t0 = sys_->time();
+  pr.peak.time = pr.t0;
+  // The strain wall: displacement along its normal over the reference height h0 (the gap
+  // to the opposite plane wall, else the extent of the grains along the normal).
+  if (!s.strain_wall.empty()) {
+    const auto ids = wall_group(s.strain_wall);
+    if (ids.size() != 1) throw InputError("stage '" + s.name + "': strain_wall must name a single existing wall");
+    pr.strain_wall = ids[0];
+    const dem::Wall& w = sys_->wall(pr.strain_wall);
+    pr.strain_origin = w.origin;
+    for (const dem::Wall& o : sys_->walls())
+      if (o.id != w.id && o.shape == dem::WallShape::plane && o.normal.dot(w.normal) < -0.999)
+        pr.h0 = std::fabs((o.origin - w.origin).dot(w.normal));
+    if (pr.h0 <= 0) {
+      double lo = 1e300, hi = -1e300;
+      const auto& P = sys_->particles();
+      for (std::size_t i = 0; i < P.size(); ++i) {
+        const double t = P.x[i].dot(w.normal);
+        lo = std::min(lo, t - P.radius[i]);
+        hi = std::max(hi, t + P.radius[i]);
+      }
+      pr.h0 = hi - lo;
+    }
+    pr.entry["reference_height_m"] = pr.h0;
+    pr.entry["stress_area_m2"] = stress_area_;
+  } else if (s.until.kind == StageEnd::strain) {
+    throw InputError("stage '" + s.name + "': 'until: strain' needs strain_wall");
+  }
+}
+
+nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
+  const StageSpec& s = case_.stages.at(k);
+  if (s.fluid.on) return run_fluid_stage(k, ctx);
+  const auto wall_start = std::chrono::steady_clock::now();
+  const bool resuming = progress_.active && progress_.stage == static_cast<std::int64_t>(k);
+  if (!resuming) begin_stage(k);
+  StageProgress& pr = progress_;
+  const Index strain_id = pr.strain_wall;
+  const StrainGauge gauge{*sys_, strain_id, pr.strain_origin,
+                          strain_id >= 0 ? sys_->wall(strain_id).normal : Vec3::UnitZ(), pr.h0};
+
+  const double t0 = pr.t0;
+  const double dt = dt_;
+  const double t_end = s.until.kind == StageEnd::time ? t0 + s.until.time : t0 + s.until.max_time;
+  const double strain_speed = strain_id >= 0 ? std::fabs(sys_->wall(strain_id).velocity.dot(gauge.normal)) : 0.0;
+  const double expected_end = s.until.kind == StageEnd::time ? t_end
+                              : (s.until.kind == StageEnd::strain && strain_speed > 0)
+                                  ? t0 + s.until.strain * gauge.h0 / strain_speed
+                                  : -1.0;
+  const double record_dt =
+      s.record_every > 0 ? s.record_every : (expected_end > 0 ? (expected_end - t0) / 200.0 : 100 * dt);
+  const Index record_every = steps_per(record_dt, dt);
+  const Index vtk_every = s.output_every > 0 ? steps_per(s.output_every, dt) : 0;
+
+  // The time series of the stage: with a strain wall the stress-strain curve.
+  std::vector<std::string> cols = {"time_s", "kinetic_energy_j"};
+  std::vector<std::string> groups;
+  for (const auto& [name, ids] : walls_by_name_) {
+    groups.push_back(name);
+    cols.push_back("load_" + name + "_n");
+  }
+  if (strain_id >= 0) cols.insert(cols.begin() + 1, {"strain", "axial_stress_pa", "top_force_n"});
+  cols.push_back("dt_s");  // the step that led to the row (changes in time.mode adaptive)
+  auto axial_stress = [this, strain_id] {
+    const double f = sys_->wall(strain_id).normal_load();
+    return stress_area_ > 0 ? f / stress_area_ : 0.0;
+  };
+  CsvRecorder csv(ctx.dir / (strain_id >= 0 ? "stress_strain.csv" : ("stage_" + s.name + ".csv")), cols,
+                  record_every, pr.rows, [&](const StepInfo& at) {
+                    std::vector<double> row = {at.t - t0};
+                    if (strain_id >= 0) row.insert(row.end(), {gauge.strain(), axial_stress(), sys_->wall(strain_id).normal_load()});
+                    row.push_back(kinetic_energy());
+                    for (const std::string& g : groups) row.push_back(group_load(g));
+                    row.push_back(sys_->settings().dt);
+                    return row;
+                  });
+  PeakRecorder peak(record_every, axial_stress, gauge, pr.peak, [&] {
+    if (!ctx.dry) write_vtp(ctx.dir / "particles_peak.vtp", particle_polydata());
+  });
+  SnapshotRecorder vtk(vtk_every, [&] { write_vtk(ctx); });
+  std::vector<Recorder*> recorders;
+  if (strain_id >= 0) recorders.push_back(&peak);
+  recorders.insert(recorders.end(), {&csv, &vtk});
+
+  // The end criteria of `until:`, tested in this order after each step.
+  std::vector<std::unique_ptr<EndCriterion>> ends;
+  const std::string late = "stage '" + s.name + "' did not reach its end condition (" +
+                           std::string(stage_end_name(s.until.kind)) + ") within max_time = " +
+                           fmt("%g", s.until.max_time) + " s of simulated time; raise max_time or loosen the criterion";
+  switch (s.until.kind) {
+    case StageEnd::time:
+      ends.push_back(std::make_unique<TimeReached>(t_end));
+      break;
+    case StageEnd::strain:
+      ends.push_back(std::make_unique<StrainReached>(gauge, s.until.strain));
+      ends.push_back(std::make_unique<Deadline>(t_end, late));
+      break;
+    case StageEnd::quiescent:
+      ends.push_back(std::make_unique<Quiescent>(*this, s.until, t0, sys_->particles().size(), pr.entry));
+      ends.push_back(std::make_unique<Deadline>(t_end, late + " (kinetic_energy_per_grain, force_tolerance)"));
+      break;
+  }
+  std::vector<EndCriterion*> end_ptrs;
+  for (const auto& e : ends) end_ptrs.push_back(e.get());
+
+  DemStepper stepper(*sys_, pr, adaptive_, s.name, expected_end > 0 ? expected_end - t0 : -1);
+  Index& n = pr.steps;
+  const Index n_start = n;
+  const std::string reason = run_stage_loop(s.name, n, resuming, stepper, recorders, end_ptrs);
+
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  nlohmann::json entry = pr.entry;  // copied after the loop: holds what the loop added
+  entry["end_reason"] = reason;
+  entry["steps"] = n;
+  entry["simulated_time_s"] = sys_->time() - t0;
+  entry["wall_time_s"] = wall_s;
+  entry["steps_per_s"] = wall_s > 0 ? (n - n_start) / wall_s : 0.0;
+  entry["dt_min_s"] = pr.dt_max > 0 ? pr.dt_min : sys_->settings().dt;
+  entry["dt_max_s"] = pr.dt_max > 0 ? pr.dt_max : sys_->settings().dt;
+  entry["measurements"] = measure();
+  if (strain_id >= 0) {
+    entry["final_strain"] = gauge.strain();
+    entry["ucs_pa"] = std::max(0.0, pr.peak.stress);
+    entry["strain_at_peak"] = pr.peak.strain;
+    entry["peak_time_s"] = pr.peak.time - t0;
+  }
+  entry["grains_lost_total"] = sys_->lost_particles().size();
+  Log::get().info("stage " + s.name + ": " + reason + " after " + std::to_string(n) + " steps (" +
+                  fmt("%.4g", sys_->time() - t0) + " s simulated, " + fmt("%.1f", wall_s) + " s wall), " +
+                  std::to_string(sys_->particles().size()) + " grains");
+  progress_ = StageProgress{};
+  return entry;
+}
+
+}  // namespace softsand::app
