@@ -1,5 +1,5 @@
 #pragma once
-// `softsand verify [--quick] [--out DIR] [--only NAME]`: the verification suite (issue 8).
+// `softsand verify [--quick] [--out DIR] [--only NAME]`: the verification suite.
 //
 // Benchmarks against analytic references, each over several time steps or resolutions,
 // with the error, the wall time and the steps per second of every run, and the observed

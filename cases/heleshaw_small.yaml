@@ -16,7 +16,7 @@
 # time step (5.9 us) that keeps the density variation at 10 kPa below 3%. In the Darcy
 # regime of a pack the steady pressure field, and so the seepage force on the grains, does
 # not depend on the viscosity; the flow rate scales as 1/mu and the transient as mu
-# (the note of issue 7 and docs/heleshaw/ show the effect).
+# (docs/heleshaw/results.md shows the effect).
 #
 # Run: softsand run cases/heleshaw_small.yaml   (check first: softsand check ...)
 name: heleshaw_small

@@ -189,10 +189,6 @@ Real packing_fraction(const DemSystem& s, const Region& region) {
   return solid / region.volume();
 }
 
-Real contact_density(const DemSystem& s, const Region& region) {
-  return mean_coordination(s).mean_all * packing_fraction(s, region);
-}
-
 bool is_static(const DemSystem& s, const StaticCriterion& c) {
   if (kinetic_energy(s).total() > c.max_kinetic_energy) return false;
   if (c.max_speed > 0 && max_speed(s) > c.max_speed) return false;

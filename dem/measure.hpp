@@ -55,8 +55,6 @@ std::vector<Mat3> particle_stress(const DemSystem& s);
 Real mean_stress_trace(const DemSystem& s);
 
 Real packing_fraction(const DemSystem& s, const Region& region);
-// Phi_c = z_c phi (z_c over all particles in the system, phi in the region).
-Real contact_density(const DemSystem& s, const Region& region);
 
 struct StaticCriterion {
   Real max_kinetic_energy = 0;  // J, total; the run is static below it

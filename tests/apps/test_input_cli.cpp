@@ -1,4 +1,4 @@
-// Input the executable must refuse up front (issue 12, part B): `check` and `run` refuse the
+// Input the executable must refuse up front: `check` and `run` refuse the
 // same things with exit code 2 and a message naming the file, the key and the allowed range;
 // names that become paths, top-level keys, absurd values, files that are not case or particle
 // files, sweeps that fail or point at themselves, and scripts/heleshaw_sweep.py's exit codes.
