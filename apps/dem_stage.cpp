@@ -100,12 +100,13 @@ class Quiescent : public EndCriterion {
 };
 
 // The highest axial stress at a recorded row, and the sample at it (particles_peak.vtp,
-// overwritten while the stress rises).
+// overwritten while the stress rises); in the summary the UCS and where it was reached.
 class PeakRecorder : public Recorder {
  public:
-  PeakRecorder(Index every, std::function<double()> stress, const StrainGauge& g, StressPeak& peak,
+  PeakRecorder(Index every, std::function<double()> stress, const StrainGauge& g, StressPeak& peak, double t0,
                std::function<void()> write_sample)
-      : every_(every), stress_(std::move(stress)), gauge_(g), peak_(peak), write_sample_(std::move(write_sample)) {}
+      : every_(every), stress_(std::move(stress)), gauge_(g), peak_(peak), t0_(t0),
+        write_sample_(std::move(write_sample)) {}
   void after_step(const StepInfo& s) override {
     if (s.n % every_ != 0) return;
     const double stress = stress_();
@@ -114,12 +115,19 @@ class PeakRecorder : public Recorder {
       write_sample_();
     }
   }
+  void summarize(nlohmann::json& entry) const override {
+    entry["final_strain"] = gauge_.strain();
+    entry["ucs_pa"] = std::max(0.0, peak_.stress);
+    entry["strain_at_peak"] = peak_.strain;
+    entry["peak_time_s"] = peak_.time - t0_;
+  }
 
  private:
   Index every_;
   std::function<double()> stress_;
   const StrainGauge& gauge_;
   StressPeak& peak_;
+  double t0_;
   std::function<void()> write_sample_;
 };
 
@@ -210,7 +218,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
                     row.push_back(sys_->settings().dt);
                     return row;
                   });
-  PeakRecorder peak(record_every, axial_stress, gauge, pr.peak, [&] {
+  PeakRecorder peak(record_every, axial_stress, gauge, pr.peak, t0, [&] {
     if (!ctx.dry) write_vtp(ctx.dir / "particles_peak.vtp", particle_polydata());
   });
   SnapshotRecorder vtk(vtk_every, [&] { write_vtk(ctx); });
@@ -254,12 +262,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   entry["dt_min_s"] = pr.dt_max > 0 ? pr.dt_min : sys_->settings().dt;
   entry["dt_max_s"] = pr.dt_max > 0 ? pr.dt_max : sys_->settings().dt;
   entry["measurements"] = measure();
-  if (strain_id >= 0) {
-    entry["final_strain"] = gauge.strain();
-    entry["ucs_pa"] = std::max(0.0, pr.peak.stress);
-    entry["strain_at_peak"] = pr.peak.strain;
-    entry["peak_time_s"] = pr.peak.time - t0;
-  }
+  for (const Recorder* r : recorders) r->summarize(entry);  // the UCS of a strain stage
   entry["grains_lost_total"] = sys_->lost_particles().size();
   Log::get().info("stage " + s.name + ": " + reason + " after " + std::to_string(n) + " steps (" +
                   fmt("%.4g", sys_->time() - t0) + " s simulated, " + fmt("%.1f", wall_s) + " s wall), " +

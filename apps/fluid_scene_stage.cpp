@@ -162,6 +162,75 @@ class CoupledStepper : public Stepper {
   Index check_every_;
 };
 
+// The paper's fracture measures at the end of the stage: the area opened against the
+// baseline, its clusters and the shape of the opened region (coupling/fracture_pattern.hpp),
+// the slice as PNG and VTK image.
+class FractureRecorder : public Recorder {
+ public:
+  FractureRecorder(const FluidStage& fl, const FluidStageSpec& stage, const dem::DemSystem& dem, const DemCase& c,
+                   const RunContext& ctx, std::string name)
+      : fl_(fl), stage_(stage), dem_(dem), case_(c), ctx_(ctx), name_(std::move(name)) {}
+  void after_step(const StepInfo&) override {}
+  void finish() override {
+    const FluidStage& fl = fl_;
+    const coupling::FractureSlice after = fl.fracture_slice();
+    const coupling::FractureArea a = coupling::fracture_area(fl.fracture_baseline(), after);
+    nlohmann::json& entry = figures_;
+    entry["fracture_area_cells"] = a.cells;
+    entry["fracture_area_m2"] = a.m2;
+    entry["fracture_new_open_cells"] = a.new_open_cells;
+    entry["open_clusters_before"] = a.clusters_before;
+    entry["open_clusters_after"] = a.clusters_after;
+    entry["largest_open_cluster_cells"] = a.largest_after;
+    // The shape of the opened region (coupling/fracture_pattern.hpp).
+    const coupling::PatternFrame frame =
+        pattern_frame(fl.spec(), stage_, fl.spec().fracture->grid, diameters(dem_, case_).mean);
+    const coupling::FracturePattern pat = coupling::measure_pattern(
+        coupling::opened_region(fl.fracture_baseline(), after, static_cast<int>(std::lround(frame.centre_i)),
+                                static_cast<int>(std::lround(frame.centre_j)), fl.spec().fracture->grid.min_cluster),
+        after.nx, after.ny, frame);
+    entry["fracture_branches"] = pat.branches;
+    entry["fracture_tips"] = pat.tips;
+    entry["fracture_junctions"] = pat.junctions;
+    entry["fracture_radial_reach"] = pat.radial_reach;
+    entry["fracture_angular_coverage"] = pat.angular_coverage;
+    entry["fracture_dimension"] = pat.dimension;
+    if (!ctx_.dry) {
+      const std::string png = "fracture_" + name_ + ".png";
+      coupling::write_fracture_png(ctx_.dir / png, after, &fl.fracture_baseline(), fl.spec().fracture->image_scale);
+      entry["fracture_image"] = png;
+      // The same slice for ParaView, on the fracture grid: coverage, and the class of each
+      // cell (0 grain, 1 fluid in pores, 2 open before injection, 3 opened by it).
+      const coupling::FractureGrid& fs = fl.spec().fracture->grid;
+      ImageData img;
+      img.cells = {after.nx, after.ny, 1};
+      const Vec3 h = (fs.hi - fs.lo).cwiseQuotient(Vec3(fs.n[0], fs.n[1], fs.n[2]));
+      img.origin = {fs.lo.x(), fs.lo.y(), fs.lo.z() + fs.slice * h.z()};
+      img.spacing = {h.x(), h.y(), h.z()};
+      img.cell_data = {DataArray{"coverage", 1, after.coverage}};
+      IntArray cls{"fracture_class", {}};
+      const auto& before = fl.fracture_baseline().cls;
+      for (std::size_t c = 0; c < after.cls.size(); ++c) {
+        const bool open = after.cls[c] == coupling::CellClass::open_fluid;
+        const bool was_open = before[c] == coupling::CellClass::open_fluid;
+        cls.values.push_back(open ? (was_open ? 2 : 3) : after.cls[c] == coupling::CellClass::fluid ? 1 : 0);
+      }
+      img.cell_ints = {cls};
+      write_vti(ctx_.dir / ("fracture_" + name_ + ".vti"), img);
+    }
+  }
+  void summarize(nlohmann::json& entry) const override { entry.update(figures_); }
+
+ private:
+  const FluidStage& fl_;
+  const FluidStageSpec& stage_;
+  const dem::DemSystem& dem_;
+  const DemCase& case_;
+  const RunContext& ctx_;
+  std::string name_;
+  nlohmann::json figures_ = nlohmann::json::object();
+};
+
 }  // namespace
 
 nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
@@ -222,7 +291,9 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
     write_vtk(ctx);
     write_fluid_vtk(ctx);
   });
-  Recorder* const recorders[] = {&csv, &vtk};
+  FractureRecorder fracture(fl, s.fluid, *sys_, case_, ctx, s.name);
+  std::vector<Recorder*> recorders = {&csv, &vtk};
+  if (fl.measures_fracture()) recorders.push_back(&fracture);
   TimeReached time_end(t_end);
   EndCriterion* const ends[] = {&time_end};
   CoupledStepper stepper(fl, *sys_, s.name, t0, t_end - t0);
@@ -281,52 +352,7 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   entry["mass_balance_error"] = q_in != 0 ? std::fabs(q_in - q_out - last_storage) / std::fabs(q_in) : 0.0;
   entry["outflow_over_inflow"] = q_in != 0 ? q_out / q_in : 0.0;
   entry["measurements"] = measure();
-  if (fl.measures_fracture()) {
-    const coupling::FractureSlice after = fl.fracture_slice();
-    const coupling::FractureArea a = coupling::fracture_area(fl.fracture_baseline(), after);
-    entry["fracture_area_cells"] = a.cells;
-    entry["fracture_area_m2"] = a.m2;
-    entry["fracture_new_open_cells"] = a.new_open_cells;
-    entry["open_clusters_before"] = a.clusters_before;
-    entry["open_clusters_after"] = a.clusters_after;
-    entry["largest_open_cluster_cells"] = a.largest_after;
-    // The shape of the opened region (coupling/fracture_pattern.hpp).
-    const coupling::PatternFrame frame =
-        pattern_frame(fl.spec(), s.fluid, fl.spec().fracture->grid, diameters(*sys_, case_).mean);
-    const coupling::FracturePattern pat = coupling::measure_pattern(
-        coupling::opened_region(fl.fracture_baseline(), after, static_cast<int>(std::lround(frame.centre_i)),
-                                static_cast<int>(std::lround(frame.centre_j)), fl.spec().fracture->grid.min_cluster),
-        after.nx, after.ny, frame);
-    entry["fracture_branches"] = pat.branches;
-    entry["fracture_tips"] = pat.tips;
-    entry["fracture_junctions"] = pat.junctions;
-    entry["fracture_radial_reach"] = pat.radial_reach;
-    entry["fracture_angular_coverage"] = pat.angular_coverage;
-    entry["fracture_dimension"] = pat.dimension;
-    if (!ctx.dry) {
-      const std::string png = "fracture_" + s.name + ".png";
-      coupling::write_fracture_png(ctx.dir / png, after, &fl.fracture_baseline(), fl.spec().fracture->image_scale);
-      entry["fracture_image"] = png;
-      // The same slice for ParaView, on the fracture grid: coverage, and the class of each
-      // cell (0 grain, 1 fluid in pores, 2 open before injection, 3 opened by it).
-      const coupling::FractureGrid& fs = fl.spec().fracture->grid;
-      ImageData img;
-      img.cells = {after.nx, after.ny, 1};
-      const Vec3 h = (fs.hi - fs.lo).cwiseQuotient(Vec3(fs.n[0], fs.n[1], fs.n[2]));
-      img.origin = {fs.lo.x(), fs.lo.y(), fs.lo.z() + fs.slice * h.z()};
-      img.spacing = {h.x(), h.y(), h.z()};
-      img.cell_data = {DataArray{"coverage", 1, after.coverage}};
-      IntArray cls{"fracture_class", {}};
-      const auto& before = fl.fracture_baseline().cls;
-      for (std::size_t c = 0; c < after.cls.size(); ++c) {
-        const bool open = after.cls[c] == coupling::CellClass::open_fluid;
-        const bool was_open = before[c] == coupling::CellClass::open_fluid;
-        cls.values.push_back(open ? (was_open ? 2 : 3) : after.cls[c] == coupling::CellClass::fluid ? 1 : 0);
-      }
-      img.cell_ints = {cls};
-      write_vti(ctx.dir / ("fracture_" + s.name + ".vti"), img);
-    }
-  }
+  for (const Recorder* r : recorders) r->summarize(entry);  // the fracture measures
   // The paper's figures of the last fluid stage, at the top of summary.json.
   if (ctx.summary) {
     nlohmann::json& top = *ctx.summary;

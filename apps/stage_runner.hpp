@@ -46,7 +46,9 @@ class Recorder {
   virtual void before_step(Index next) { (void)next; }  // step `next` is about to be taken
   virtual void after_step(const StepInfo& s) = 0;
   virtual void flush() {}   // the stage stops early (interrupt, refused end): files complete so far
-  virtual void finish() {}  // the stage ended: final rows and snapshots
+  virtual void finish() {}  // the stage ended: final rows, snapshots and measures
+  // The recorder's figures in the stage's summary entry (called by the stage after the loop).
+  virtual void summarize(nlohmann::json& entry) const { (void)entry; }
 };
 
 // An end criterion's answer after a step: go on, end (with the reason for the summary), or
