@@ -113,6 +113,30 @@ TEST_CASE("restart: interrupts at a static end and at a time end continue bit fo
   fs::remove_all(d);
 }
 
+TEST_CASE("restart: an interrupt after the peak of a strain stage continues the curve and the UCS bit for bit") {
+  const fs::path d = scratch("strain");
+  REQUIRE(run("run " + kShort + " --until-stage core --out " + quote((d / "prep").string())).code == 0);
+  const std::string from = " --restart " + quote((d / "prep" / "checkpoint_core.h5").string());
+  Result ref = run("run " + kShort + from + " --out " + quote((d / "ref").string()));
+  REQUIRE_MESSAGE(ref.code == 0, ref.output);
+  const nlohmann::json rs = summary(d / "ref")["stages"].back();
+  REQUIRE(rs["end_reason"] == "strain reached");
+  // Three quarters of the way, after the peak: the checkpoint must carry the peak so far.
+  const long long steps = rs["steps"], cut = steps * 3 / 4;
+  REQUIRE(rs["peak_time_s"].get<double>() < 0.7 * rs["simulated_time_s"].get<double>());
+  Result a = run("run " + kShort + from + " --out " + quote((d / "a").string()), at("compress:" + std::to_string(cut)));
+  REQUIRE_MESSAGE(a.code == 130, a.output);
+  Result b = run("run " + kShort + " --restart " + quote((d / "a" / "checkpoint_interrupted.h5").string()) +
+                 " --out " + quote((d / "b").string()));
+  REQUIRE_MESSAGE(b.code == 0, b.output);
+  CHECK(slurp(d / "b" / "stress_strain.csv") == slurp(d / "ref" / "stress_strain.csv"));
+  const nlohmann::json bs = summary(d / "b")["stages"].back();
+  for (const char* key : {"steps", "ucs_pa", "strain_at_peak", "peak_time_s", "final_strain", "simulated_time_s"})
+    CHECK_MESSAGE(bs[key] == rs[key], key);
+  check_same_grains(d / "b" / "checkpoint_compress.h5", d / "ref" / "checkpoint_compress.h5");
+  fs::remove_all(d);
+}
+
 TEST_CASE("restart: a case the checkpoint was not made with is refused, naming the keys") {
   const fs::path d = scratch("fingerprint");
   REQUIRE(run("run " + kShort + " --out " + quote((d / "a").string()), at("compact:200")).code == 130);
