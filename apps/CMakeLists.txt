@@ -12,6 +12,7 @@ add_library(softsand_app STATIC
   dem_case.cpp
   dem_scene.cpp
   dem_stage.cpp
+  scene_check.cpp
   scene_checkpoint.cpp
   stage_progress.cpp
   stage_runner.cpp

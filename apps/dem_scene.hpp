@@ -3,7 +3,7 @@
 // stages change on it (cohesion, wall motion laws, removed walls, the cut sample). Its
 // stages run through the stage runner (apps/stage_runner.hpp): DEM stages are assembled in
 // apps/dem_stage.cpp, fluid stages in apps/fluid_scene_stage.cpp; the checkpoint is
-// apps/scene_checkpoint.cpp.
+// apps/scene_checkpoint.cpp, `check`'s report apps/scene_check.cpp.
 #include "apps/dem_case.hpp"
 #include "apps/run_context.hpp"
 #include "apps/stage_progress.hpp"
@@ -31,6 +31,7 @@ class DemScene {
   // Inserts or reads the grains and creates the walls.
   void build();
   // Text of `softsand check`: time step analysis, sizes, stages, estimates. Needs build().
+  // (apps/scene_check.cpp)
   std::string check_report(int threads) const;
   // Runs stage k to its end condition; returns its summary entry.
   nlohmann::json run_stage(std::size_t k, RunContext& ctx);
