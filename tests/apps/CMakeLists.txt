@@ -6,3 +6,7 @@ add_dependencies(test_apps softsand)
 target_link_libraries(test_apps PRIVATE softsand_app yaml-cpp)
 target_compile_definitions(test_apps PRIVATE SOFTSAND_EXE="$<TARGET_FILE:softsand>"
   SOFTSAND_SOURCE="${PROJECT_SOURCE_DIR}")
+
+# Unit tests of the stage runner and the loader's tables: no run of the executable.
+softsand_add_test_exe(test_stage_runner test_stage_runner.cpp)
+target_link_libraries(test_stage_runner PRIVATE softsand_app)

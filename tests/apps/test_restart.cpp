@@ -1,7 +1,7 @@
 // Runs, interrupts, restarts and checkpoints, end to end through the executable: exact
 // interrupts (SOFTSAND_TEST_INTERRUPT_AT, never a wall-clock delay) at a static end and a
 // time end continue bit for bit; a restart refuses a case its checkpoint was not made with;
-// a damaged checkpoint is refused; a full disk while checkpointing exits 4 cleanly;
+// a damaged checkpoint or one of another format is refused; a full disk while checkpointing exits 4 cleanly;
 // --overwrite replaces only softsand's own run folders.
 #include "apps/restart_check.hpp"
 #include "apps/run_folder.hpp"
@@ -53,7 +53,7 @@ const std::string kShort = kMini + " --set stages.0.until.max_time=0.6 --threads
 
 // The grains of a checkpoint, bit for bit.
 softsand::dem::DemState grains(const fs::path& h5) {
-  return softsand::dem::get_dem_state(Checkpoint::load(h5), "dem/");
+  return softsand::dem::get_dem_state(Checkpoint::load(h5), "dem.");
 }
 void check_same_grains(const fs::path& a, const fs::path& b) {
   const auto x = grains(a), y = grains(b);
@@ -110,6 +110,30 @@ TEST_CASE("restart: interrupts at a static end and at a time end continue bit fo
   CHECK(passed.code == 2);
   CHECK(has(passed.output, "nothing is left to run"));
   CHECK_FALSE(fs::exists(d / "passed"));
+  fs::remove_all(d);
+}
+
+TEST_CASE("restart: an interrupt after the peak of a strain stage continues the curve and the UCS bit for bit") {
+  const fs::path d = scratch("strain");
+  REQUIRE(run("run " + kShort + " --until-stage core --out " + quote((d / "prep").string())).code == 0);
+  const std::string from = " --restart " + quote((d / "prep" / "checkpoint_core.h5").string());
+  Result ref = run("run " + kShort + from + " --out " + quote((d / "ref").string()));
+  REQUIRE_MESSAGE(ref.code == 0, ref.output);
+  const nlohmann::json rs = summary(d / "ref")["stages"].back();
+  REQUIRE(rs["end_reason"] == "strain reached");
+  // Three quarters of the way, after the peak: the checkpoint must carry the peak so far.
+  const long long steps = rs["steps"], cut = steps * 3 / 4;
+  REQUIRE(rs["peak_time_s"].get<double>() < 0.7 * rs["simulated_time_s"].get<double>());
+  Result a = run("run " + kShort + from + " --out " + quote((d / "a").string()), at("compress:" + std::to_string(cut)));
+  REQUIRE_MESSAGE(a.code == 130, a.output);
+  Result b = run("run " + kShort + " --restart " + quote((d / "a" / "checkpoint_interrupted.h5").string()) +
+                 " --out " + quote((d / "b").string()));
+  REQUIRE_MESSAGE(b.code == 0, b.output);
+  CHECK(slurp(d / "b" / "stress_strain.csv") == slurp(d / "ref" / "stress_strain.csv"));
+  const nlohmann::json bs = summary(d / "b")["stages"].back();
+  for (const char* key : {"steps", "ucs_pa", "strain_at_peak", "peak_time_s", "final_strain", "simulated_time_s"})
+    CHECK_MESSAGE(bs[key] == rs[key], key);
+  check_same_grains(d / "b" / "checkpoint_compress.h5", d / "ref" / "checkpoint_compress.h5");
   fs::remove_all(d);
 }
 
@@ -189,6 +213,14 @@ TEST_CASE("restart: a damaged checkpoint is refused, never a silently different 
   Result t = run("run " + kShort + " --restart " + quote(bad.string()) + " --out " + quote((d / "t").string()));
   CHECK(t.code == 2);
   CHECK(has(t.output, "truncated or corrupt"));
+  // Intact but of another format (1: before the named fields): refused, naming it, exit 2.
+  Checkpoint other = original;
+  other.put_scalar_int("checkpoint_format", 1);
+  other.save(bad);
+  Result f = run("run " + kShort + " --restart " + quote(bad.string()) + " --out " + quote((d / "f").string()));
+  CHECK(f.code == 2);
+  CHECK(has(f.output, "the checkpoint is of format 1"));
+  CHECK_FALSE(fs::exists(d / "f"));
   fs::remove_all(d);
 }
 
