@@ -163,6 +163,15 @@ UntilSpec read_until(ConfigNode u) {
     s.time = u.quantity("time", dim::time, Range{0.0, 1e4, true, false}, "simulated duration of the stage");
   } else if (s.kind == StageEnd::strain) {
     s.strain = u.number("strain", Range::positive(), "axial strain at which the stage ends");
+    if (auto pp = u.optional_child("post_peak", "strain: also end once the stress has fallen this far after the peak")) {
+      UntilSpec::PostPeak q;
+      q.drop = pp->number("drop", 0.4, Range::open(0, 1),
+                          "end when the axial stress is below (1 - drop) of the peak stress ...");
+      q.after_strain = pp->number("after_strain", 0.01, Range::non_negative(),
+                                  "... and the strain is at least this far past the strain at the peak");
+      pp->finish();
+      s.post_peak = q;
+    }
   } else {
     ConfigNode st = u.child("static", "quiescence: kinetic energy low and servo walls on target");
     s.ke_per_particle = st.quantity("kinetic_energy_per_grain", dim::energy, 1e-12, Range::positive(),

@@ -76,6 +76,12 @@ struct UntilSpec {
   double force_tolerance = 0.01;  // static: servo walls within this relative error of target
   double min_time = 0.01;         // static: not before this simulated time into the stage
   double strain_wall_gap = 0;   // strain: reference height h (0: measured at stage start)
+  // strain: also end once the stress has fallen below (1 - drop) of the peak, at least
+  // after_strain past the peak's strain (the post-peak stop of rock mechanics tests).
+  struct PostPeak {
+    double drop = 0.4, after_strain = 0.01;
+  };
+  std::optional<PostPeak> post_peak;
 };
 
 struct StageSpec {

@@ -356,6 +356,13 @@ PolyData DemScene::particle_polydata() const {
   }
   p.point_data = {radius, vel, omg, force, stress};
   p.point_ints = {id, type, coord};
+  if (bonds_.size() > 0) {
+    // The damage of the cement: per grain its bonds (contacts at the end of cementation) and
+    // the fraction of them broken now (dem/bonds.hpp).
+    const dem::BondDamage d = dem::bond_damage(*sys_, bonds_);
+    p.point_data.push_back(DataArray{"bond_damage", 1, d.damage_per_grain()});
+    p.point_ints.push_back(IntArray{"bonds", {d.bonds_per_grain.begin(), d.bonds_per_grain.end()}});
+  }
   return p;
 }
 

@@ -9,6 +9,7 @@
 #include "apps/stage_progress.hpp"
 #include "apps/stage_runner.hpp"
 #include "core/checkpoint.hpp"
+#include "dem/bonds.hpp"
 #include "dem/dem_system.hpp"
 #include "dem/time_step.hpp"
 
@@ -97,6 +98,9 @@ class DemScene {
   StageProgress progress_;  // the stage being run (a checkpoint on SIGINT resumes it)
   std::unique_ptr<FluidStage> fluid_;  // built when the first fluid stage starts
   int fluid_vtk_count_ = 0;
+  // The cemented bonds: the contacts touching at the end of the last stage that set a
+  // grain-grain cohesion above zero (dem/bonds.hpp); empty before any cementation.
+  dem::BondSet bonds_;
 };
 
 }  // namespace softsand::app

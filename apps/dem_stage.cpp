@@ -99,36 +99,68 @@ class Quiescent : public EndCriterion {
   nlohmann::json& entry_;
 };
 
-// The highest axial stress at a recorded row, and the sample at it (particles_peak.vtp,
-// overwritten while the stress rises); in the summary the UCS and where it was reached.
+// The highest axial stress of any step (the UCS does not depend on record_every), and the
+// sample near it: particles_peak.vtp and the broken-bond fraction are taken at the first
+// recorded row after the peak rose (or at the stage's end), not at every step of a rising
+// curve. In the summary the UCS, where it was reached, and the broken bonds then and at the end.
 class PeakRecorder : public Recorder {
  public:
+  // snapshot() writes the sample and returns its broken-bond fraction (-1: no bonds).
   PeakRecorder(Index every, std::function<double()> stress, const StrainGauge& g, StressPeak& peak, double t0,
-               std::function<void()> write_sample)
-      : every_(every), stress_(std::move(stress)), gauge_(g), peak_(peak), t0_(t0),
-        write_sample_(std::move(write_sample)) {}
+               std::function<double()> snapshot, std::function<double()> broken_now)
+      : every_(every), stress_(std::move(stress)), gauge_(g), peak_(peak), t0_(t0), snapshot_(std::move(snapshot)),
+        broken_now_(std::move(broken_now)) {}
   void after_step(const StepInfo& s) override {
-    if (s.n % every_ != 0) return;
     const double stress = stress_();
     if (stress > peak_.stress) {
-      peak_ = StressPeak{stress, gauge_.strain(), s.t};
-      write_sample_();
+      peak_.stress = stress, peak_.strain = gauge_.strain(), peak_.time = s.t;
+      peak_.snapshot_pending = true;
     }
+    if (s.n % every_ == 0) take_pending();
   }
+  void finish() override { take_pending(); }
   void summarize(nlohmann::json& entry) const override {
     entry["final_strain"] = gauge_.strain();
     entry["ucs_pa"] = std::max(0.0, peak_.stress);
     entry["strain_at_peak"] = peak_.strain;
     entry["peak_time_s"] = peak_.time - t0_;
+    const double final_broken = broken_now_();
+    if (final_broken >= 0) {
+      entry["broken_bond_fraction_at_peak"] = peak_.broken_bond_fraction;
+      entry["broken_bond_fraction_final"] = final_broken;
+    }
   }
 
  private:
+  void take_pending() {
+    if (!peak_.snapshot_pending) return;
+    peak_.broken_bond_fraction = snapshot_();
+    peak_.snapshot_pending = false;
+  }
   Index every_;
   std::function<double()> stress_;
   const StrainGauge& gauge_;
   StressPeak& peak_;
   double t0_;
-  std::function<void()> write_sample_;
+  std::function<double()> snapshot_, broken_now_;
+};
+
+// The post-peak stop: the stress has fallen below (1 - drop) of the peak, at least
+// after_strain past the peak's strain (the peak recorder runs before the criteria).
+class PostPeakDrop : public EndCriterion {
+ public:
+  PostPeakDrop(const StrainGauge& g, std::function<double()> stress, const StressPeak& peak, UntilSpec::PostPeak rule)
+      : gauge_(g), stress_(std::move(stress)), peak_(peak), rule_(rule) {}
+  Verdict after_step(const StepInfo&) override {
+    if (!(peak_.stress > 0) || gauge_.strain() < peak_.strain + rule_.after_strain) return {};
+    return stress_() < (1 - rule_.drop) * peak_.stress ? Verdict::end("post-peak drop") : Verdict{};
+  }
+
+ private:
+  const StrainGauge& gauge_;
+  std::function<double()> stress_;
+  const StressPeak& peak_;
+  UntilSpec::PostPeak rule_;
 };
 
 }  // namespace
@@ -167,6 +199,9 @@ void DemScene::begin_stage(std::size_t k) {
     }
     pr.entry["reference_height_m"] = pr.h0;
     pr.entry["stress_area_m2"] = stress_area_;
+    // Bonds already broken before the loading (unloading, the cut): the loading's own
+    // damage is the difference.
+    if (bonds_.size() > 0) pr.entry["broken_bond_fraction_at_start"] = dem::bond_damage(*sys_, bonds_).fraction();
   } else if (s.until.kind == StageEnd::strain) {
     throw InputError("stage '" + s.name + "': 'until: strain' needs strain_wall");
   }
@@ -205,6 +240,10 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   }
   if (strain_id >= 0) cols.insert(cols.begin() + 1, {"strain", "axial_stress_pa", "top_force_n"});
   cols.push_back("dt_s");  // the step that led to the row (changes in time.mode adaptive)
+  // How the cement fails: the fraction of the bonds broken (strain stages of a cemented sample).
+  const bool with_bonds = strain_id >= 0 && bonds_.size() > 0;
+  if (with_bonds) cols.push_back("broken_bond_fraction");
+  auto broken_fraction = [this] { return bonds_.size() > 0 ? dem::bond_damage(*sys_, bonds_).fraction() : -1.0; };
   auto axial_stress = [this, strain_id] {
     const double f = sys_->wall(strain_id).normal_load();
     return stress_area_ > 0 ? f / stress_area_ : 0.0;
@@ -216,11 +255,16 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
                     row.push_back(kinetic_energy());
                     for (const std::string& g : groups) row.push_back(group_load(g));
                     row.push_back(sys_->settings().dt);
+                    if (with_bonds) row.push_back(broken_fraction());
                     return row;
                   });
-  PeakRecorder peak(record_every, axial_stress, gauge, pr.peak, t0, [&] {
-    if (!ctx.dry) write_vtp(ctx.dir / "particles_peak.vtp", particle_polydata());
-  });
+  PeakRecorder peak(
+      record_every, axial_stress, gauge, pr.peak, t0,
+      [&] {
+        if (!ctx.dry) write_vtp(ctx.dir / "particles_peak.vtp", particle_polydata());
+        return broken_fraction();
+      },
+      broken_fraction);
   SnapshotRecorder vtk(vtk_every, [&] { write_vtk(ctx); });
   std::vector<Recorder*> recorders;
   if (strain_id >= 0) recorders.push_back(&peak);
@@ -236,6 +280,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
       ends.push_back(std::make_unique<TimeReached>(t_end));
       break;
     case StageEnd::strain:
+      if (s.until.post_peak) ends.push_back(std::make_unique<PostPeakDrop>(gauge, axial_stress, pr.peak, *s.until.post_peak));
       ends.push_back(std::make_unique<StrainReached>(gauge, s.until.strain));
       ends.push_back(std::make_unique<Deadline>(t_end, late));
       break;
@@ -264,6 +309,11 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   entry["measurements"] = measure();
   for (const Recorder* r : recorders) r->summarize(entry);  // the UCS of a strain stage
   entry["grains_lost_total"] = sys_->lost_particles().size();
+  // The end of a cementation: its contacts are the sample's bonds from here on.
+  if (s.cohesion_pp && *s.cohesion_pp > 0) {
+    bonds_ = dem::record_bonds(*sys_);
+    entry["bonds_recorded"] = bonds_.size();
+  }
   Log::get().info("stage " + s.name + ": " + reason + " after " + std::to_string(n) + " steps (" +
                   fmt("%.4g", sys_->time() - t0) + " s simulated, " + fmt("%.1f", wall_s) + " s wall), " +
                   std::to_string(sys_->particles().size()) + " grains");

@@ -85,6 +85,7 @@ void DemScene::save(Checkpoint& ck) const {
   ck.put_scalar_int("scene/cut_axis", cut_axis_);
   ck.put_scalar_int("scene/vtk_count", vtk_count_);
   ck.put_scalar_int("scene/fluid_vtk_count", fluid_vtk_count_);
+  dem::put_bonds(ck, "scene/", bonds_);
   ck.put_scalar_int("fluid/active", fluid_ ? 1 : 0);
   if (fluid_) fluid_->save(ck);  // populations, solid fractions, hydrodynamic forces, pressures, the DEM state
   progress_.save(ck);            // a stage in progress (checkpoint on SIGINT)
@@ -143,6 +144,7 @@ void DemScene::load(const Checkpoint& ck) {
   sys_->set_state(dem::get_dem_state(ck, kDemState));
   fluid_.reset();
   fluid_vtk_count_ = static_cast<int>(ck.scalar_int("scene/fluid_vtk_count"));
+  bonds_ = dem::get_bonds(ck, "scene/");
   if (ck.scalar_int("fluid/active") == 1) {
     if (!case_.fluid) throw InputError("the checkpoint has a fluid but the case has no fluid section");
     ensure_fluid();  // the same lattice and boundaries (walls are where they were saved)

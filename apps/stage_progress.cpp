@@ -14,6 +14,8 @@ void StageProgress::save(Checkpoint& ck) const {
   ck.put_scalar("stage/peak_stress", peak.stress);
   ck.put_scalar("stage/strain_at_peak", peak.strain);
   ck.put_scalar("stage/peak_time", peak.time);
+  ck.put_scalar_int("stage/peak_snapshot_pending", peak.snapshot_pending ? 1 : 0);
+  ck.put_scalar("stage/broken_bond_fraction_at_peak", peak.broken_bond_fraction);
   ck.put_scalar("stage/dt_min", dt_min);
   ck.put_scalar("stage/dt_max", dt_max);
   std::vector<double> flat;
@@ -48,7 +50,8 @@ void StageProgress::load(const Checkpoint& ck) {
   h0 = ck.scalar("stage/reference_height");
   const auto& o = ck.reals("stage/strain_origin");
   strain_origin = Vec3(o.at(0), o.at(1), o.at(2));
-  peak = StressPeak{ck.scalar("stage/peak_stress"), ck.scalar("stage/strain_at_peak"), ck.scalar("stage/peak_time")};
+  peak = StressPeak{ck.scalar("stage/peak_stress"), ck.scalar("stage/strain_at_peak"), ck.scalar("stage/peak_time"),
+                    ck.scalar_int("stage/peak_snapshot_pending") == 1, ck.scalar("stage/broken_bond_fraction_at_peak")};
   dt_min = ck.scalar("stage/dt_min");
   dt_max = ck.scalar("stage/dt_max");
   const auto& flat = ck.reals("stage/rows");

@@ -19,9 +19,13 @@ struct ServoRamp {
 
 // The highest axial stress recorded in a strain stage so far.
 struct StressPeak {
-  double stress = -1e300;  // Pa (below any stress: the first row sets it)
+  double stress = -1e300;  // Pa (below any stress: the first step sets it)
   double strain = 0;
   double time = 0;  // s, absolute simulated time
+  // The sample at the peak (particles_peak.vtp, the broken-bond fraction) is taken at the
+  // first recorded row after the peak rose: not at every step of a rising curve.
+  bool snapshot_pending = false;
+  double broken_bond_fraction = -1;  // at that snapshot (-1: no bonds, or none taken)
 };
 
 struct StageProgress {

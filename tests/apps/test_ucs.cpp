@@ -5,6 +5,7 @@
 #include "core/checkpoint.hpp"
 
 #include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
 // ctest label (tests/CMakeLists.txt): end-to-end runs of the softsand program.
 TEST_SUITE_BEGIN("apps");
 
@@ -47,6 +48,17 @@ Csv read_csv(const fs::path& p) {
     c.rows.push_back(r);
   }
   return c;
+}
+
+// The summary entry of the compress stage of a run folder.
+nlohmann::json compress_stage(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  REQUIRE_MESSAGE(in.good(), "no summary in " << dir);
+  const nlohmann::json s = nlohmann::json::parse(in);
+  for (const auto& st : s["stages"])
+    if (st["name"] == "compress") return st;
+  FAIL("no compress stage in " << dir);
+  return {};
 }
 
 }  // namespace
@@ -92,11 +104,44 @@ TEST_CASE("ucs: miniature protocol over Ch = 0, 1e5, 3e5 Pa") {
   const std::size_t iu = sweep.col("ucs_pa");
   const double u0 = sweep.rows[0][iu], u1 = sweep.rows[1][iu], u3 = sweep.rows[2][iu];
   MESSAGE("UCS at Ch = 0, 1e5, 3e5 Pa: " << u0 << ", " << u1 << ", " << u3 << " Pa");
-  CHECK(u3 == doctest::Approx(peak));
+  // The UCS is the peak of every step, the CSV's the peak of its rows: never above it.
+  CHECK(u3 >= peak);
+  CHECK(u3 == doctest::Approx(peak).epsilon(0.02));
   CHECK(u0 < 0.05 * u3);
   CHECK(u1 > u0);
   CHECK(u3 > 5 * u1);
   CHECK(fs::exists(out / "sweep.json"));
+
+  // The compression again from the sample's checkpoint: with 10x fewer CSV rows the UCS and
+  // its strain are the same numbers (taken from every step), and the post-peak stop ends the
+  // loading once the stress is below 60% of the peak, at least 1% strain after it.
+  const fs::path core = out / "run_F0_Ch2" / "checkpoint_core.h5";
+  auto compress = [&](const std::string& name, const std::string& sets) {
+    std::string c = "'";
+    c.append(SOFTSAND_EXE).append("' run '").append(SOFTSAND_SOURCE).append("/tests/cases/ucs_mini.yaml' --restart '");
+    c.append(core.string()).append("' --set stages.0.walls.0.servo.force=0.4 --set stages.1.cohesion=3e5 ");
+    c.append(sets).append(" --out '").append((out / name).string()).append("' >/dev/null 2>&1");
+    REQUIRE(std::system(c.c_str()) == 0);
+    return compress_stage(out / name);
+  };
+  const nlohmann::json coarse = compress("coarse", "--set stages.4.record_every=0.003");
+  const nlohmann::json full = compress_stage(out / "run_F0_Ch2");
+  CHECK(coarse["ucs_pa"].get<double>() == full["ucs_pa"].get<double>());
+  CHECK(coarse["strain_at_peak"].get<double>() == full["strain_at_peak"].get<double>());
+  const nlohmann::json stopped = compress("post_peak", "--set stages.4.until.post_peak.drop=0.4");
+  CHECK(stopped["end_reason"] == "post-peak drop");
+  const double e_peak = stopped["strain_at_peak"].get<double>(), ucs = stopped["ucs_pa"].get<double>();
+  CHECK(stopped["final_strain"].get<double>() >= e_peak + 0.01);
+  CHECK(stopped["final_strain"].get<double>() < 0.08);
+  const Csv pp = read_csv(out / "post_peak" / "stress_strain.csv");
+  // The step that ended the stage was below 60% of the peak; its row may lie a few steps before.
+  CHECK(pp.rows.back()[pp.col("axial_stress_pa")] < 0.65 * ucs);
+  // How the cement failed: the bonds broken grow from the start of the loading to its end.
+  const std::size_t ib = pp.col("broken_bond_fraction");
+  const double at_start = stopped["broken_bond_fraction_at_start"].get<double>();
+  CHECK(pp.rows.front()[ib] == doctest::Approx(at_start).epsilon(0.05));
+  CHECK(stopped["broken_bond_fraction_final"].get<double>() > at_start);
+  CHECK(stopped["broken_bond_fraction_at_peak"].get<double>() >= at_start);
 }
 
 TEST_CASE("ucs: post-peak measures of a stress-strain curve") {
