@@ -162,6 +162,35 @@ class CoupledStepper : public Stepper {
   Index check_every_;
 };
 
+// The shape of the region the injection opened in `after` (coupling/fracture_pattern.hpp).
+coupling::FracturePattern opened_pattern(const FluidStage& fl, const FluidStageSpec& stage, const dem::DemSystem& dem,
+                                         const DemCase& c, const coupling::FractureSlice& after) {
+  const coupling::PatternFrame frame = pattern_frame(fl.spec(), stage, fl.spec().fracture->grid, diameters(dem, c).mean);
+  return coupling::measure_pattern(
+      coupling::opened_region(fl.fracture_baseline(), after, static_cast<int>(std::lround(frame.centre_i)),
+                              static_cast<int>(std::lround(frame.centre_j)), fl.spec().fracture->grid.min_cluster),
+      after.nx, after.ny, frame);
+}
+
+// The grains whose centre has moved more than their diameter since the stage began (the
+// paper's "dislocation" of weak packs, against the opening of cemented ones).
+Index displaced_grains(const dem::DemSystem& dem, const StageProgress& pr) {
+  std::unordered_map<std::int64_t, std::size_t> start;
+  for (std::size_t k = 0; k < pr.start_ids.size(); ++k) start.emplace(pr.start_ids[k], k);
+  const dem::ParticleStore& p = dem.particles();
+  std::vector<Vec3> x0, x;
+  std::vector<double> d;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto it = start.find(p.id[i]);
+    if (it == start.end()) continue;
+    const std::size_t k = it->second;
+    x0.emplace_back(pr.start_x[3 * k], pr.start_x[3 * k + 1], pr.start_x[3 * k + 2]);
+    x.push_back(p.x[i]);
+    d.push_back(2 * p.radius[i]);
+  }
+  return coupling::grains_displaced(x0, x, d);
+}
+
 // The paper's fracture measures at the end of the stage: the area opened against the
 // baseline, its clusters and the shape of the opened region (coupling/fracture_pattern.hpp),
 // the slice as PNG and VTK image.
@@ -182,13 +211,7 @@ class FractureRecorder : public Recorder {
     entry["open_clusters_before"] = a.clusters_before;
     entry["open_clusters_after"] = a.clusters_after;
     entry["largest_open_cluster_cells"] = a.largest_after;
-    // The shape of the opened region (coupling/fracture_pattern.hpp).
-    const coupling::PatternFrame frame =
-        pattern_frame(fl.spec(), stage_, fl.spec().fracture->grid, diameters(dem_, case_).mean);
-    const coupling::FracturePattern pat = coupling::measure_pattern(
-        coupling::opened_region(fl.fracture_baseline(), after, static_cast<int>(std::lround(frame.centre_i)),
-                                static_cast<int>(std::lround(frame.centre_j)), fl.spec().fracture->grid.min_cluster),
-        after.nx, after.ny, frame);
+    const coupling::FracturePattern pat = opened_pattern(fl, stage_, dem_, case_, after);
     entry["fracture_branches"] = pat.branches;
     entry["fracture_tips"] = pat.tips;
     entry["fracture_junctions"] = pat.junctions;
@@ -244,7 +267,12 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   coupling::CoupledSystem& cs = fl.system();
   cs.set_freeze_particles(s.fluid.freeze_grains);
   StageProgress& pr = progress_;
-  if (!resuming) pr.entry["sigma_pa_before"] = dem::mean_stress_trace(*sys_);  // the paper's Sigma
+  if (!resuming) {
+    pr.entry["sigma_pa_before"] = dem::mean_stress_trace(*sys_);  // the paper's Sigma
+    const dem::ParticleStore& p = sys_->particles();
+    pr.start_ids.assign(p.id.begin(), p.id.end());
+    for (const Vec3& x : p.x) pr.start_x.insert(pr.start_x.end(), {x.x(), x.y(), x.z()});
+  }
   if (!resuming)
     for (const PressureControl& c : s.fluid.pressures) fl.start_ramp(c.boundary, c.pressure, sys_->time(), c.ramp_time);
 
@@ -268,8 +296,10 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   std::vector<std::string> cols = {"time_s"};
   for (const std::string& n : fl.pressure_names()) cols.push_back("pressure_" + n + "_pa");
   for (const std::string& n : fl.pressure_names()) cols.push_back("inflow_" + n + "_m3s");
-  cols.insert(cols.end(), {"storage_m3s", "kinetic_energy_j", "grains"});
-  if (fl.measures_fracture()) cols.insert(cols.end(), {"fracture_area_cells", "fracture_area_m2", "open_clusters"});
+  cols.insert(cols.end(), {"storage_m3s", "kinetic_energy_j", "grains", "grains_displaced"});
+  if (fl.measures_fracture())
+    cols.insert(cols.end(), {"fracture_area_cells", "fracture_area_m2", "open_clusters", "fracture_branches",
+                             "fracture_tips", "fracture_radial_reach", "fracture_angular_coverage", "fracture_dimension"});
   double mass_before = 0;  // the fluid mass before a recorded step (its storage rate)
   CsvRecorder csv(
       ctx.dir / ("fluid_" + s.name + ".csv"), cols, record_every, pr.rows,
@@ -279,10 +309,14 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
         std::vector<double> row = {at.t - t0};
         for (const std::string& nm : fl.pressure_names()) row.push_back(fl.pressure(nm));
         for (const std::string& nm : fl.pressure_names()) row.push_back(last_inflow.at(nm));
-        row.insert(row.end(), {last_storage, kinetic_energy(), double(sys_->particles().size())});
+        row.insert(row.end(), {last_storage, kinetic_energy(), double(sys_->particles().size()),
+                               double(displaced_grains(*sys_, pr))});
         if (fl.measures_fracture()) {
-          const coupling::FractureArea a = fl.fracture_area();
-          row.insert(row.end(), {double(a.cells), a.m2, double(a.clusters_after)});
+          const coupling::FractureSlice after = fl.fracture_slice();
+          const coupling::FractureArea a = coupling::fracture_area(fl.fracture_baseline(), after);
+          const coupling::FracturePattern pat = opened_pattern(fl, s.fluid, *sys_, case_, after);
+          row.insert(row.end(), {double(a.cells), a.m2, double(a.clusters_after), double(pat.branches),
+                                 double(pat.tips), pat.radial_reach, pat.angular_coverage, pat.dimension});
         }
         return row;
       },
@@ -352,13 +386,14 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   entry["mass_balance_error"] = q_in != 0 ? std::fabs(q_in - q_out - last_storage) / std::fabs(q_in) : 0.0;
   entry["outflow_over_inflow"] = q_in != 0 ? q_out / q_in : 0.0;
   entry["measurements"] = measure();
+  entry["grains_displaced"] = displaced_grains(*sys_, pr);
   for (const Recorder* r : recorders) r->summarize(entry);  // the fracture measures
   // The paper's figures of the last fluid stage, at the top of summary.json.
   if (ctx.summary) {
     nlohmann::json& top = *ctx.summary;
     for (const char* key : {"inlet_pressure_pa", "inflow_rate_m3s", "outflow_rate_m3s", "fracture_area_cells",
                             "fracture_area_m2", "fracture_branches", "fracture_tips", "fracture_radial_reach",
-                            "fracture_angular_coverage", "fracture_dimension"})
+                            "fracture_angular_coverage", "fracture_dimension", "grains_displaced"})
       if (entry.contains(key)) top[key] = entry[key];
     top["sigma_pa"] = entry["sigma_pa_before"];
   }

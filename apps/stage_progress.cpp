@@ -37,6 +37,8 @@ void StageProgress::save(Checkpoint& ck) const {
   ck.put("stage/ramp_to", to);
   ck.put("stage/ramp_start", start);
   ck.put("stage/ramp_duration", duration);
+  ck.put("stage/start_ids", start_ids);
+  ck.put("stage/start_x", start_x);
 }
 
 void StageProgress::load(const Checkpoint& ck) {
@@ -63,6 +65,8 @@ void StageProgress::load(const Checkpoint& ck) {
   const auto &from = ck.reals("stage/ramp_from"), &to = ck.reals("stage/ramp_to"),
              &start = ck.reals("stage/ramp_start"), &duration = ck.reals("stage/ramp_duration");
   for (std::size_t i = 0; i < ids.size(); ++i) ramps[ids[i]] = ServoRamp{from.at(i), to.at(i), start.at(i), duration.at(i)};
+  start_ids = ck.ints("stage/start_ids");
+  start_x = ck.reals("stage/start_x");
 }
 
 }  // namespace softsand::app

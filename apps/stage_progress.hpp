@@ -42,6 +42,10 @@ struct StageProgress {
   std::vector<std::vector<double>> rows;  // CSV rows so far
   nlohmann::json entry;                   // summary entry so far (settings applied, deletions)
   std::map<Index, ServoRamp> ramps;       // servo ramps of the stage, by wall id
+  // Fluid stages: every grain's id and centre at the start (the grains displaced by the
+  // injection are counted against them).
+  std::vector<std::int64_t> start_ids;
+  std::vector<double> start_x;  // 3 per grain
 
   void save(Checkpoint& ck) const;  // writes stage/active, and the rest when active
   void load(const Checkpoint& ck);  // the inverse; inactive when stage/active is 0
