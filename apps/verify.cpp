@@ -4,6 +4,7 @@
 
 #include "apps/plot.hpp"
 #include "apps/text_format.hpp"
+#include "coupling/ten_cate_reference.hpp"
 #include "core/error.hpp"
 #include "core/fileio.hpp"
 #include "core/json_output.hpp"
@@ -596,7 +597,7 @@ void output_drag(const fs::path& dir, const std::vector<verify::Benchmark>& bs, 
 }
 
 // ten Cate settling: the benchmark, plus the trajectories (CSV) and the settling speed
-// against time (PNG) with the measured terminal speed.
+// against time (PNG) with the measured curve and u_inf.
 void output_settling(const fs::path& dir, const verify::SettlingStudy& st, json& doc, std::string& md) {
   const verify::Benchmark& b = st.bench;
   output_benchmark(dir, b, doc, md);
@@ -619,13 +620,20 @@ void output_settling(const fs::path& dir, const verify::SettlingStudy& st, json&
     }
     spec.series.push_back(ps);
   }
-  if (!b.runs.empty() && t_end > 0) {
+  if (st.fluid >= 1 && st.fluid <= 4 && t_end > 0) {
     app::PlotSeries ref;
-    ref.title = "ten Cate et al. (2002), measured terminal speed";
-    const double u = extra_of(b.runs.front(), "u_reference");
-    ref.x = {0, t_end};
-    ref.y = {u, u};
+    ref.title = "ten Cate et al. (2002), measured in the box";
+    for (const coupling::ten_cate::Point& q : coupling::ten_cate::measured_speed(st.fluid)) {
+      ref.x.push_back(q.t);
+      ref.y.push_back(q.value);
+    }
     spec.series.push_back(ref);
+    app::PlotSeries inf;
+    inf.title = "u_inf (unbounded fluid)";
+    const double u = extra_of(b.runs.front(), "u_infinity");
+    inf.x = {0, t_end};
+    inf.y = {u, u};
+    spec.series.push_back(inf);
   }
   write_file_atomic(dir / (b.name + "_trajectory.csv"), csv.str());
   std::string why;

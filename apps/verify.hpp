@@ -126,8 +126,10 @@ struct SettlingRun {
 };
 struct SettlingStudy {
   Benchmark bench;                  // name coupled_settling_E<fluid>; extra: signed_error,
-                                    // u_terminal, u_reference, tau, dt
+                                    // u_terminal, u_reference (u_box), u_infinity,
+                                    // error_u_inf, speed_rms, gap_rms, tau, dt
   std::vector<SettlingRun> trajectories;
+  int fluid = 0;                    // 1..4: the measured curve drawn with the runs
 };
 // ten Cate et al. (2002): one study per fluid.
 std::vector<SettlingStudy> coupled_settling(bool quick);

@@ -114,15 +114,19 @@ std::vector<SettlingStudy> coupled_settling(bool quick) {
     Benchmark& b = s.bench;
     b.name = "coupled_settling_E" + std::to_string(p.fluid);
     b.parameter = "resolution";
-    b.reference = std::string("ten Cate et al. (2002) measured terminal speed of a sphere (d = 15 mm, 1120 kg/m^3) "
-                              "settling in a closed 100 x 100 x 160 mm box of silicone oil ") +
+    b.reference = std::string("ten Cate et al. (2002), a sphere (d = 15 mm, 1120 kg/m^3) settling in a closed 100 x "
+                              "100 x 160 mm box of silicone oil ") +
                   fluids[p.fluid - 1] +
-                  "; released 120 mm above the bottom, run until one diameter above it; PSM Noble-Torczynski, TRT, "
-                  "Mach 0.08 of the measured speed; resolution = cells per sphere diameter; error = |u_max/u_exp - 1|";
+                  " (u = u_inf, unbounded); released with a gap of 120 mm, run until the gap is d/2; PSM "
+                  "Noble-Torczynski, TRT, Mach 0.08 of u_inf; resolution = cells per sphere diameter; reference "
+                  "u_box = the largest speed of the measured trajectory in the box (the paper's Fig. 5, digitised "
+                  "copy of the MUSUBI project, coupling/ten_cate_reference.hpp); error = |u_max/u_box - 1|; "
+                  "speed_rms = RMS of (u(t) - u_exp(t))/u_box over the measured points up to the run's end, gap_rms "
+                  "the same for the gap h/d";
     b.note = "the signed error changes sign with resolution (the experiment is the reference, not a converged "
              "solution): no order is expected";
     b.max_error = 0.1;
-    b.show = {"signed_error", "u_terminal", "u_reference", "tau"};
+    b.show = {"signed_error", "u_terminal", "u_reference", "error_u_inf", "speed_rms", "gap_rms", "tau"};
     for (double d : p.ds) {
       coupling::SettlingInput in;
       in.fluid = p.fluid;
@@ -136,10 +140,15 @@ std::vector<SettlingStudy> coupled_settling(bool quick) {
       rr.extra = {{"signed_error", r.error},
                   {"u_terminal", r.u_terminal},
                   {"u_reference", r.u_reference},
+                  {"u_infinity", r.u_infinity},
+                  {"error_u_inf", r.error_infinity},
+                  {"speed_rms", r.speed_rms},
+                  {"gap_rms", r.gap_rms},
                   {"tau", r.tau},
                   {"dt", r.dt}};
       b.runs.push_back(rr);
       s.trajectories.push_back({d, r.time, r.height, r.speed});
+      s.fluid = p.fluid;
     }
     out.push_back(std::move(s));
   }

@@ -107,10 +107,11 @@ void CoupledSystem::lbm_step() {
   const bool forced = force_lattice_[0] != 0 || force_lattice_[1] != 0 || force_lattice_[2] != 0;
   if (!lat_->finalized()) lat_->finalize();
   std::visit(
-      [&](const auto& base) {
+      [&](const auto& base, const auto& solid) {
         using Base = std::decay_t<decltype(base)>;
-        const PsmDense<Base> op{base, dense};
-        const Psm<Base> exact{base, tables};
+        using Solid = std::decay_t<decltype(solid)>;
+        const PsmDense<Base, Solid> op{base, dense, solid};
+        const Psm<Base, Solid> exact{base, tables, solid};
         const auto go = [&](const auto& force) {
           lbm::apply_boundaries(*lat_, force);
           psm_stream_collide(*lat_, op, exact, force);
@@ -121,7 +122,7 @@ void CoupledSystem::lbm_step() {
         else
           go(lbm::NoForce{});
       },
-      base_op(collision_));
+      base_op(collision_), solid_policy(opt_.solid_collision, collision_.tau));
   solver_->set_steps_done(solver_->steps_done() + 1);
 }
 
@@ -234,7 +235,8 @@ std::string CoupledSystem::report() const {
   t.precision(5);
   t << sub_.text;
   t << "coupling: PSM (Noble-Torczynski) around " << lbm::to_string(collision_.kind) << ", tau = " << collision_.tau
-    << ", weighting " << to_string(opt_.weighting) << ", solid fraction sampled " << opt_.samples << "^3 per cut cell\n";
+    << ", weighting " << to_string(opt_.weighting) << ", solid collision " << to_string(opt_.solid_collision)
+    << ", solid fraction sampled " << opt_.samples << "^3 per cut cell\n";
   t << "coupling: lattice " << lat_->size().nx << " x " << lat_->size().ny << " x " << lat_->size().nz
     << ", dx = " << units_.dx() << " m; no lubrication correction (gaps below one cell under-resolved)\n";
   return t.str();

@@ -24,6 +24,7 @@
 #include "core/checkpoint.hpp"
 #include "core/types.hpp"
 #include "coupling/particle_map.hpp"
+#include "coupling/psm_solid_collision.hpp"
 #include "coupling/subcycling.hpp"
 #include "dem/dem_system.hpp"
 #include "dem/state_io.hpp"
@@ -38,6 +39,7 @@ struct CouplingOptions {
   Vec3 origin = Vec3::Zero();  // SI position of the lattice corner
   int samples = 6;             // solid-fraction sub-grid per axis (solid_fraction.hpp)
   Weighting weighting = Weighting::noble_torczynski;
+  SolidCollision solid_collision = SolidCollision::nonequilibrium_bounce_back;  // psm_solid_collision.hpp
   double remap_distance = 0;   // cells; see MapOptions
   int dem_substeps = 0;        // DEM steps per LBM step; 0: choose from the two time steps
   bool freeze_particles = false;  // fixed beds and drag tests: no DEM steps, forces still summed

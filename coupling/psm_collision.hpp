@@ -8,7 +8,8 @@
 //   Omega^fluid = Op(f) - f   the base operator's full collision incl. Guo forcing
 //   Omega_i^s   = [f_{-i} - f_{-i}^eq(rho, u)] - [f_i - f_i^eq(rho, u_s)]
 //                 non-equilibrium bounce-back against the local solid velocity
-//                 u_s = v + omega x r at the cell centre of particle s
+//                 u_s = v + omega x r at the cell centre of particle s (the default;
+//                 the Solid policy, psm_solid_collision.hpp, selects one of three)
 //   B = sum_s B_s = B(eps, tau), eps = min(1, sum_s eps_s), B_s = B eps_s / sum eps.
 //
 // Momentum handed to the fluid by particle s in this cell and step (lattice units):
@@ -50,6 +51,7 @@
 #include <vector>
 
 #include "core/parallel.hpp"
+#include "coupling/psm_solid_collision.hpp"
 #include "lbm/cell.hpp"
 #include "lbm/lattice.hpp"
 #include "lbm/stream_collide.hpp"
@@ -97,10 +99,11 @@ template <int i>
   if constexpr (cz[i] < 0) pz -= om;
 }
 
-template <class Op>
+template <class Op, class Solid = SolidNebb>
 struct PsmDense {
   Op base;
   PsmDenseTables t;
+  Solid solid{};
 
   // a if c else b, on the bits: a ternary becomes a branch in GCC's IR, and with trapping
   // math the arithmetic sunk into it is not if-converted back (the loop would not vectorise).
@@ -124,10 +127,9 @@ struct PsmDense {
     double px = 0, py = 0, pz = 0;
     static_for<Q>([&](auto I) {
       constexpr int i = I;
-      constexpr int o = opposite(i);
       const double blend = f0[i] + wf * (c.f[i] - f0[i]);
       const double fl = select(fluid_part, blend, f0[i]);
-      const double om = bs * ((f0[o] - feq[o]) - (f0[i] - feqs[i]));
+      const double om = bs * solid.template omega<i>(f0, feq, feqs);
       const double fs = fl + om;
       add_momentum<i>(om, px, py, pz);
       c.f[i] = select(none, c.f[i], fs);
@@ -138,10 +140,11 @@ struct PsmDense {
   }
 };
 
-template <class Op>
+template <class Op, class Solid = SolidNebb>
 struct Psm {
   Op base;
   PsmTables t;
+  Solid solid{};
 
   template <bool Forced>
   [[gnu::always_inline]] void collide(lbm::Cell& c) const {
@@ -165,8 +168,7 @@ struct Psm {
     double px = 0, py = 0, pz = 0;
     static_for<Q>([&](auto I) {
       constexpr int i = I;
-      constexpr int o = opposite(i);
-      const double om = bs * ((f0[o] - feq[o]) - (f0[i] - feqs[i]));
+      const double om = bs * solid.template omega<i>(f0, feq, feqs);
       c.f[i] += om;
       add_momentum<i>(om, px, py, pz);
     });
@@ -193,8 +195,8 @@ struct Psm {
 };
 
 // The exact per-entry code for cell n (two or more entries) into c: stream, moments, Psm.
-template <class Op, class Force>
-[[gnu::noinline]] void psm_exact_cell(const lbm::StepSlots& k, Index n, const Psm<Op>& exact, const Force& force,
+template <class Op, class Solid, class Force>
+[[gnu::noinline]] void psm_exact_cell(const lbm::StepSlots& k, Index n, const Psm<Op, Solid>& exact, const Force& force,
                                       lbm::Cell& c) {
   lbm::update_cell(k, n, exact, force, c);
 }
@@ -206,9 +208,10 @@ template <class Op, class Force>
 // stored. [[gnu::flatten]]: the PSM kernel makes the loop body too large for GCC's
 // inlining limits, and the base operators' static_for bodies would become calls (no
 // vectorisation).
-template <class Op, class Force>
+template <class Op, class Solid, class Force>
 [[gnu::flatten]] void psm_stream_collide_run(const lbm::StepSlots& slots, Index begin, Index end,
-                                             const PsmDense<Op>& op, const Psm<Op>& exact, const Force& force) {
+                                             const PsmDense<Op, Solid>& op, const Psm<Op, Solid>& exact,
+                                             const Force& force) {
   using namespace softsand::lbm;
   const StepSlots k = slots;  // a local copy: the pointers stay in registers
   const double* b = op.t.b;
@@ -243,8 +246,9 @@ template <class Op, class Force>
 }
 
 // lbm::stream_collide with psm_stream_collide_run (the same runs, grain and slots).
-template <class Op, class Force>
-void psm_stream_collide(lbm::Lattice& lat, const PsmDense<Op>& op, const Psm<Op>& exact, const Force& force) {
+template <class Op, class Solid, class Force>
+void psm_stream_collide(lbm::Lattice& lat, const PsmDense<Op, Solid>& op, const Psm<Op, Solid>& exact,
+                        const Force& force) {
   using namespace softsand::lbm;
   const StepSlots slots(lat);
   const std::vector<Run>& runs = lat.runs();

@@ -1,5 +1,6 @@
 #include "coupling/verify_coupled.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -59,15 +60,17 @@ DragResult drag_simple_cubic(const DragCase& in) {
   dom.periodic = {true, true, true};
   dem::DemSettings ds;
   dem::DemSystem dem(dom, dem::MaterialTable{}, ds);
-  dem.add_particle(-1, 0, Vec3::Constant(0.5 * L * dx), r.radius * dx);
+  dem.add_particle(-1, 0, Vec3::Constant(0.5 * L * dx), (r.radius + in.radius_offset) * dx);
 
   CouplingOptions opt;
   opt.freeze_particles = true;
   opt.weighting = in.weighting;
+  opt.solid_collision = in.solid_collision;
   opt.body_force = {g_si, 0, 0};
   lbm::CollisionParams cp;
   cp.kind = in.collision;
   cp.tau = in.tau;
+  cp.trt_lambda = in.trt_lambda;
   CoupledSystem sys(std::move(dem), {L, L, L}, units, cp, opt);
   sys.lattice().set_equilibrium(1.0, {0, 0, 0});
 
@@ -117,6 +120,66 @@ DragStudy drag_study(std::vector<double> cpd, std::vector<double> cs, lbm::Colli
     }
   s.text = t.str();
   return s;
+}
+
+PsmVariantStudy psm_variant_study(const std::vector<PsmVariant>& variants, std::vector<double> cpd,
+                                  std::vector<double> cs) {
+  PsmVariantStudy s;
+  std::ostringstream t;
+  char cell[96];
+  for (const PsmVariant& v : variants) {
+    t << "\n#### " << v.name << "\n\n| c (K_ZH) |";
+    for (double d : cpd) t << ' ' << d << " |";
+    t << "\n|---|";
+    for (std::size_t k = 0; k < cpd.size(); ++k) t << "---|";
+    t << '\n';
+    std::vector<DragResult> rows;
+    std::vector<double> worst(cpd.size(), 0.0), total(cpd.size(), 0.0);
+    for (double c : cs) {
+      std::snprintf(cell, sizeof cell, "| %.3f (%.3f) |", c, zick_homsy_drag(c));
+      t << cell;
+      for (std::size_t k = 0; k < cpd.size(); ++k) {
+        DragCase dc = v.base;
+        dc.cells_per_diameter = cpd[k];
+        dc.solid_fraction = c;
+        const DragResult r = drag_simple_cubic(dc);
+        rows.push_back(r);
+        worst[k] = std::max(worst[k], r.converged ? std::abs(r.error) : INFINITY);
+        total[k] += r.seconds;
+        std::snprintf(cell, sizeof cell, " %+.1f%% (%.2g s)%s |", 100 * r.error, r.seconds,
+                      r.converged ? "" : " not converged");
+        t << cell;
+      }
+      t << '\n';
+    }
+    t << "| worst abs (total s) |";
+    for (std::size_t k = 0; k < cpd.size(); ++k) {
+      std::snprintf(cell, sizeof cell, " %.1f%% (%.2g s) |", 100 * worst[k], total[k]);
+      t << cell;
+    }
+    t << '\n';
+    s.rows.emplace_back(v.name, std::move(rows));
+  }
+  s.markdown = t.str();
+  return s;
+}
+
+double fit_radius_offset(DragCase c, double tolerance) {
+  // error(offset) is smooth and increasing: secant from 0 and 0.5 cells
+  double x0 = 0, x1 = 0.5;
+  c.radius_offset = x0;
+  double e0 = drag_simple_cubic(c).error;
+  c.radius_offset = x1;
+  double e1 = drag_simple_cubic(c).error;
+  for (int it = 0; it < 8 && std::abs(e1) > tolerance && e1 != e0; ++it) {
+    const double x2 = x1 - e1 * (x1 - x0) / (e1 - e0);
+    x0 = x1;
+    e0 = e1;
+    x1 = x2;
+    c.radius_offset = x1;
+    e1 = drag_simple_cubic(c).error;
+  }
+  return x1;
 }
 
 }  // namespace softsand::coupling
@@ -240,7 +303,45 @@ PermeabilityResult packing_permeability(const PermeabilityInput& in) {
 
 }  // namespace softsand::coupling
 
+#include "coupling/ten_cate_reference.hpp"
+
 namespace softsand::coupling {
+
+namespace {
+// Linear interpolation of the recorded trajectory (times increasing) at t.
+double at_time(const std::vector<double>& time, const std::vector<double>& y, double t) {
+  const auto it = std::lower_bound(time.begin(), time.end(), t);
+  if (it == time.begin()) return y.front();
+  if (it == time.end()) return y.back();
+  const std::size_t k = std::size_t(it - time.begin());
+  const double w = (t - time[k - 1]) / (time[k] - time[k - 1]);
+  return (1 - w) * y[k - 1] + w * y[k];
+}
+
+// The RMS differences against the measured curves, over the measured points inside the
+// simulated span (the run ends at a gap of d/2; the measured curves go on to rest).
+void compare_with_measured(int fluid, double d, SettlingResult& r) {
+  if (r.time.size() < 2) return;
+  r.compared_until = r.time.back();
+  double su = 0, sh = 0;
+  int nu = 0, nh = 0;
+  for (const ten_cate::Point& q : ten_cate::measured_speed(fluid))
+    if (q.t >= 0 && q.t <= r.compared_until) {
+      const double e = (at_time(r.time, r.speed, q.t) - q.value) / r.u_reference;
+      su += e * e;
+      ++nu;
+    }
+  for (const ten_cate::Point& q : ten_cate::measured_gap(fluid))
+    if (q.t >= 0 && q.t <= r.compared_until) {
+      const double e = (at_time(r.time, r.height, q.t) - 0.5 * d) / d - q.value;
+      sh += e * e;
+      ++nh;
+    }
+  r.compared_points = nu;
+  r.speed_rms = nu > 0 ? std::sqrt(su / nu) : NAN;
+  r.gap_rms = nh > 0 ? std::sqrt(sh / nh) : NAN;
+}
+}  // namespace
 
 SettlingResult settling_ten_cate(const SettlingInput& in) {
   const auto t0 = Clock::now();
@@ -249,7 +350,8 @@ SettlingResult settling_ten_cate(const SettlingInput& in) {
   if (in.fluid < 1 || in.fluid > 4) throw InputError("ten Cate fluid must be 1..4");
   const Fluid f = fluids[in.fluid - 1];
   SettlingResult r;
-  r.u_reference = f.u;
+  r.u_infinity = f.u;
+  for (const ten_cate::Point& q : ten_cate::measured_speed(in.fluid)) r.u_reference = std::max(r.u_reference, q.value);
   const double d = 0.015, rho_s = 1120;
   const double dx = d / in.cells_per_diameter;
   const int nx = int(std::lround(0.100 / dx)), nz = int(std::lround(0.160 / dx));
@@ -267,7 +369,7 @@ SettlingResult settling_ten_cate(const SettlingInput& in) {
   dem::Material m;
   m.density = rho_s;
   dem::DemSystem dem(dom, dem::MaterialTable({m}), ds);
-  dem.add_particle(-1, 0, Vec3(0.5 * nx * dx, 0.5 * nx * dx, 0.120), 0.5 * d);
+  dem.add_particle(-1, 0, Vec3(0.5 * nx * dx, 0.5 * nx * dx, 0.120 + 0.5 * d), 0.5 * d);  // gap 120 mm
   lbm::CollisionParams cp;
   cp.kind = in.collision;
   cp.tau = r.tau;
@@ -282,7 +384,7 @@ SettlingResult settling_ten_cate(const SettlingInput& in) {
     sys.step();
     const auto& p = sys.dem().particles();
     const double z = p.x[0].z(), w = -p.v[0].z();
-    if (r.steps % 10 == 0) {
+    if (r.steps % 10 == 0 || z < 1.0 * d) {
       r.time.push_back(sys.dem().time());
       r.height.push_back(z);
       r.speed.push_back(w);
@@ -292,6 +394,8 @@ SettlingResult settling_ten_cate(const SettlingInput& in) {
     if (r.steps % 100 == 0) sys.check_fluid();
   }
   r.error = r.u_terminal / r.u_reference - 1;
+  r.error_infinity = r.u_terminal / r.u_infinity - 1;
+  compare_with_measured(in.fluid, d, r);
   r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
 }

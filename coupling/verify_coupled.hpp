@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "coupling/psm_solid_collision.hpp"
 #include "coupling/solid_fraction.hpp"
 #include "lbm/collision.hpp"
 
@@ -22,7 +23,12 @@ struct DragCase {
   double solid_fraction = 0.125;  // c = (4/3) pi a^3 / L^3
   lbm::CollisionKind collision = lbm::CollisionKind::trt;
   double tau = 1.0;
+  double trt_lambda = 3.0 / 16.0; // TRT magic parameter
   Weighting weighting = Weighting::noble_torczynski;
+  SolidCollision solid_collision = SolidCollision::nonequilibrium_bounce_back;
+  double radius_offset = 0;       // cells: the fluid sees a sphere of radius a + offset dx
+                                  // (a calibrated hydrodynamic radius); K is still F /
+                                  // (6 pi mu a U) with the true a, against K_ZH(c)
   double tolerance = 1e-5;        // steady: relative change of F over check_every steps
   int check_every = 200;
   int max_steps = 40000;
@@ -52,6 +58,26 @@ struct DragStudy {
 DragStudy drag_study(std::vector<double> cells_per_diameter = {6, 8, 12, 16},
                      std::vector<double> solid_fractions = {0.064, 0.125, 0.216, 0.343},
                      lbm::CollisionKind collision = lbm::CollisionKind::trt);
+
+// One PSM variant of the variant study: a name and the case fields it changes.
+struct PsmVariant {
+  std::string name;
+  DragCase base;  // cells_per_diameter and solid_fraction are set by the study
+};
+// The drag of each variant over resolutions x solid fractions: a markdown table per
+// variant (signed error and wall time per point) plus the worst |error| at each
+// resolution, and every row.
+struct PsmVariantStudy {
+  std::vector<std::pair<std::string, std::vector<DragResult>>> rows;
+  std::string markdown;
+};
+PsmVariantStudy psm_variant_study(const std::vector<PsmVariant>& variants, std::vector<double> cells_per_diameter,
+                                  std::vector<double> solid_fractions);
+
+// The hydrodynamic radius offset (cells) that makes the drag of case c match K_ZH, by
+// secant iteration on the offset (a few drag runs); the calibration of
+// `radius_offset`, fitted on one configuration and applied to the others.
+double fit_radius_offset(DragCase c, double tolerance = 1e-3);
 
 }  // namespace softsand::coupling
 
@@ -117,27 +143,36 @@ PermeabilityResult packing_permeability(const PermeabilityInput& in = {});
 namespace softsand::coupling {
 
 // A sphere settling in a closed box, the experiment of ten Cate et al. (2002, Phys. Fluids
-// 14 4012): sphere d = 15 mm, density 1120 kg/m^3, box 100 x 100 x 160 mm, released with
-// its centre 120 mm above the bottom, in one of four silicone oils E1..E4 (density,
-// viscosity, measured terminal speed): E1 970, 0.373 Pa s, 0.038 m/s (Re 1.5); E2 965,
-// 0.212, 0.060 (Re 4.1); E3 962, 0.113, 0.091 (Re 11.6); E4 960, 0.058, 0.128 (Re 32).
+// 14 4012): sphere d = 15 mm, density 1120 kg/m^3, box 100 x 100 x 160 mm, released with a
+// gap of 120 mm (8 d) between its bottom and the floor, in one of four silicone oils E1..E4
+// (density, viscosity, terminal speed u_inf in an unbounded fluid): E1 970, 0.373 Pa s,
+// 0.038 m/s (Re 1.5); E2 965, 0.212, 0.060 (Re 4.1); E3 962, 0.113, 0.091 (Re 11.6);
+// E4 960, 0.058, 0.128 (Re 32). In the box the sphere never reaches u_inf (wall effect):
+// the reference is the measured trajectory (coupling/ten_cate_reference.hpp, digitised
+// from the paper's Fig. 5), its largest speed u_box and the whole speed and gap curves.
 // Box faces are no-slip; buoyancy enters as the reduced gravity (1 - rho_f/rho_s) g on the
-// sphere (the fluid carries no hydrostatic gradient). The run stops when the centre is one
-// diameter above the bottom; no DEM walls are needed before that.
+// sphere (the fluid carries no hydrostatic gradient). The run stops when the gap is half a
+// diameter (no lubrication model, no DEM walls needed before that).
 struct SettlingInput {
   int fluid = 2;                  // 1..4
   double cells_per_diameter = 8;
-  double mach = 0.08;             // lattice speed of the measured terminal speed / c_s
+  double mach = 0.08;             // lattice speed of u_inf / c_s
   lbm::CollisionKind collision = lbm::CollisionKind::trt;
 };
 struct SettlingResult {
   double u_terminal = 0;       // m/s, the largest settling speed
-  double u_reference = 0;      // m/s, ten Cate et al.
-  double error = 0;            // relative
+  double u_reference = 0;      // m/s, u_box: the largest measured speed in the box
+  double u_infinity = 0;       // m/s, ten Cate's u_inf (unbounded fluid)
+  double error = 0;            // u_terminal / u_box - 1
+  double error_infinity = 0;   // u_terminal / u_inf - 1
+  double speed_rms = 0;        // RMS over the measured points of (u(t) - u_exp(t)) / u_box
+  double gap_rms = 0;          // RMS over the measured points of (h(t) - h_exp(t)) / d
+  double compared_until = 0;   // s: measured points up to the run's end are compared
+  int compared_points = 0;     // speed points compared
   double tau = 0, dt = 0;
   int steps = 0;
   double seconds = 0;
-  std::vector<double> time, height, speed;  // trajectory (s, m above the bottom, m/s)
+  std::vector<double> time, height, speed;  // trajectory (s, m of the centre above the bottom, m/s)
 };
 SettlingResult settling_ten_cate(const SettlingInput& in = {});
 

@@ -1,5 +1,6 @@
 // Not a test: runs the coupling's verify-level studies by hand until `softsand verify`
 // wires them. Usage: verify_coupled_run drag [d...] | drag1 d c [bgk|trt|regularized] [tau]
+//   | variants [tau [d...]] (the PSM variant study, markdown) | fit d c [tau] (radius offset)
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -31,6 +32,51 @@ int main(int argc, char** argv) {
                 r.K_ref, 100 * r.error, r.reynolds, r.steps, r.seconds, r.converged ? "" : "NOT CONVERGED");
     return 0;
   }
+  if (what == "fit" && argc >= 4) {
+    DragCase c;
+    c.cells_per_diameter = std::atof(argv[2]);
+    c.solid_fraction = std::atof(argv[3]);
+    if (argc > 4) c.tau = std::atof(argv[4]);
+    std::printf("radius offset %.4f cells\n", fit_radius_offset(c));
+    return 0;
+  }
+  if (what == "variants") {
+    const double tau = argc > 2 ? std::atof(argv[2]) : 1.0;
+    std::vector<double> d;
+    for (int i = 3; i < argc; ++i) d.push_back(std::atof(argv[i]));
+    if (d.empty()) d = {6, 8, 12, 16};
+    const std::string only = std::getenv("VARIANTS") ? std::getenv("VARIANTS") : "";
+    DragCase nt;
+    nt.tau = tau;
+    std::vector<PsmVariant> vs;
+    auto add = [&](const std::string& name, DragCase c) {
+      if (only.empty() || only.find(name) != std::string::npos) vs.push_back({name, c});
+    };
+    DragCase c = nt;
+    add("NT + SC1 (default)", c);
+    c.weighting = Weighting::solid_fraction;
+    add("B = eps + SC1", c);
+    for (Weighting w : {Weighting::noble_torczynski, Weighting::solid_fraction})
+      for (SolidCollision sc : {SolidCollision::superposition, SolidCollision::solid_equilibrium_bounce_back}) {
+        c = nt;
+        c.weighting = w;
+        c.solid_collision = sc;
+        add(std::string(w == Weighting::noble_torczynski ? "NT + " : "B = eps + ") +
+                (sc == SolidCollision::superposition ? "SC2" : "SC3"), c);
+      }
+    for (double lambda : {1.0 / 4, 1.0 / 12}) {
+      c = nt;
+      c.trt_lambda = lambda;
+      add("NT + SC1, Lambda " + std::to_string(lambda).substr(0, 6), c);
+    }
+    if (const char* off = std::getenv("RADIUS_OFFSET")) {
+      c = nt;
+      c.radius_offset = std::atof(off);
+      add(std::string("NT + SC1, radius + ") + off + " dx", c);
+    }
+    std::fputs(psm_variant_study(vs, d, {0.064, 0.125, 0.216, 0.343}).markdown.c_str(), stdout);
+    return 0;
+  }
   if (what == "drag") {
     std::vector<double> d;
     for (int i = 2; i < argc; ++i) d.push_back(std::atof(argv[i]));
@@ -55,8 +101,12 @@ int main(int argc, char** argv) {
     const SettlingResult r = settling_ten_cate(in);
     for (std::size_t i = 0; i < r.time.size(); i += 10)
       std::printf("t %.3f s  z %.4f m  w %.4f m/s\n", r.time[i], r.height[i], r.speed[i]);
-    std::printf("ten Cate E%d: u_terminal %.4f m/s, measured %.4f, error %.2f%%, tau %.4f, dt %.3e s, %d steps, %.1f s\n",
-                in.fluid, r.u_terminal, r.u_reference, 100 * r.error, r.tau, r.dt, r.steps, r.seconds);
+    std::printf("ten Cate E%d at %g cells/d: u_max %.4f m/s; measured in the box %.4f (error %+.2f%%), u_inf %.4f "
+                "(%+.2f%%); RMS against the measured curve up to %.2f s (%d points): speed %.2f%% of u_box, gap "
+                "%.3f d; tau %.4f, dt %.3e s, %d steps, %.1f s\n",
+                in.fluid, in.cells_per_diameter, r.u_terminal, r.u_reference, 100 * r.error, r.u_infinity,
+                100 * r.error_infinity, r.compared_until, r.compared_points, 100 * r.speed_rms, r.gap_rms, r.tau, r.dt,
+                r.steps, r.seconds);
     return 0;
   }
   if (what == "stiff") {

@@ -1,0 +1,167 @@
+// The PSM variants (coupling/psm_solid_collision.hpp and the weightings): each solid
+// collision conserves mass and vanishes on the solid's own equilibrium, the weightings
+// have the right limits, and in a coupled scene every variant keeps the momentum
+// exchange balanced, feels no force when moving with the fluid, and gives the same bits
+// for 1 and 2 threads.
+#include <doctest/doctest.h>
+TEST_SUITE_BEGIN("unit");
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+#include <tbb/global_control.h>
+
+#include "coupling/psm_solid_collision.hpp"
+#include "coupling/solid_fraction.hpp"
+#include "coupling/verify_coupled.hpp"
+#include "coupling_test_util.hpp"
+#include "lbm/cell.hpp"
+
+using namespace softsand;
+using namespace softsand::coupling;
+using namespace softsand::coupling::test;
+
+namespace {
+constexpr SolidCollision all_solids[] = {SolidCollision::nonequilibrium_bounce_back, SolidCollision::superposition,
+                                         SolidCollision::solid_equilibrium_bounce_back};
+
+// Omega^s of every direction for policy p.
+template <class P>
+std::array<double, lbm::Q> omegas(const P& p, const double (&f)[lbm::Q], const double (&feq)[lbm::Q],
+                                  const double (&feqs)[lbm::Q]) {
+  std::array<double, lbm::Q> om{};
+  lbm::static_for<lbm::Q>([&](auto I) { om[I] = p.template omega<I>(f, feq, feqs); });
+  return om;
+}
+}  // namespace
+
+TEST_CASE("solid collisions conserve mass and vanish on the solid's equilibrium") {
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> u(-0.02, 0.02), noise(-1e-3, 1e-3);
+  for (SolidCollision sc : all_solids) {
+    const SolidPolicy policy = solid_policy(sc, 0.8);
+    for (int trial = 0; trial < 20; ++trial) {
+      const double rho = 1.0 + noise(gen);
+      const double ux = u(gen), uy = u(gen), uz = u(gen), sx = u(gen), sy = u(gen), sz = u(gen);
+      double f[lbm::Q], feq[lbm::Q], feqs[lbm::Q];
+      lbm::equilibrium(rho, ux, uy, uz, feq);
+      lbm::equilibrium(rho, sx, sy, sz, feqs);
+      for (int i = 0; i < lbm::Q; ++i) f[i] = feq[i] + 0.05 * feq[i] * noise(gen) * 1e3;
+      // the moments of f are not (rho, u) exactly, as in the kernel the density is f's own
+      double rf = 0;
+      for (double x : f) rf += x;
+      lbm::equilibrium(rf, ux, uy, uz, feq);
+      lbm::equilibrium(rf, sx, sy, sz, feqs);
+      const auto om = std::visit([&](const auto& p) { return omegas(p, f, feq, feqs); }, policy);
+      double mass = 0, scale = 0;
+      for (double x : om) {
+        mass += x;
+        scale += std::abs(x);
+      }
+      INFO(std::string(to_string(sc)));
+      CHECK(scale > 0);
+      CHECK(std::abs(mass) <= 1e-14 * rf);  // round-off of sums of O(rho) terms
+      // at rest relative to the solid and in its equilibrium: nothing to exchange
+      double e[lbm::Q];
+      lbm::equilibrium(rho, sx, sy, sz, e);
+      const auto zero = std::visit([&](const auto& p) { return omegas(p, e, e, e); }, policy);
+      for (double x : zero) CHECK(std::abs(x) <= 1e-17);
+    }
+  }
+  // superposition at tau = 1 keeps none of the fluid's non-equilibrium: Omega = feq(u_s) - f
+  const auto sc2 = std::get<SolidSuperposition>(solid_policy(SolidCollision::superposition, 1.0));
+  CHECK(sc2.keep == 0.0);
+}
+
+TEST_CASE("weightings: B(0) = 0 and B(1) = 1 at every tau - B = eps is the identity") {
+  for (double tau : {0.5001, 0.6, 1.0, 2.0, 5.0}) {
+    CHECK(psm_weight(0.0, tau, Weighting::noble_torczynski) == 0.0);
+    CHECK(psm_weight(1.0, tau, Weighting::noble_torczynski) == doctest::Approx(1.0).epsilon(1e-15));
+    for (double eps : {0.1, 0.5, 0.9}) {
+      CHECK(psm_weight(eps, tau, Weighting::solid_fraction) == eps);
+      const double b = psm_weight(eps, tau, Weighting::noble_torczynski);
+      CHECK(b > 0);
+      CHECK(b < 1);
+      CHECK(b < eps);  // NT: B / eps = (tau - 1/2) / (1 - eps + tau - 1/2) < 1
+    }
+  }
+}
+
+TEST_CASE("every solid collision: momentum exchange balanced - Galilean - thread-count independent") {
+  for (SolidCollision sc : all_solids) {
+    INFO(std::string(to_string(sc)));
+    CouplingOptions opt;
+    opt.freeze_particles = true;
+    opt.solid_collision = sc;
+    // two overlapping spheres (the exact per-entry code) and a third (the dense code)
+    std::vector<Sphere> sp = {{Vec3(6.2, 7.0, 8.0), 2.6, Vec3(0.02, 0, 0), Vec3(0, 0, 50)},
+                              {Vec3(10.6, 7.3, 8.1), 2.4, Vec3(-0.01, 0.01, 0), Vec3(30, 0, 0)},
+                              {Vec3(8.0, 12.5, 8.0), 2.0, Vec3(0, 0, 0.01)}};
+    CoupledSystem sys = make_cube(16, sp, opt, lbm::CollisionKind::trt, 0.8);
+    double fscale = 0, worst = 0;
+    for (int s = 0; s < 15; ++s) {
+      sys.step();
+      Vec3 F = Vec3::Zero();
+      for (const Vec3& f : sys.hydro_force()) F += f;
+      fscale = std::max(fscale, sys.hydro_force()[0].norm());
+      worst = std::max(worst, (sys.fluid_reaction() + F).norm());
+    }
+    CHECK(fscale > 0);
+    CHECK(worst <= 1e-12 * fscale);
+
+    // moving with the fluid: no force
+    const Vec3 U(0.01, -0.004, 0.002);
+    CouplingOptions free;
+    free.solid_collision = sc;
+    CoupledSystem g = make_cube(20, {{Vec3(8.3, 7.9, 8.1), 3.2, U}}, free, lbm::CollisionKind::trt, 0.8);
+    const double ul = g.units().velocity_to_lattice(1.0);
+    g.lattice().set_equilibrium(1.0, {U.x() * ul, U.y() * ul, U.z() * ul});
+    const double stokes = 6 * std::numbers::pi * test_rho * test_nu * 3.2 * test_dx * U.norm();
+    double gworst = 0;
+    for (int s = 0; s < 30; ++s) {
+      g.step();
+      gworst = std::max(gworst, g.hydro_force()[0].norm() / stokes);
+    }
+    CHECK(gworst < 1e-10);
+
+    auto run = [&](int threads) {
+      tbb::global_control gc(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+      CouplingOptions o;
+      o.solid_collision = sc;
+      CoupledSystem t = make_cube(20, {{Vec3(5.2, 6.0, 8.0), 2.6, Vec3(0.02, 0, 0), Vec3(0, 0, 50)},
+                                       {Vec3(11.6, 10.3, 8.1), 2.4, Vec3(-0.01, 0.01, 0)}},
+                                  o, lbm::CollisionKind::trt, 0.8);
+      t.run(10);
+      return std::make_pair(t.hydro_force(), t.lattice().save_populations());
+    };
+    const auto a = run(1), b = run(2);
+    CHECK(a.first == b.first);
+    CHECK(a.second == b.second);
+  }
+}
+
+TEST_CASE("the variants give different drags - the default is the original kernel") {
+  // a coarse, quick point (6 cells per diameter, c = 0.125): the three solid collisions
+  // are distinct operators (different drag), and SC1 through the policy is bitwise the
+  // drag of the default case
+  DragCase c;
+  c.cells_per_diameter = 6;
+  c.solid_fraction = 0.125;
+  c.max_steps = 2000;
+  const DragResult def = drag_simple_cubic(c);
+  c.solid_collision = SolidCollision::nonequilibrium_bounce_back;
+  CHECK(drag_simple_cubic(c).K == def.K);
+  c.solid_collision = SolidCollision::superposition;
+  const double k2 = drag_simple_cubic(c).K;
+  c.solid_collision = SolidCollision::solid_equilibrium_bounce_back;
+  const double k3 = drag_simple_cubic(c).K;
+  std::printf("drag K at 6 cells/d, c = 0.125: SC1 %.4f, SC2 %.4f, SC3 %.4f (Zick & Homsy %.4f)\n", def.K, k2, k3,
+              def.K_ref);
+  CHECK(std::abs(k2 / def.K - 1) > 1e-4);
+  CHECK(std::abs(k3 / def.K - 1) > 1e-4);
+  CHECK(std::isfinite(k2));
+  CHECK(std::isfinite(k3));
+}
+
+TEST_SUITE_END();
