@@ -148,6 +148,11 @@ std::optional<FluidSpec> load_fluid_spec(ConfigNode& root, const Vec3& domain_lo
   }
   s.weighting = f.choice("weighting", {"noble_torczynski", "solid_fraction"}, "noble_torczynski",
                          "PSM weighting B(eps, tau): Noble-Torczynski, or B = eps");
+  s.solid_collision = f.choice("solid_collision",
+                               {"nonequilibrium_bounce_back", "superposition", "solid_equilibrium_bounce_back"},
+                               "nonequilibrium_bounce_back",
+                               "PSM solid collision (Owen et al. 2011): SC1 Noble-Torczynski, SC2, SC3 (SC3: the "
+                               "smallest drag error on fixed grains, unstable for light moving grains)");
   s.samples = int(f.integer("samples", 6, Range::closed(1, 32), "solid-fraction sub-samples per axis in cut cells"));
   s.remap_distance = f.number("remap_distance", 0.05, Range::closed(0.0, 0.5),
                               "a grain's cell cover is recomputed once it has moved this far (cells) since it "

@@ -49,6 +49,7 @@ struct FluidSpec {
   double tau = 0;          // set from `tau`, or from `dt`
   double dt = 0;           // s
   std::string weighting = "noble_torczynski";
+  std::string solid_collision = "nonequilibrium_bounce_back";  // coupling/psm_solid_collision.hpp
   int samples = 6;
   double remap_distance = 0.05;  // cells a grain moves before its cover is recomputed
   int dem_substeps = 0;    // 0: the smallest N with dt_lbm / N <= the scene's DEM step

@@ -95,6 +95,10 @@ FluidStage::FluidStage(const FluidSpec& spec, const FluidPlan& plan, dem::DemSys
   opt.remap_distance = spec.remap_distance;
   opt.weighting = spec.weighting == "solid_fraction" ? coupling::Weighting::solid_fraction
                                                      : coupling::Weighting::noble_torczynski;
+  opt.solid_collision = spec.solid_collision == "superposition" ? coupling::SolidCollision::superposition
+                        : spec.solid_collision == "solid_equilibrium_bounce_back"
+                            ? coupling::SolidCollision::solid_equilibrium_bounce_back
+                            : coupling::SolidCollision::nonequilibrium_bounce_back;
   opt.dem_substeps = plan.subcycling.substeps;
   const lbm::CollisionParams cp{collision_kind(spec.collision), plan.units.tau(), spec.trt_lambda};
   sys_ = std::make_unique<coupling::CoupledSystem>(dem, coupling::CoupledSystem::Borrow{}, size, plan.units, cp, opt);

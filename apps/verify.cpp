@@ -623,6 +623,7 @@ void output_settling(const fs::path& dir, const verify::SettlingStudy& st, json&
   if (st.fluid >= 1 && st.fluid <= 4 && t_end > 0) {
     app::PlotSeries ref;
     ref.title = "ten Cate et al. (2002), measured in the box";
+    ref.style = "points";
     for (const coupling::ten_cate::Point& q : coupling::ten_cate::measured_speed(st.fluid)) {
       ref.x.push_back(q.t);
       ref.y.push_back(q.value);

@@ -75,11 +75,13 @@ Benchmark coupled_permeability(bool quick) {
   b.parameter = "resolution";
   b.reference = "Kozeny-Carman k_KC = d^2 n^3 / (180 (1 - n)^2) for a fixed pack of 32 spheres (jittered FCC, 2^3 "
                 "unit cells, porosity n ~ 0.4) in a periodic cube, body-force Stokes flow, PSM Noble-Torczynski, TRT "
-                "tau = 1; k = mu U / G; resolution = cells per sphere diameter; error = |k/k_KC - 1|";
+                "tau = 1; k = mu U / G; resolution = cells per sphere diameter; error = |k/k_KC - 1|; seepage force: the "
+                "grains' summed drag over the pressure drop's force g n V (drag_over_pressure) and over the body force "
+                "the PSM applies, g sum (1 - B) dx^3 (drag_over_applied, 1 in steady state)";
   b.note = "Kozeny-Carman is an empirical fit for random beds (Carman constant 180) and the pack is ordered, so the "
            "ratio converges to a value near but not at 1: no order is expected";
   b.max_error = quick ? 1.5 : 0.3;
-  b.show = {"ratio", "porosity"};
+  b.show = {"ratio", "porosity", "drag_over_pressure", "drag_over_applied"};
   const std::vector<double> ds = quick ? std::vector<double>{8} : std::vector<double>{8, 12, 16};
   for (double d : ds) {
     coupling::PermeabilityInput in;
@@ -92,6 +94,8 @@ Benchmark coupled_permeability(bool quick) {
     rr.steps = double(r.steps);
     rr.extra = {{"ratio", r.ratio},
                 {"porosity", r.porosity},
+                {"drag_over_pressure", r.drag_over_pressure},
+                {"drag_over_applied", r.drag_over_applied},
                 {"spheres", double(r.spheres)},
                 {"period_cells", double(r.period)},
                 {"converged", r.converged ? 1.0 : 0.0}};

@@ -17,6 +17,13 @@
 // particle hands over is sum_i c_i B_s Omega_i^s for any of them and the exchange stays
 // balanced to round-off. With TRT, tau in SC2 is tau_plus (the viscous rate).
 // SC1 keeps the exact expression of the original kernel (the default's bits are unchanged).
+//
+// Measured (docs/verify/psm_variants.md): on fixed spheres SC3 has the smallest drag error
+// at 6-8 cells per diameter (-8% at 8 cells, c = 0.343, tau = 1, against SC1's -29%), SC2
+// the largest. But SC3 makes the force twice as stiff in the particle's velocity (u_s
+// enters both terms), and with the explicit force update a light grain diverges: ten
+// Cate's sphere (density ratio 1.16) is stopped by the DEM watchdog within 600 steps at
+// 8 cells per diameter, where SC1 settles. Hence SC1 stays the default.
 #include <variant>
 
 #include "lbm/d3q19.hpp"

@@ -267,6 +267,7 @@ PermeabilityResult packing_permeability(const PermeabilityInput& in) {
   for (const Vec3& x : c) dem.add_particle(-1, 0, x * s * dx, 0.5 * d * dx);
   CouplingOptions opt;
   opt.freeze_particles = true;
+  opt.solid_collision = in.solid_collision;
   opt.body_force = {g_si, 0, 0};
   lbm::CollisionParams cp;
   cp.kind = in.collision;
@@ -295,6 +296,11 @@ PermeabilityResult packing_permeability(const PermeabilityInput& in) {
   const double U = flux / double(u.size());
   const double V = std::pow(L * dx, 3);
   const double G = F / (n * V);
+  double fluid_weight = 0;
+  for (double e : eps) fluid_weight += 1 - psm_weight(std::min(1.0, e), in.tau, Weighting::noble_torczynski);
+  r.drag_sum = F;
+  r.drag_over_pressure = F / (g_si * n * V);
+  r.drag_over_applied = F / (g_si * fluid_weight * dx * dx * dx);
   r.k = rho * nu * U / G;
   r.ratio = r.k / r.k_kc;
   r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -373,7 +379,9 @@ SettlingResult settling_ten_cate(const SettlingInput& in) {
   lbm::CollisionParams cp;
   cp.kind = in.collision;
   cp.tau = r.tau;
-  CoupledSystem sys(std::move(dem), {nx, nx, nz}, units, cp, {});
+  CouplingOptions opt;
+  opt.solid_collision = in.solid_collision;
+  CoupledSystem sys(std::move(dem), {nx, nx, nz}, units, cp, opt);
   for (lbm::Face face : {lbm::Face::x_min, lbm::Face::x_max, lbm::Face::y_min, lbm::Face::y_max, lbm::Face::z_min,
                          lbm::Face::z_max})
     sys.lattice().set_face(face, lbm::solid_flag);

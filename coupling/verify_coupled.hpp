@@ -126,12 +126,20 @@ struct PermeabilityInput {
   int fcc_cells = 2;      // 4 n^3 spheres
   double tau = 1.0;
   lbm::CollisionKind collision = lbm::CollisionKind::trt;
+  SolidCollision solid_collision = SolidCollision::nonequilibrium_bounce_back;
   int max_steps = 20000;
 };
 struct PermeabilityResult {
   int spheres = 0, period = 0;
   double porosity = 0;     // actual (sphere volumes / box)
   double k = 0, k_kc = 0, ratio = 0;  // m^2; ratio = k / k_KC
+  // Seepage force: the grains' summed drag along the flow against what drives it. The
+  // body force g stands for a mean pressure gradient: over the pore volume n V it is the
+  // pressure drop's force g n V; the PSM applies it with weight (1 - B) per cell, so in
+  // steady state the drag must balance g sum (1 - B) dx^3 exactly (momentum balance).
+  double drag_sum = 0;              // N
+  double drag_over_pressure = 0;    // drag_sum / (g n V)
+  double drag_over_applied = 0;     // drag_sum / (g sum (1 - B) dx^3)
   int steps = 0;
   double seconds = 0;
   bool converged = false;
@@ -158,6 +166,7 @@ struct SettlingInput {
   double cells_per_diameter = 8;
   double mach = 0.08;             // lattice speed of u_inf / c_s
   lbm::CollisionKind collision = lbm::CollisionKind::trt;
+  SolidCollision solid_collision = SolidCollision::nonequilibrium_bounce_back;
 };
 struct SettlingResult {
   double u_terminal = 0;       // m/s, the largest settling speed

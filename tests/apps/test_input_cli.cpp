@@ -123,6 +123,15 @@ TEST_CASE("input: absurd values are refused with the key and the allowed range")
   CHECK(has(o, "'lid' is not a wall"));
 }
 
+TEST_CASE("input: the PSM solid collision is one of three names - a misspelt one is refused with the choices") {
+  std::string o = both_refuse(quote(kFluidMini.string()) + " --set fluid.solid_collision=bounce_back", "solidcoll");
+  CHECK(has(o, "fluid.solid_collision"));
+  CHECK(has(o, "solid_equilibrium_bounce_back"));
+  const Result r = run("check " + quote(kFluidMini.string()) + " --set fluid.solid_collision=superposition");
+  INFO(r.output);
+  CHECK(r.code == 0);
+}
+
 TEST_CASE("input: a lattice that cannot fit in memory or overflows its cell count is refused") {
   std::string o = both_refuse(quote(kFluidMini.string()) + " --set fluid.lattice.spacing=0.3um", "lattice_mem");
   CHECK(has(o, "fluid.lattice.spacing"));

@@ -164,4 +164,20 @@ TEST_CASE("the variants give different drags - the default is the original kerne
   CHECK(std::isfinite(k3));
 }
 
+TEST_CASE("SC3 on a fixed array - 8 cells per diameter - c = 0.125 - within 5% of Zick & Homsy and closer than SC1" *
+          doctest::test_suite("physics")) {
+  // measured: SC1 -13.6%, SC3 -2.6% (docs/verify/psm_variants.md); bounds with margin
+  DragCase c;
+  c.cells_per_diameter = 8;
+  c.solid_fraction = 0.125;
+  const DragResult sc1 = drag_simple_cubic(c);
+  c.solid_collision = SolidCollision::solid_equilibrium_bounce_back;
+  const DragResult sc3 = drag_simple_cubic(c);
+  std::printf("drag at 8 cells/d, c = 0.125: SC1 %+.2f%%, SC3 %+.2f%%\n", 100 * sc1.error, 100 * sc3.error);
+  CHECK(sc1.converged);
+  CHECK(sc3.converged);
+  CHECK(std::abs(sc3.error) < 0.05);
+  CHECK(std::abs(sc3.error) < 0.5 * std::abs(sc1.error));
+}
+
 TEST_SUITE_END();

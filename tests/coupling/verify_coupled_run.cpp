@@ -17,6 +17,14 @@ lbm::CollisionKind kind_of(const std::string& s) {
   if (s == "regularized") return lbm::CollisionKind::regularized;
   return lbm::CollisionKind::trt;
 }
+// SOLID=sc1|sc2|sc3 (default sc1)
+SolidCollision solid_of_env() {
+  const char* s = std::getenv("SOLID");
+  const std::string v = s ? s : "sc1";
+  if (v == "sc2") return SolidCollision::superposition;
+  if (v == "sc3") return SolidCollision::solid_equilibrium_bounce_back;
+  return SolidCollision::nonequilibrium_bounce_back;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -27,6 +35,10 @@ int main(int argc, char** argv) {
     c.solid_fraction = std::atof(argv[3]);
     if (argc > 4) c.collision = kind_of(argv[4]);
     if (argc > 5) c.tau = std::atof(argv[5]);
+    c.solid_collision = solid_of_env();
+    if (const char* l = std::getenv("LAMBDA")) c.trt_lambda = std::atof(l);
+    if (const char* tol = std::getenv("TOLERANCE")) c.tolerance = std::atof(tol);
+    c.max_steps = std::getenv("MAXSTEPS") ? std::atoi(std::getenv("MAXSTEPS")) : 400000;
     const DragResult r = drag_simple_cubic(c);
     std::printf("L %d a %.3f K %.4f K_ref %.4f error %.2f%% Re %.2e steps %d %.2f s %s\n", r.period, r.radius, r.K,
                 r.K_ref, 100 * r.error, r.reynolds, r.steps, r.seconds, r.converged ? "" : "NOT CONVERGED");
@@ -34,6 +46,7 @@ int main(int argc, char** argv) {
   }
   if (what == "fit" && argc >= 4) {
     DragCase c;
+    c.solid_collision = solid_of_env();
     c.cells_per_diameter = std::atof(argv[2]);
     c.solid_fraction = std::atof(argv[3]);
     if (argc > 4) c.tau = std::atof(argv[4]);
@@ -64,15 +77,20 @@ int main(int argc, char** argv) {
         add(std::string(w == Weighting::noble_torczynski ? "NT + " : "B = eps + ") +
                 (sc == SolidCollision::superposition ? "SC2" : "SC3"), c);
       }
-    for (double lambda : {1.0 / 4, 1.0 / 12}) {
-      c = nt;
-      c.trt_lambda = lambda;
-      add("NT + SC1, Lambda " + std::to_string(lambda).substr(0, 6), c);
-    }
+    for (SolidCollision sc : {SolidCollision::nonequilibrium_bounce_back, SolidCollision::solid_equilibrium_bounce_back})
+      for (double lambda : {1.0 / 4, 1.0 / 12}) {
+        c = nt;
+        c.trt_lambda = lambda;
+        c.solid_collision = sc;
+        add(std::string(sc == SolidCollision::nonequilibrium_bounce_back ? "NT + SC1" : "NT + SC3") + ", Lambda " +
+                std::to_string(lambda).substr(0, 6),
+            c);
+      }
     if (const char* off = std::getenv("RADIUS_OFFSET")) {
       c = nt;
+      c.solid_collision = solid_of_env();
       c.radius_offset = std::atof(off);
-      add(std::string("NT + SC1, radius + ") + off + " dx", c);
+      add(std::string("NT + ") + to_string(c.solid_collision) + ", radius + " + off + " dx", c);
     }
     std::fputs(psm_variant_study(vs, d, {0.064, 0.125, 0.216, 0.343}).markdown.c_str(), stdout);
     return 0;
@@ -88,16 +106,20 @@ int main(int argc, char** argv) {
     PermeabilityInput in;
     if (argc > 2) in.cells_per_diameter = std::atof(argv[2]);
     if (argc > 3) in.fcc_cells = std::atoi(argv[3]);
+    in.solid_collision = solid_of_env();
     const PermeabilityResult r = packing_permeability(in);
     std::printf("permeability: %d spheres, L %d, porosity %.3f, k %.4e m^2, k_KC %.4e m^2, k/k_KC %.3f, %d steps, "
                 "%.1f s%s\n", r.spheres, r.period, r.porosity, r.k, r.k_kc, r.ratio, r.steps, r.seconds,
                 r.converged ? "" : " NOT CONVERGED");
+    std::printf("seepage force: sum of drag %.4e N = %.6f x the pressure drop's g n V, %.6f x the applied "
+                "g sum(1 - B) dx^3\n", r.drag_sum, r.drag_over_pressure, r.drag_over_applied);
     return 0;
   }
   if (what == "settling") {
     SettlingInput in;
     if (argc > 2) in.fluid = std::atoi(argv[2]);
     if (argc > 3) in.cells_per_diameter = std::atof(argv[3]);
+    in.solid_collision = solid_of_env();
     const SettlingResult r = settling_ten_cate(in);
     for (std::size_t i = 0; i < r.time.size(); i += 10)
       std::printf("t %.3f s  z %.4f m  w %.4f m/s\n", r.time[i], r.height[i], r.speed[i]);
