@@ -244,7 +244,7 @@ PermeabilityResult packing_permeability(const PermeabilityInput& in) {
   double box = 0;
   const double d = in.cells_per_diameter;
   std::vector<Vec3> c = jittered_fcc(in.fcc_cells, d, 1 - in.porosity, 4242, box);
-  const int L = int(std::lround(box));
+  const int L = in.box_cells > 0 ? in.box_cells : int(std::lround(box));
   const double s = double(L) / box;
   r.spheres = int(c.size());
   r.period = L;
@@ -264,7 +264,7 @@ PermeabilityResult packing_permeability(const PermeabilityInput& in) {
   dem::DemSettings ds;
   ds.skin = 0.1 * dx;
   dem::DemSystem dem(dom, dem::MaterialTable{}, ds);
-  for (const Vec3& x : c) dem.add_particle(-1, 0, x * s * dx, 0.5 * d * dx);
+  for (const Vec3& x : c) dem.add_particle(-1, 0, x * s * dx, (0.5 * d + in.radius_offset) * dx);
   CouplingOptions opt;
   opt.freeze_particles = true;
   opt.solid_collision = in.solid_collision;

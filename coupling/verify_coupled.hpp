@@ -127,6 +127,9 @@ struct PermeabilityInput {
   double tau = 1.0;
   lbm::CollisionKind collision = lbm::CollisionKind::trt;
   SolidCollision solid_collision = SolidCollision::nonequilibrium_bounce_back;
+  double radius_offset = 0;  // cells: the fluid sees grains of radius d/2 + offset dx
+  int box_cells = 0;         // the period L; 0: the pack's box rounded to whole cells. The
+                             // same pack at another resolution: L = 3 d (porosity 0.379)
   int max_steps = 20000;
 };
 struct PermeabilityResult {

@@ -35,4 +35,11 @@ TEST_CASE("permeability of a fixed jittered FCC pack (porosity 0.38) against Koz
   CHECK(r.converged);
   CHECK(r.ratio > 1.0);
   CHECK(r.ratio < 2.5);
+  // seepage force: the grains' summed drag balances the body force the PSM applies (to the
+  // steady-state tolerance) and exceeds the pressure drop's g n V (measured 1.21: partly
+  // covered cells are driven as fluid)
+  std::printf("seepage: drag / applied %.7f, drag / (g n V) %.4f\n", r.drag_over_applied, r.drag_over_pressure);
+  CHECK(std::abs(r.drag_over_applied - 1) < 1e-4);
+  CHECK(r.drag_over_pressure > 1.0);
+  CHECK(r.drag_over_pressure < 1.4);
 }

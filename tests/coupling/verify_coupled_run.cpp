@@ -1,6 +1,10 @@
 // Not a test: runs the coupling's verify-level studies by hand until `softsand verify`
 // wires them. Usage: verify_coupled_run drag [d...] | drag1 d c [bgk|trt|regularized] [tau]
 //   | variants [tau [d...]] (the PSM variant study, markdown) | fit d c [tau] (radius offset)
+// permeability d [fcc_cells [L]]: L = 3 d gives the same pack at every resolution.
+// Environment: SOLID=sc1|sc2|sc3 (drag1, fit, permeability, settling, the radius variant),
+// RADIUS_OFFSET=<cells> (variants, permeability), VARIANTS=<names joined by |> (variants),
+// LAMBDA, TOLERANCE, MAXSTEPS (drag1; for instruction counts at a fixed step count).
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -107,6 +111,8 @@ int main(int argc, char** argv) {
     if (argc > 2) in.cells_per_diameter = std::atof(argv[2]);
     if (argc > 3) in.fcc_cells = std::atoi(argv[3]);
     in.solid_collision = solid_of_env();
+    if (const char* off = std::getenv("RADIUS_OFFSET")) in.radius_offset = std::atof(off);
+    if (argc > 4) in.box_cells = std::atoi(argv[4]);
     const PermeabilityResult r = packing_permeability(in);
     std::printf("permeability: %d spheres, L %d, porosity %.3f, k %.4e m^2, k_KC %.4e m^2, k/k_KC %.3f, %d steps, "
                 "%.1f s%s\n", r.spheres, r.period, r.porosity, r.k, r.k_kc, r.ratio, r.steps, r.seconds,
