@@ -75,11 +75,13 @@ Benchmark coupled_permeability(bool quick) {
   b.parameter = "resolution";
   b.reference = "Kozeny-Carman k_KC = d^2 n^3 / (180 (1 - n)^2) for a fixed pack of 32 spheres (jittered FCC, 2^3 "
                 "unit cells, porosity n ~ 0.4) in a periodic cube, body-force Stokes flow, PSM Noble-Torczynski, TRT "
-                "tau = 1; k = mu U / G; resolution = cells per sphere diameter; error = |k/k_KC - 1|";
+                "tau = 1; k = mu U / G; resolution = cells per sphere diameter; error = |k/k_KC - 1|; seepage force: the "
+                "grains' summed drag over the pressure drop's force g n V (drag_over_pressure) and over the body force "
+                "the PSM applies, g sum (1 - B) dx^3 (drag_over_applied, 1 in steady state)";
   b.note = "Kozeny-Carman is an empirical fit for random beds (Carman constant 180) and the pack is ordered, so the "
            "ratio converges to a value near but not at 1: no order is expected";
   b.max_error = quick ? 1.5 : 0.3;
-  b.show = {"ratio", "porosity"};
+  b.show = {"ratio", "porosity", "drag_over_pressure", "drag_over_applied"};
   const std::vector<double> ds = quick ? std::vector<double>{8} : std::vector<double>{8, 12, 16};
   for (double d : ds) {
     coupling::PermeabilityInput in;
@@ -92,6 +94,8 @@ Benchmark coupled_permeability(bool quick) {
     rr.steps = double(r.steps);
     rr.extra = {{"ratio", r.ratio},
                 {"porosity", r.porosity},
+                {"drag_over_pressure", r.drag_over_pressure},
+                {"drag_over_applied", r.drag_over_applied},
                 {"spheres", double(r.spheres)},
                 {"period_cells", double(r.period)},
                 {"converged", r.converged ? 1.0 : 0.0}};
@@ -114,15 +118,19 @@ std::vector<SettlingStudy> coupled_settling(bool quick) {
     Benchmark& b = s.bench;
     b.name = "coupled_settling_E" + std::to_string(p.fluid);
     b.parameter = "resolution";
-    b.reference = std::string("ten Cate et al. (2002) measured terminal speed of a sphere (d = 15 mm, 1120 kg/m^3) "
-                              "settling in a closed 100 x 100 x 160 mm box of silicone oil ") +
+    b.reference = std::string("ten Cate et al. (2002), a sphere (d = 15 mm, 1120 kg/m^3) settling in a closed 100 x "
+                              "100 x 160 mm box of silicone oil ") +
                   fluids[p.fluid - 1] +
-                  "; released 120 mm above the bottom, run until one diameter above it; PSM Noble-Torczynski, TRT, "
-                  "Mach 0.08 of the measured speed; resolution = cells per sphere diameter; error = |u_max/u_exp - 1|";
+                  " (u = u_inf, unbounded); released with a gap of 120 mm, run until the gap is d/2; PSM "
+                  "Noble-Torczynski, TRT, Mach 0.08 of u_inf; resolution = cells per sphere diameter; reference "
+                  "u_box = the largest speed of the measured trajectory in the box (the paper's Fig. 5, digitised "
+                  "copy of the MUSUBI project, coupling/ten_cate_reference.hpp); error = |u_max/u_box - 1|; "
+                  "speed_rms = RMS of (u(t) - u_exp(t))/u_box over the measured points up to the run's end, gap_rms "
+                  "the same for the gap h/d";
     b.note = "the signed error changes sign with resolution (the experiment is the reference, not a converged "
              "solution): no order is expected";
     b.max_error = 0.1;
-    b.show = {"signed_error", "u_terminal", "u_reference", "tau"};
+    b.show = {"signed_error", "u_terminal", "u_reference", "error_u_inf", "speed_rms", "gap_rms", "tau"};
     for (double d : p.ds) {
       coupling::SettlingInput in;
       in.fluid = p.fluid;
@@ -136,10 +144,15 @@ std::vector<SettlingStudy> coupled_settling(bool quick) {
       rr.extra = {{"signed_error", r.error},
                   {"u_terminal", r.u_terminal},
                   {"u_reference", r.u_reference},
+                  {"u_infinity", r.u_infinity},
+                  {"error_u_inf", r.error_infinity},
+                  {"speed_rms", r.speed_rms},
+                  {"gap_rms", r.gap_rms},
                   {"tau", r.tau},
                   {"dt", r.dt}};
       b.runs.push_back(rr);
       s.trajectories.push_back({d, r.time, r.height, r.speed});
+      s.fluid = p.fluid;
     }
     out.push_back(std::move(s));
   }
