@@ -3,22 +3,28 @@
 // cell-major tables the PSM kernel reads (psm_collision.hpp).
 //
 // Two views of the same (cell, particle) entries:
-//  * particle-major (entries of particle i are [p_start[i], p_start[i+1]), in cell order):
-//    rebuilt per particle, only for particles whose position changed since they were last
-//    mapped (bitwise, or by more than MapOptions::remap_distance), all of them after the DEM
-//    reordered or deleted particles;
-//  * cell-major (entries of padded cell n are [first[n], first[n] + count[n]), in particle
-//    order; the cells in the order the particle-major list first reaches them): a counting
-//    sort of the particle-major list, rebuilt when any particle was remapped. The rebuild
-//    costs O(entries): it touches only the cells covered now and before, never a sweep of
-//    the lattice (the per-cell arrays are reset at the previously covered cells only).
+//  * particle-major: each particle's entries, in the cell order of its cover; recomputed
+//    only for particles whose position changed since they were last mapped (bitwise, or by
+//    more than MapOptions::remap_distance), all of them after the DEM reordered or deleted
+//    particles;
+//  * cell-major: per padded cell its number of entries, and who they are (the one entry of
+//    a single-entry cell; a block of back references for cells with two or more, in
+//    particle order).
+// The update costs what moved: only the cells covered by a remapped particle, before or
+// after, are recomputed (their eps sums, B, slots), never the whole table (a full rebuild,
+// the same values, is done when most particles were remapped, the particles changed or tau
+// changed). Values depend only on the entries, never on where they are stored, so the
+// incremental tables, a full rebuild and a restart give the kernel the same bits.
 // The kernel's data (B, u_s, force) live in one slot per entry: for a cell with exactly one
 // entry the slot is the padded cell index itself (the dense per-cell arrays of PsmDense,
 // B < 0 in cells without entries), for cells with two or more entries it is
-// padded_cells + the cell-major position (the per-entry tables of Psm; B = -2 in the dense slot).
+// padded_cells + the first index of the cell's block (the per-entry tables of Psm, B = -2
+// in the dense slot). Blocks freed by an update are reused by size (deterministic: the
+// update runs serially in cell order).
 // Cells that are not fluid in the lattice (walls, inlets, plates) get no entry: the fluid
 // there is not simulated. Overlapping (cemented) grains: eps = min(1, sum_s eps_s) and each
-// particle keeps the share B_s = B(eps, tau) eps_s / sum_s eps_s for its force.
+// particle keeps the share B_s = B(eps, tau) eps_s / sum_s eps_s for its force; the sum is
+// taken in particle order.
 //
 // Forces: each entry's force slot is written by the kernel of its cell; a particle sums its
 // own entries in particle-major order (fixed), so the totals are the same bits for any
@@ -47,13 +53,17 @@ struct MapOptions {
 
 class ParticleMap {
  public:
-  // Bytes per padded lattice cell of the per-cell tables (B, u_s, force: 7 doubles; first,
-  // count; the eps sum), for `softsand check`'s memory figure.
-  static constexpr std::size_t bytes_per_padded_cell = 7 * sizeof(double) + 2 * sizeof(std::int32_t) + sizeof(double);
+  // Bytes per padded lattice cell of the per-cell tables (B, u_s, force: 7 doubles; count,
+  // first; the owner of a single-entry cell), for `softsand check`'s memory figure.
+  static constexpr std::size_t bytes_per_padded_cell = 7 * sizeof(double) + 4 * sizeof(std::int32_t);
+  // Bytes per (cell, particle) entry: the particle-major entry, plus (for the entries of
+  // cells with two or more) a back reference and the 7 per-entry kernel doubles.
+  static constexpr std::size_t bytes_per_entry = 6 * sizeof(double);
+  static constexpr std::size_t bytes_per_shared_entry = 2 * sizeof(std::int32_t) + 7 * sizeof(double);
 
   ParticleMap(const lbm::Lattice& lattice, MapOptions options);
 
-  // Remaps moved particles and rebuilds the cell-major tables if anything changed.
+  // Remaps moved particles and updates the tables of the cells they covered or cover.
   // tau: the relaxation time for B. Returns the number of particles remapped.
   Index update(const dem::ParticleStore& p, double tau);
   // Forgets the mapped positions: the next update remaps everything.
@@ -67,14 +77,12 @@ class ParticleMap {
 
   PsmTables tables();             // per entry, cells with two or more entries
   PsmDenseTables dense_tables();  // per padded cell, cells with at most one entry
-  // Padded indices of the cells with two or more entries, ascending.
-  const std::vector<Index>& multi_cells() const { return multi_; }
   const MapOptions& options() const { return opt_; }
-  std::size_t entries() const { return p_cell_.size(); }
+  std::size_t entries() const { return entry_count_; }
+  // Entries of cells with two or more entries (their per-entry kernel slots).
+  std::size_t shared_entries() const { return shared_count_; }
   // Capped solid fraction of every interior cell, layout x fastest then y then z.
   std::vector<double> cell_solid_fraction() const;
-  // Per-particle sum of its own eps (cell units^3): its discretised volume.
-  std::vector<double> particle_volumes() const;
   // Positions (SI) at which particles were last mapped (checkpoint), and their restore:
   // the entries are recomputed from them, so a restart reproduces the tables bitwise.
   const std::vector<Vec3>& mapped_positions() const { return x_mapped_; }
@@ -83,39 +91,69 @@ class ParticleMap {
   // kernel pass (lattice units; minus the sum of the forces).
   std::array<double, 3> fluid_momentum_gain() const;
 
+  // What the kernel sees, for tests: per padded cell B (dense slot) and the entries of its
+  // cell (B_s, u_s) in particle order; equal tables give the kernel the same bits.
+  struct CellView {
+    Index cell;
+    std::vector<std::int32_t> particles;
+    std::vector<double> b, usx, usy, usz;
+    bool operator==(const CellView&) const = default;
+  };
+  std::vector<CellView> kernel_view() const;
+
  private:
-  void map_particle(std::size_t i, const Vec3& x, double radius, std::vector<CellCover>& out) const;
-  void rebuild_tables(double tau);
+  // One (cell, particle) entry, particle-major.
+  struct Entry {
+    Index cell;  // padded index
+    Index slot;  // kernel slot (see above)
+    double eps;
+    double rx, ry, rz;  // cell centre - particle centre, cells (unwrapped)
+  };
+  struct EntryRef {
+    std::int32_t particle, k;  // entries_[particle][k]
+  };
+  static constexpr EntryRef no_entry{-1, -1};
+
+  void map_particle(const Vec3& x, double radius, std::vector<Entry>& out) const;
+  void clear_tables();
+  void build_tables(double tau);  // every cell from the particle-major entries
+  // Recomputes the cells covered by the particles `moved` (ascending) before (`old_cells`)
+  // and now.
+  void update_cells(const std::vector<std::int32_t>& moved, std::vector<Index> old_cells);
+  // Writes B and the slots of one cell from its references (count_, owner_ or its block).
+  void set_cell(Index cell);
+  std::int32_t allocate_block(std::int32_t size);
+  void release_block(std::int32_t first, std::int32_t size);
+  const Entry& entry(EntryRef r) const { return entries_[std::size_t(r.particle)][std::size_t(r.k)]; }
+  Entry& entry(EntryRef r) { return entries_[std::size_t(r.particle)][std::size_t(r.k)]; }
 
   const lbm::Lattice& lat_;
   MapOptions opt_;
   GridShape grid_;
+  double tau_ = -1;
   // particle-major
-  std::vector<Index> ids_;          // ids at the last update (order check)
+  std::vector<Index> ids_;  // ids at the last update (order check)
   std::vector<Vec3> x_mapped_;
   std::vector<double> r_mapped_;
-  std::vector<std::vector<CellCover>> covers_;  // per particle
-  std::vector<std::int32_t> p_start_;
-  std::vector<Index> p_cell_;       // padded cell index
-  std::vector<double> p_eps_, p_rx_, p_ry_, p_rz_;
-  std::vector<std::int32_t> p_pos_;  // cell-major slot of each particle-major entry
-  std::vector<Index> p_slot_;        // kernel slot of each particle-major entry
-  // cell-major
-  std::vector<std::int32_t> first_, count_;  // per padded cell (count 0: no entry)
-  std::vector<Index> covered_;       // cells with entries, in first-reached order
-  std::vector<std::int32_t> c_particle_;
-  std::vector<Index> c_slot_;        // kernel slot of each cell-major entry
-  std::vector<Index> multi_;         // cells with two or more entries
-  // kernel slots: [0, padded) dense per cell, [padded, padded + entries) per entry
+  std::vector<std::vector<Entry>> entries_;  // per particle, cover order
+  std::size_t entry_count_ = 0, shared_count_ = 0;
+  // cell-major, per padded cell
+  std::vector<std::int32_t> count_;  // entries (0: none)
+  std::vector<std::int32_t> first_;  // two or more: the block [first, first + count)
+  std::vector<EntryRef> owner_;      // exactly one: that entry
+  // blocks of the cells with two or more entries: back references, and the free blocks
+  // by size
+  std::vector<EntryRef> block_;
+  std::vector<std::vector<std::int32_t>> free_blocks_;
+  // kernel slots: [0, padded) dense per cell, [padded, padded + block_.size()) per entry
   Index padded_ = 0;
   std::vector<double> s_b_, s_usx_, s_usy_, s_usz_, s_fx_, s_fy_, s_fz_;
   // inputs of the last set_solid_velocities (a particle whose v, omega and dt are the same
-  // bits and whose entries were not rebuilt keeps its slots' u_s)
+  // bits and whose slots did not change keeps its slots' u_s)
   std::vector<Vec3> v_set_, w_set_;
+  std::vector<char> velocity_stale_;  // per particle: its slots changed since
   double dt_set_ = -1;
   bool velocities_valid_ = false;
-  double tau_ = -1;
-  std::vector<double> eps_sum_;        // per padded cell, nonzero only at covered_
 };
 
 }  // namespace softsand::coupling

@@ -2,6 +2,7 @@
 softsand_add_test_exe(test_coupling
   test_solid_fraction.cpp
   test_psm.cpp
+  test_particle_map.cpp
   test_verify.cpp
 )
 target_link_libraries(test_coupling PRIVATE softsand_coupling)

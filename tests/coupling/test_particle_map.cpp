@@ -1,0 +1,166 @@
+// The particle map's update costs what moved: the tables it keeps by updating only the
+// cells of moved grains are those of a full rebuild (bitwise), only moved grains are
+// remapped, and a coupled run with a remap distance stays thread- and restart-exact.
+#include <doctest/doctest.h>
+TEST_SUITE_BEGIN("unit");
+
+#include <filesystem>
+#include <random>
+#include <string>
+#include <tbb/global_control.h>
+#include <unistd.h>
+
+#include "coupling/particle_map.hpp"
+#include "coupling_test_util.hpp"
+
+using namespace softsand;
+using namespace softsand::coupling;
+using namespace softsand::coupling::test;
+
+namespace {
+
+// A 24 x 20 x 16 lattice, periodic in x and y, walls at z, with a solid block (cells that
+// take no entries) and 40 overlapping grains of radius 1.5-3 cells.
+struct Scene {
+  lbm::Lattice lat{{24, 20, 16}};
+  dem::ParticleStore p;
+  Scene() {
+    lat.set_face(lbm::Face::z_min, lbm::solid_flag);
+    lat.set_face(lbm::Face::z_max, lbm::solid_flag);
+    lat.mark(lbm::solid_flag, [](int i, int j, int k) { return i >= 10 && i < 13 && j < 4 && k < 5; });
+    lat.finalize();
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> ux(0, 24), uy(0, 20), uz(1, 15), ur(1.5, 3);
+    for (int i = 0; i < 40; ++i) p.add(i, 0, Vec3(ux(rng), uy(rng), uz(rng)), ur(rng), 2500);
+  }
+};
+
+MapOptions options(double remap = 0) {
+  MapOptions o;
+  o.dx = 1;
+  o.remap_distance = remap;
+  return o;
+}
+
+void random_velocities(dem::ParticleStore& p, std::mt19937& rng) {
+  std::normal_distribution<double> g(0, 0.01);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.v[i] = Vec3(g(rng), g(rng), g(rng));
+    p.omega[i] = Vec3(g(rng), g(rng), g(rng));
+  }
+}
+
+}  // namespace
+
+TEST_CASE("particle map - updating the cells of moved grains gives the tables of a full rebuild") {
+  Scene s;
+  ParticleMap inc(s.lat, options());
+  std::mt19937 rng(11);
+  CHECK(inc.update(s.p, 0.8) == 40);  // the first update maps everything
+  std::uniform_int_distribution<int> pick(0, 39), how_many(1, 4);
+  std::normal_distribution<double> small(0, 0.05), large(0, 2.0);
+  for (int round = 0; round < 30; ++round) {
+    // a few grains move (some by a fraction of a cell, some by cells, across the periodic
+    // faces and next to the solid block); the others keep their bits
+    const int moving = how_many(rng);
+    std::vector<int> chosen;
+    for (int m = 0; m < moving; ++m) {
+      const int i = pick(rng);
+      if (std::find(chosen.begin(), chosen.end(), i) != chosen.end()) continue;
+      chosen.push_back(i);
+      Vec3& x = s.p.x[std::size_t(i)];
+      const bool far = round % 3 == 0;
+      x += Vec3(far ? large(rng) : small(rng), far ? large(rng) : small(rng), small(rng));
+      x.x() = std::fmod(x.x() + 24, 24.0);
+      x.y() = std::fmod(x.y() + 20, 20.0);
+      x.z() = std::clamp(x.z(), 1.0, 15.0);
+    }
+    CHECK(inc.update(s.p, 0.8) == Index(chosen.size()));
+    random_velocities(s.p, rng);
+    inc.set_solid_velocities(s.p, 1.0);
+
+    ParticleMap full(s.lat, options());
+    full.update(s.p, 0.8);
+    full.set_solid_velocities(s.p, 1.0);
+    REQUIRE(inc.entries() == full.entries());
+    CHECK(inc.shared_entries() == full.shared_entries());
+    CHECK(inc.cell_solid_fraction() == full.cell_solid_fraction());
+    const auto a = inc.kernel_view(), b = full.kernel_view();
+    REQUIRE(a.size() == b.size());
+    int differing = 0;
+    for (std::size_t c = 0; c < a.size(); ++c) differing += !(a[c] == b[c]);
+    CHECK(differing == 0);
+  }
+  CHECK(inc.shared_entries() > 0);  // the scene has cells shared by two grains
+  CHECK(inc.update(s.p, 0.8) == 0);  // nothing moved: nothing remapped
+}
+
+TEST_CASE("particle map - a remap distance skips grains that moved less - 0 remaps any motion") {
+  Scene s;
+  ParticleMap exact(s.lat, options(0)), lagging(s.lat, options(0.1));
+  exact.update(s.p, 0.8);
+  lagging.update(s.p, 0.8);
+  s.p.x[3] += Vec3(0.05, 0, 0);   // below 0.1 cells
+  s.p.x[7] += Vec3(0, 0.15, 0);   // above
+  s.p.x[9] += Vec3(1e-12, 0, 0);  // a bit
+  CHECK(exact.update(s.p, 0.8) == 3);
+  CHECK(lagging.update(s.p, 0.8) == 1);
+  s.p.x[3] += Vec3(0.06, 0, 0);  // now 0.11 cells from where it was mapped
+  CHECK(lagging.update(s.p, 0.8) == 1);
+  CHECK(lagging.mapped_positions()[3] == s.p.x[3]);
+}
+
+TEST_CASE("coupled run with a remap distance - the same bits for 1 and 2 threads and after a restart") {
+  // 40 grains in a box with a driven flow: they drift, a few at a time pass the remap
+  // distance, so the tables are updated cell by cell.
+  std::vector<Sphere> sp;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> jitter(-0.5, 0.5), ur(1.6, 2.4);
+  for (int i = 0; i < 40; ++i)  // on a grid of 6 cells, apart
+    sp.push_back({Vec3(3 + 6 * (i % 4) + jitter(rng), 3 + 6 * (i / 4 % 4) + jitter(rng), 4 + 8 * (i / 16) + jitter(rng)), ur(rng)});
+  CouplingOptions opt;
+  opt.remap_distance = 0.02;
+  opt.body_force = {2e3, 0, 0};
+  const auto make = [&] { return make_cube(24, sp, opt, lbm::CollisionKind::trt, 0.8); };
+  const auto run = [&](int threads, Index steps) {
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    CoupledSystem sys = make();
+    sys.run(steps);
+    return std::make_tuple(sys.hydro_force(), sys.lattice().save_populations(), sys.dem().particles().x);
+  };
+  const auto a = run(1, 30), b = run(2, 30);
+  CHECK(std::get<0>(a) == std::get<0>(b));
+  CHECK(std::get<1>(a) == std::get<1>(b));
+  CHECK(std::get<2>(a) == std::get<2>(b));
+
+  CoupledSystem first = make();
+  first.run(15);
+  Checkpoint cp;
+  first.save(cp);
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("softsand_particle_map_restart_" + std::to_string(::getpid()) + ".h5");
+  cp.save(path);
+  CoupledSystem second = make();
+  second.restore(Checkpoint::load(path));
+  std::filesystem::remove(path);
+  first.run(15);
+  second.run(15);
+  CHECK(first.lattice().save_populations() == std::get<1>(a));
+  CHECK(second.lattice().save_populations() == std::get<1>(a));
+  CHECK(second.hydro_force() == std::get<0>(a));
+  CHECK(second.dem().particles().x == std::get<2>(a));
+  // The grains drifted: some are mapped where they were (within the remap distance),
+  // so the run differs from the exact one (remap distance 0).
+  double lag = 0;
+  const auto& mapped = second.map().mapped_positions();
+  for (std::size_t i = 0; i < mapped.size(); ++i)
+    lag = std::max(lag, (second.dem().particles().x[i] - mapped[i]).norm() / test_dx);
+  MESSAGE("largest lag of a grain behind its cover: " << lag << " cells");
+  CHECK(lag > 0);
+  opt.remap_distance = 0;
+  CoupledSystem exact = make();
+  exact.run(30);
+  CHECK(exact.lattice().save_populations() != std::get<1>(a));
+}
+
+TEST_SUITE_END();
