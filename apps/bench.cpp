@@ -155,7 +155,7 @@ int bench_coupled(const Options& o) {
   j["particles"] = r.particles;
   j["covered_cells_fraction"] = r.covered_cells_fraction;
   j["threads"] = r.threads;
-  j["seconds_per_step"] = {{"solid_fraction", r.t_solid_fraction}, {"lbm_psm", r.t_lbm}, {"forces", r.t_forces},
+  j["seconds_per_step"] = {{"solid_fraction", r.t_solid_fraction}, {"solid_velocity", r.t_solid_velocity}, {"lbm_psm", r.t_lbm}, {"forces", r.t_forces},
                            {"dem", r.t_dem}, {"coupled", r.t_coupled}, {"pure_lbm", r.t_pure_lbm}};
   j["coupling_overhead"] = r.coupling_overhead;
   j["mlups_coupled_2t"] = r.mlups_coupled_2t;

@@ -2,6 +2,7 @@
 // the fluid's time series, slice images and the paper's measurements (inflow, fracture).
 #include "apps/dem_scene.hpp"
 #include "apps/fluid_stage.hpp"
+#include "apps/peak_memory.hpp"
 
 #include "apps/text_format.hpp"
 #include "coupling/fracture_pattern.hpp"
@@ -20,6 +21,22 @@
 namespace softsand::app {
 
 namespace {
+
+using StageClock = std::chrono::steady_clock;
+double seconds_since(StageClock::time_point t0) {
+  return std::chrono::duration<double>(StageClock::now() - t0).count();
+}
+
+// Wall time of the parts of a fluid stage around its coupled steps (s); with the step's own
+// parts (coupling::StepTimes) they account for the stage's wall time, the rest is "other".
+struct StageParts {
+  double setup = 0;         // the fluid system (lattice, boundaries, first map), the stage's files
+  double records = 0;       // the rows of the fluid CSV: fluid mass, inflow, storage, energy
+  double fracture = 0;      // the fracture area of each row (slice coverage, clusters)
+  double watchdog = 0;      // the LBM watchdog scans
+  double output = 0;        // VTK of grains, walls and the fluid slice; CSV flushes
+  double end_measures = 0;  // the stage's summary: speeds, measurements, fracture pattern and images
+};
 
 
 struct Diameters {
@@ -137,12 +154,14 @@ void DemScene::write_fluid_vtk(RunContext& ctx) {
 nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   const StageSpec& s = case_.stages.at(k);
   Log& log = Log::get();
-  const auto wall_start = std::chrono::steady_clock::now();
+  const auto wall_start = StageClock::now();
+  StageParts parts;
   const bool resuming = progress_.active && progress_.stage == static_cast<std::int64_t>(k);
   if (!resuming) begin_stage(k);
   ensure_fluid();
   FluidStage& fl = *fluid_;
   coupling::CoupledSystem& cs = fl.system();
+  cs.reset_times();  // this stage's split only
   cs.set_freeze_particles(s.fluid.freeze_grains);
   StageProgress& pr = progress_;
   if (!resuming) pr.entry["sigma_pa_before"] = dem::mean_stress_trace(*sys_);  // the paper's Sigma
@@ -167,8 +186,10 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   Index& n = pr.steps;
   const Index n_start = n;
   if (!resuming) {
+    const auto t_out = StageClock::now();
     write_vtk(ctx);
     write_fluid_vtk(ctx);
+    parts.output += seconds_since(t_out);
   }
   // The inflow and storage of the last recorded row; taken from the rows so far, so that a
   // stage resumed from a checkpoint reports the same figures as the uninterrupted one.
@@ -180,18 +201,25 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
     for (std::size_t b = 0; b < n_boundaries; ++b) last_inflow[fl.pressure_names()[b]] = r.at(1 + n_boundaries + b);
     last_storage = r.at(1 + 2 * n_boundaries);
   }
+  parts.setup = seconds_since(wall_start) - parts.output;
   while (true) {
     fl.apply_ramps(sys_->time());
     const bool record = (n + 1) % record_every == 0;
+    auto t_part = StageClock::now();
     const double mass_before = record ? fl.fluid_mass() : 0.0;
+    if (record) parts.records += seconds_since(t_part);
     cs.step();
     ++n;
     const double t = sys_->time();
     if (n % check_every == 0) {
+      t_part = StageClock::now();
       cs.check_fluid();
+      parts.watchdog += seconds_since(t_part);
       log.progress(s.name, t - t0, t_end - t0, n);
     }
     if (record) {
+      t_part = StageClock::now();
+      double fracture_s = 0;
       last_inflow = fl.inflow();
       last_storage = fl.storage_rate(mass_before);
       std::vector<double> row = {t - t0};
@@ -199,16 +227,22 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
       for (const std::string& nm : fl.pressure_names()) row.push_back(last_inflow.at(nm));
       row.insert(row.end(), {last_storage, kinetic_energy(), double(sys_->particles().size())});
       if (fl.measures_fracture()) {
+        const auto t_frac = StageClock::now();
         const coupling::FractureArea a = fl.fracture_area();
+        fracture_s = seconds_since(t_frac);
         row.insert(row.end(), {double(a.cells), a.m2, double(a.clusters_after)});
       }
       csv.add(row);
       pr.rows.push_back(row);
       if (csv.rows() % 50 == 0) csv.flush();
+      parts.fracture += fracture_s;
+      parts.records += seconds_since(t_part) - fracture_s;
     }
     if (vtk_every > 0 && n % vtk_every == 0) {
+      t_part = StageClock::now();
       write_vtk(ctx);
       write_fluid_vtk(ctx);
+      parts.output += seconds_since(t_part);
     }
     if (t >= t_end - 0.5 * dt) break;
     // Polled once the step is complete (its row recorded, the end test done): the
@@ -221,11 +255,16 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   // The stage ended on this step: a signal (or the test trigger) now stops the run before
   // the next stage (runner), the stage being complete.
   interrupt_after_step(s.name, n);
+  auto t_part = StageClock::now();
   cs.check_fluid();
+  parts.watchdog += seconds_since(t_part);
   log.end_progress();
+  t_part = StageClock::now();
   csv.flush();
   write_vtk(ctx);
   write_fluid_vtk(ctx);
+  parts.output += seconds_since(t_part);
+  const auto t_end_measures = StageClock::now();
 
   // After the fluid: plain DEM stages go on at the scene's step without fluid forces.
   sys_->set_time_step(dt_);
@@ -233,7 +272,6 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   std::fill(P.ext_f.begin(), P.ext_f.end(), Vec3::Zero());
   std::fill(P.ext_torque.begin(), P.ext_torque.end(), Vec3::Zero());
 
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   nlohmann::json entry = pr.entry;
   entry["end_reason"] = "time reached";
   entry["steps"] = n;
@@ -242,10 +280,6 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   entry["lbm_dt_s"] = dt;
   entry["tau"] = cs.units().tau();
   entry["simulated_time_s"] = sys_->time() - t0;
-  entry["wall_time_s"] = wall_s;
-  entry["steps_per_s"] = wall_s > 0 ? (n - n_start) / wall_s : 0.0;
-  const coupling::StepTimes& st = cs.times();
-  entry["time_split_s"] = {{"solid_fraction", st.solid_fraction}, {"lbm", st.lbm}, {"forces", st.forces}, {"dem", st.dem}};
   nlohmann::json pj = nlohmann::json::object(), qj = nlohmann::json::object();
   double p_in = 0, q_in = 0, q_out = 0;
   std::string inlet;
@@ -334,6 +368,26 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
     top["sigma_pa"] = entry["sigma_pa_before"];
   }
   entry["grains_lost_total"] = sys_->lost_particles().size();
+  parts.end_measures = seconds_since(t_end_measures);
+  // Every second of the stage in one part: the coupled step's own parts, the stage's, and
+  // what is in none of them (logging, ramps, the loop itself) as "other".
+  const double wall_s = seconds_since(wall_start);
+  entry["wall_time_s"] = wall_s;
+  entry["steps_per_s"] = wall_s > 0 ? (n - n_start) / wall_s : 0.0;
+  const coupling::StepTimes& st = cs.times();
+  nlohmann::json split = {{"solid_fraction", st.solid_fraction}, {"solid_velocity", st.solid_velocity},
+                          {"lbm", st.lbm},           {"forces", st.forces},
+                          {"dem", st.dem},           {"setup", parts.setup},
+                          {"records", parts.records}, {"fracture_area", parts.fracture},
+                          {"watchdog", parts.watchdog}, {"output", parts.output},
+                          {"end_measures", parts.end_measures}};
+  double accounted = 0;
+  for (const auto& [name, v] : split.items()) accounted += v.get<double>();
+  split["other"] = wall_s - accounted;
+  entry["time_split_s"] = split;
+  entry["peak_rss_mib"] = peak_rss_mib();  // before the stage's checkpoint (the run's peak: top level)
+  entry["psm_entries"] = cs.map().entries();
+  entry["psm_shared_entries"] = cs.map().shared_entries();
   log.info("stage " + s.name + ": " + std::to_string(n) + " coupled steps (" + fmt("%.4g", sys_->time() - t0) +
            " s simulated, " + fmt("%.1f", wall_s) + " s wall), inflow " + fmt("%.4g", q_in) + " m^3/s at " +
            fmt("%.4g", p_in) + " Pa");

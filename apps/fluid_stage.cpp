@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <sstream>
 
 namespace softsand::app {
@@ -65,12 +66,29 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
   plan.subcycling = coupling::plan_subcycling(in);
 
   const lbm::LatticeSize size{spec.cells[0], spec.cells[1], spec.cells[2]};
-  // Per grain: the map's cell entries (~ (d/dx + 1)^3 cut or covered cells of 24 bytes)
-  // and force/torque/position arrays.
-  const double cells_per_grain = std::pow(plan.subcycling.cells_per_diameter + 1.0, 3);
-  // Plus the coupling's per-cell tables over the padded box (coupling/particle_map.hpp).
-  plan.memory_bytes = lbm::memory_estimate(size) + std::size_t(double(grains) * (cells_per_grain * 24 + 200)) +
-                      std::size_t(lbm::padded_cells(size)) * coupling::ParticleMap::bytes_per_padded_cell;
+  // Memory during the coupled steps (heleshaw_small, 2 threads: 306 MiB estimated against a
+  // measured peak of 328 MiB before its checkpoint):
+  //  * the lattice (populations, flags, link lists);
+  //  * the coupling's per-cell tables over the padded box, and its (cell, grain) entries:
+  //    about the cells of a sphere one cell larger than the grain (heleshaw_small: 211 a
+  //    grain at 6.1 cells per diameter, against 190 from this), a quarter of them in cells
+  //    shared by two grains (16% there; cemented packs overlap);
+  //  * the velocity and pressure fields a summary and the VTK slices take (4 doubles a cell);
+  //  * the process itself: code and libraries, 26 MiB (`softsand check`'s own peak).
+  const double cells = double(size.cells());
+  const double entries_per_grain = std::numbers::pi / 6 * std::pow(plan.subcycling.cells_per_diameter + 1.0, 3);
+  const double bytes_per_entry = double(coupling::ParticleMap::bytes_per_entry) +
+                                 0.25 * double(coupling::ParticleMap::bytes_per_shared_entry);
+  constexpr double bytes_per_grain = 400;  // mapped position, velocities set, forces and torques
+  constexpr double process_bytes = 26.0 * 1048576.0;
+  const double tables = double(lbm::padded_cells(size)) * double(coupling::ParticleMap::bytes_per_padded_cell) +
+                        double(grains) * (entries_per_grain * bytes_per_entry + bytes_per_grain);
+  plan.memory_bytes =
+      std::size_t(double(lbm::memory_estimate(size)) + tables + 4 * sizeof(double) * cells + process_bytes);
+  // A checkpoint holds the populations and the solid fraction three times while it is written:
+  // the Checkpoint's arrays, HDF5's in-memory file and the file image (core/checkpoint.cpp);
+  // heleshaw_small: 702 MiB measured at the peak, 681 MiB from this.
+  plan.peak_memory_bytes = plan.memory_bytes + std::size_t(3.0 * cells * (lbm::Q + 1) * sizeof(double));
 
   std::ostringstream t;
   t.precision(4);
@@ -79,8 +97,9 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
     << " cells, dx " << spec.dx << " m\n";
   t << plan.stability.text();
   t << plan.subcycling.text;
-  t << "fluid memory: " << double(plan.memory_bytes) / 1048576.0 << " MiB (lattice "
-    << double(lbm::memory_estimate(size)) / 1048576.0 << " MiB)\n";
+  t << "fluid memory: " << double(plan.memory_bytes) / 1048576.0 << " MiB during the steps (lattice "
+    << double(lbm::memory_estimate(size)) / 1048576.0 << " MiB, coupling tables " << tables / 1048576.0
+    << " MiB), peak " << double(plan.peak_memory_bytes) / 1048576.0 << " MiB while a checkpoint is written\n";
   plan.text = t.str();
   lbm::enforce(plan.stability, spec.stability == "warn" ? lbm::StabilityPolicy::warn : lbm::StabilityPolicy::refuse);
   return plan;

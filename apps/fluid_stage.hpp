@@ -25,9 +25,10 @@ struct FluidPlan {
   lbm::LbmUnits units;
   lbm::StabilityReport stability;
   coupling::SubcyclingReport subcycling;
-  std::size_t memory_bytes = 0;  // lattice + per-particle coupling arrays
+  std::size_t memory_bytes = 0;  // during the coupled steps: lattice, coupling tables, the process
   double max_pressure_difference = 0;
   std::string text;              // the report for humans
+  std::size_t peak_memory_bytes = 0;  // while a checkpoint of the fluid is written
 };
 
 // Throws InputError when the setup is refused (stability policy) or impossible.

@@ -2,6 +2,7 @@
 
 #include "apps/dem_case.hpp"
 #include "apps/dem_scene.hpp"
+#include "apps/peak_memory.hpp"
 #include "apps/plot.hpp"
 #include "apps/restart_check.hpp"
 #include "apps/run_folder.hpp"
@@ -236,6 +237,7 @@ int run_case(const Options& o, int threads) {
     summary["steps"] = scene.system().step_count();
     summary["simulated_time_s"] = scene.system().time();
     summary["dt_s"] = scene.dt();
+    summary["peak_rss_mib"] = peak_rss_mib();  // so far, checkpoints included
     ctx.flush_summary();
     log.end_progress();
   };

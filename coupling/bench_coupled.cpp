@@ -82,7 +82,7 @@ BenchCoupledResult bench_coupled(const BenchCoupledOptions& opt) {
 
   auto t0 = Clock::now();
   sys.step();  // first mapping of every particle
-  r.t_initial_map = sys.times().solid_fraction;
+  r.t_initial_map = sys.times().solid_fraction + sys.times().solid_velocity;
   (void)t0;
   pure.step();
   const auto eps = sys.solid_fraction();
@@ -107,6 +107,7 @@ BenchCoupledResult bench_coupled(const BenchCoupledOptions& opt) {
   }
   sys.check_fluid();
   r.t_solid_fraction = best_parts.solid_fraction / opt.steps;
+  r.t_solid_velocity = best_parts.solid_velocity / opt.steps;
   r.t_lbm = best_parts.lbm / opt.steps;
   r.t_forces = best_parts.forces / opt.steps;
   r.t_dem = best_parts.dem / opt.steps;
@@ -123,7 +124,8 @@ BenchCoupledResult bench_coupled(const BenchCoupledOptions& opt) {
     << (opt.mobile ? "mobile" : "fixed") << " particles (remap distance " << opt.remap_distance << " dx), TRT tau " << tau << ", pressure-driven along x\n";
   t << "  cells covered " << 100 * r.covered_cells_fraction << "%, " << r.entries_per_particle
     << " (cell, particle) entries per particle, first mapping " << r.t_initial_map << " s\n";
-  t << "  per coupled step (ms): solid fraction " << 1e3 * r.t_solid_fraction << ", LBM+PSM " << 1e3 * r.t_lbm
+  t << "  per coupled step (ms): solid fraction " << 1e3 * r.t_solid_fraction << ", solid velocities "
+    << 1e3 * r.t_solid_velocity << ", LBM+PSM " << 1e3 * r.t_lbm
     << ", forces " << 1e3 * r.t_forces << ", DEM " << 1e3 * r.t_dem << ", total " << 1e3 * r.t_coupled << "\n";
   t << "  pure LBM step " << 1e3 * r.t_pure_lbm << " ms; coupling overhead " << 100 * r.coupling_overhead
     << "% (target < 30%); MLUPS coupled " << r.mlups_coupled_2t << ", pure " << r.mlups_pure

@@ -26,7 +26,7 @@ struct BenchCoupledResult {
   double covered_cells_fraction = 0;  // cells with eps > 0
   double entries_per_particle = 0;
   // seconds per coupled step (fastest round)
-  double t_solid_fraction = 0, t_lbm = 0, t_forces = 0, t_dem = 0, t_coupled = 0;
+  double t_solid_fraction = 0, t_solid_velocity = 0, t_lbm = 0, t_forces = 0, t_dem = 0, t_coupled = 0;
   double t_pure_lbm = 0;             // seconds per pure LBM step
   double coupling_overhead = 0;      // t_coupled / t_pure_lbm - 1
   double mlups_coupled_2t = 0;       // lattice cells per microsecond of a coupled step

@@ -128,8 +128,10 @@ void CoupledSystem::lbm_step() {
 void CoupledSystem::step() {
   auto t0 = Clock::now();
   map_.update(dem_->particles(), collision_.tau);       // 1. solid fractions where moved
-  map_.set_solid_velocities(dem_->particles(), units_.dt());  // 2. v + omega x r
   times_.solid_fraction += seconds_since(t0);
+  t0 = Clock::now();
+  map_.set_solid_velocities(dem_->particles(), units_.dt());  // 2. v + omega x r
+  times_.solid_velocity += seconds_since(t0);
 
   t0 = Clock::now();
   lbm_step();                                          // 3. LBM with PSM

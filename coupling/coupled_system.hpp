@@ -2,7 +2,7 @@
 // A resolved LBM-DEM system: a DemSystem, a D3Q19 lattice and the partially saturated
 // cells between them. One coupled step (step()) reads:
 //
-//   1. solid fractions of the cells where particles moved (ParticleMap::update)
+//   1. solid fractions of the cells of the particles that moved (ParticleMap::update)
 //   2. solid velocities v + omega x r at the covered cells
 //   3. one LBM step with PSM around the chosen collision operator (psm_collision.hpp)
 //   4. hydrodynamic force and torque per particle (fixed-order sums) -> ext_f / ext_torque
@@ -45,10 +45,12 @@ struct CouplingOptions {
                                               // mean pressure gradient in periodic flow)
 };
 
-// Wall time of the parts of step(), accumulated (s).
+// Wall time of the parts of step(), accumulated (s): the solid-fraction update (remap of
+// moved grains), the solid velocities at the covered cells, the LBM step with PSM, the
+// force sums, the DEM sub-steps.
 struct StepTimes {
-  double solid_fraction = 0, lbm = 0, forces = 0, dem = 0;
-  double total() const { return solid_fraction + lbm + forces + dem; }
+  double solid_fraction = 0, solid_velocity = 0, lbm = 0, forces = 0, dem = 0;
+  double total() const { return solid_fraction + solid_velocity + lbm + forces + dem; }
 };
 
 class CoupledSystem {

@@ -56,6 +56,7 @@ void ParticleMap::map_particle(const Vec3& x, double radius, std::vector<Entry>&
   const Vec3 p = (x - opt_.origin) / opt_.dx;
   sphere_cover({p.x(), p.y(), p.z()}, radius / opt_.dx, grid_, opt_.samples, cover);
   out.clear();
+  out.reserve(cover.size());  // exact: a vector's doubling would waste up to half
   for (const CellCover& c : cover)
     if (lat_.flag(c.ijk[0], c.ijk[1], c.ijk[2]) == lbm::fluid_flag)
       out.push_back({lat_.index(c.ijk[0], c.ijk[1], c.ijk[2]), -1, c.eps, c.rx, c.ry, c.rz});
@@ -161,8 +162,7 @@ void ParticleMap::build_tables(double tau) {
     }
   block_.assign(std::size_t(next), no_entry);
   shared_count_ = std::size_t(next);
-  const std::size_t P = std::size_t(padded_);
-  for (auto* v : {&s_b_, &s_usx_, &s_usy_, &s_usz_, &s_fx_, &s_fy_, &s_fz_}) v->resize(P + std::size_t(next), 0.0);
+  resize_slots(std::size_t(next), false);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t k = 0; k < entries_[i].size(); ++k) {
       const std::size_t c = std::size_t(entries_[i][k].cell);
@@ -266,9 +266,19 @@ std::int32_t ParticleMap::allocate_block(std::int32_t size) {
   }
   const std::int32_t first = std::int32_t(block_.size());
   block_.resize(block_.size() + std::size_t(size), no_entry);
-  const std::size_t end = std::size_t(padded_) + block_.size();
-  for (auto* v : {&s_b_, &s_usx_, &s_usy_, &s_usz_, &s_fx_, &s_fy_, &s_fz_}) v->resize(end, 0.0);
+  resize_slots(block_.size(), true);
   return first;
+}
+
+void ParticleMap::resize_slots(std::size_t shared, bool growing) {
+  // The dense part (padded cells) is most of these arrays: a vector's own growth would
+  // double it; reserve exactly, or with room for the shared region to double when it grows
+  // one block at a time.
+  const std::size_t P = std::size_t(padded_), need = P + shared;
+  for (auto* v : {&s_b_, &s_usx_, &s_usy_, &s_usz_, &s_fx_, &s_fy_, &s_fz_}) {
+    if (need > v->capacity()) v->reserve(growing ? P + 2 * shared : need);
+    v->resize(need, 0.0);
+  }
 }
 
 void ParticleMap::release_block(std::int32_t first, std::int32_t size) {

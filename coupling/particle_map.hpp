@@ -123,6 +123,7 @@ class ParticleMap {
   // Writes B and the slots of one cell from its references (count_, owner_ or its block).
   void set_cell(Index cell);
   std::int32_t allocate_block(std::int32_t size);
+  void resize_slots(std::size_t shared, bool growing);
   void release_block(std::int32_t first, std::int32_t size);
   const Entry& entry(EntryRef r) const { return entries_[std::size_t(r.particle)][std::size_t(r.k)]; }
   Entry& entry(EntryRef r) { return entries_[std::size_t(r.particle)][std::size_t(r.k)]; }

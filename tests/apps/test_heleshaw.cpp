@@ -107,6 +107,22 @@ TEST_CASE("heleshaw: miniature injection keeps grains in, balances mass, fractur
     // The paper's figures in summary.json.
     for (const char* k : {"fracture_area_cells", "fracture_area_m2", "sigma_pa", "inlet_pressure_pa", "inflow_rate_m3s"})
       CHECK_MESSAGE(s.contains(k), "summary lacks " << k);
+    // Every second of the stage in a part of time_split_s: the parts (other included) sum
+    // to the stage's wall time; the measured ones never exceed it.
+    const nlohmann::json& split = st["time_split_s"];
+    REQUIRE(split.contains("other"));
+    double measured = 0;
+    for (const auto& [part, seconds] : split.items()) {
+      CHECK_MESSAGE(seconds.get<double>() >= (part == "other" ? -1e-9 : 0.0), part);
+      if (part != "other") measured += seconds.get<double>();
+    }
+    const double wall = st["wall_time_s"];
+    CHECK(measured <= wall * (1 + 1e-12));
+    CHECK(std::abs(measured + split["other"].get<double>() - wall) <= 1e-9 * wall);
+    for (const char* part : {"lbm", "solid_fraction", "solid_velocity", "records", "watchdog", "output", "setup"})
+      CHECK_MESSAGE(split.contains(part), "time_split_s lacks " << part);
+    CHECK(s["peak_rss_mib"].get<double>() >= st["peak_rss_mib"].get<double>());
+    CHECK(st["peak_rss_mib"].get<double>() > 0);
     CHECK(fs::exists(dir / "fracture_inject.png"));
     CHECK(fs::exists(dir / "fracture_inject.vti"));
     CHECK(fs::exists(dir / "fluid_slice.pvd"));
