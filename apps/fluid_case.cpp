@@ -134,7 +134,10 @@ std::optional<FluidSpec> load_fluid_spec(ConfigNode& root, const Vec3& domain_lo
                           " of memory (memory scales with spacing^-3: use a coarser spacing or a smaller box)");
   l.finish();
 
-  s.collision = f.choice("collision", {"trt", "bgk", "regularized"}, "trt", "LBM collision operator (PSM wraps it)");
+  // The operators' names from their table (lbm/collision_table.hpp); an unknown name is
+  // refused here with the file, line and key, and only the kind goes on.
+  s.collision = *lbm::collision_kind(f.choice("collision", lbm::collision_names(), to_string(lbm::CollisionKind::trt),
+                                              "LBM collision operator (PSM wraps it)"));
   s.trt_lambda = f.number("trt_lambda", 3.0 / 16.0, Range::positive(), "TRT magic parameter Lambda");
   const std::string time_by = f.which_of({"tau", "dt"}, "how the LBM time step is set");
   if (time_by == "tau") {
@@ -147,7 +150,9 @@ std::optional<FluidSpec> load_fluid_spec(ConfigNode& root, const Vec3& domain_lo
     s.tau = 0.5 + 3 * nu * s.dt / (s.dx * s.dx);
   }
   s.weighting = f.choice("weighting", {"noble_torczynski", "solid_fraction"}, "noble_torczynski",
-                         "PSM weighting B(eps, tau): Noble-Torczynski, or B = eps");
+                         "PSM weighting B(eps, tau): Noble-Torczynski, or B = eps") == "solid_fraction"
+                    ? coupling::Weighting::solid_fraction
+                    : coupling::Weighting::noble_torczynski;
   s.samples = int(f.integer("samples", 6, Range::closed(1, 32), "solid-fraction sub-samples per axis in cut cells"));
   s.remap_distance = f.number("remap_distance", 0.05, Range::closed(0.0, 0.5),
                               "a grain's cell cover is recomputed once it has moved this far (cells) since it "
@@ -156,7 +161,9 @@ std::optional<FluidSpec> load_fluid_spec(ConfigNode& root, const Vec3& domain_lo
                                  "DEM steps per LBM step (0: the fewest that keep the DEM step at or below the "
                                  "scene's)"));
   s.stability = f.choice("stability", {"refuse", "warn"}, "refuse",
-                         "an LBM setup known to be unstable or badly inaccurate is refused, or only reported");
+                         "an LBM setup known to be unstable or badly inaccurate is refused, or only reported") == "warn"
+                    ? lbm::StabilityPolicy::warn
+                    : lbm::StabilityPolicy::refuse;
   s.expected_velocity = f.quantity("expected_velocity", dim::velocity, 0.0, Range::non_negative(),
                                    "largest expected fluid speed for the stability report (0: the Bernoulli "
                                    "bound sqrt(2 dp / rho), pessimistic for porous flow)");

@@ -6,6 +6,9 @@
 // other stage is plain DEM. A case without a `fluid:` section needs none of this.
 #include "apps/region_spec.hpp"
 #include "coupling/fracture_area.hpp"
+#include "coupling/solid_fraction.hpp"
+#include "lbm/collision_table.hpp"
+#include "lbm/stability.hpp"
 #include "core/config.hpp"
 #include "core/types.hpp"
 
@@ -44,15 +47,15 @@ struct FluidSpec {
   double dx = 0;           // m
   Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  // lattice box
   std::array<int, 3> cells{0, 0, 0};
-  std::string collision = "trt";
+  lbm::CollisionKind collision = lbm::CollisionKind::trt;  // kinds parsed once, at input
   double trt_lambda = 3.0 / 16.0;
   double tau = 0;          // set from `tau`, or from `dt`
   double dt = 0;           // s
-  std::string weighting = "noble_torczynski";
+  coupling::Weighting weighting = coupling::Weighting::noble_torczynski;
   int samples = 6;
   double remap_distance = 0.05;  // cells a grain moves before its cover is recomputed
   int dem_substeps = 0;    // 0: the smallest N with dt_lbm / N <= the scene's DEM step
-  std::string stability = "refuse";
+  lbm::StabilityPolicy stability = lbm::StabilityPolicy::refuse;
   double expected_velocity = 0;  // m/s, for the stability report (0: Bernoulli bound)
   long long check_every = 50;    // LBM steps between watchdog scans
   std::vector<FluidBoundarySpec> boundaries;

@@ -13,12 +13,6 @@ namespace softsand::app {
 
 namespace {
 
-lbm::CollisionKind collision_kind(const std::string& s) {
-  if (s == "bgk") return lbm::CollisionKind::bgk;
-  if (s == "regularized") return lbm::CollisionKind::regularized;
-  return lbm::CollisionKind::trt;
-}
-
 lbm::Face face(const std::string& s) {
   static const std::map<std::string, lbm::Face> m = {{"x_min", lbm::Face::x_min}, {"x_max", lbm::Face::x_max},
                                                      {"y_min", lbm::Face::y_min}, {"y_max", lbm::Face::y_max},
@@ -49,7 +43,7 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
   double dp = 0;
   if (!p.empty()) dp = *std::max_element(p.begin(), p.end()) - std::min(0.0, *std::min_element(p.begin(), p.end()));
   lbm::StabilityInput si;
-  si.collision = collision_kind(spec.collision);
+  si.collision = spec.collision;
   si.max_pressure_difference = dp;
   si.max_velocity = spec.expected_velocity;
   si.pressure_boundaries = open;
@@ -101,7 +95,7 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
     << double(lbm::memory_estimate(size)) / 1048576.0 << " MiB, coupling tables " << tables / 1048576.0
     << " MiB), peak " << double(plan.peak_memory_bytes) / 1048576.0 << " MiB while a checkpoint is written\n";
   plan.text = t.str();
-  lbm::enforce(plan.stability, spec.stability == "warn" ? lbm::StabilityPolicy::warn : lbm::StabilityPolicy::refuse);
+  lbm::enforce(plan.stability, spec.stability);
   return plan;
 }
 
@@ -112,10 +106,9 @@ FluidStage::FluidStage(const FluidSpec& spec, const FluidPlan& plan, dem::DemSys
   opt.origin = spec.lo;
   opt.samples = spec.samples;
   opt.remap_distance = spec.remap_distance;
-  opt.weighting = spec.weighting == "solid_fraction" ? coupling::Weighting::solid_fraction
-                                                     : coupling::Weighting::noble_torczynski;
+  opt.weighting = spec.weighting;
   opt.dem_substeps = plan.subcycling.substeps;
-  const lbm::CollisionParams cp{collision_kind(spec.collision), plan.units.tau(), spec.trt_lambda};
+  const lbm::CollisionParams cp{spec.collision, plan.units.tau(), spec.trt_lambda};
   sys_ = std::make_unique<coupling::CoupledSystem>(dem, coupling::CoupledSystem::Borrow{}, size, plan.units, cp, opt);
 
   lbm::Lattice& lat = sys_->lattice();

@@ -46,6 +46,7 @@
 #include <vector>
 
 #include "apps/cli.hpp"
+#include "lbm/collision_table.hpp"
 
 namespace softsand::app {
 
@@ -105,7 +106,7 @@ struct StabilityCase {
 StabilityCase dem_case(const std::string& scene, double young, double restitution, double ch, double speed,
                        double dt_fraction, bool quick);
 // LBM: 3-D Taylor-Green, 24^3 for 2000 steps (quick: 16^3, 500 steps), watchdog every 50 steps.
-StabilityCase lbm_case(int kind /* 0 bgk, 1 trt, 2 regularized */, double tau, double mach, bool quick);
+StabilityCase lbm_case(lbm::CollisionKind kind, double tau, double mach, bool quick);
 
 std::vector<StabilityCase> stability_dem(bool quick);
 std::vector<StabilityCase> stability_lbm(bool quick);

@@ -5,7 +5,7 @@
 #include "apps/verify.hpp"
 
 #include "coupling/verify_coupled.hpp"
-#include "lbm/collision.hpp"
+#include "lbm/collision_table.hpp"
 
 #include <chrono>
 #include <cmath>

@@ -288,9 +288,7 @@ std::vector<StabilityCase> stability_dem(bool quick) {
   return out;
 }
 
-StabilityCase lbm_case(int kind_i, double tau, double mach, bool quick) {
-  const lbm::CollisionKind kind =
-      kind_i == 0 ? lbm::CollisionKind::bgk : kind_i == 1 ? lbm::CollisionKind::trt : lbm::CollisionKind::regularized;
+StabilityCase lbm_case(lbm::CollisionKind kind, double tau, double mach, bool quick) {
   StabilityCase c;
   const int N = quick ? 16 : 24;
   const int steps = quick ? 500 : 2000;
@@ -388,11 +386,11 @@ std::vector<StabilityCase> stability_lbm(bool quick) {
   const std::vector<double> taus = quick ? std::vector<double>{0.5, 0.5 + 1e-5, 0.5 + 1e-3, 0.51, 0.6, 2.0}
                                          : std::vector<double>{0.5, 0.5 + 1e-5, 0.5 + 1e-4, 0.5 + 1e-3, 0.51, 0.6, 1.0, 2.0};
   const std::vector<double> machs = quick ? std::vector<double>{0.05, 0.1, 0.3} : std::vector<double>{0.05, 0.1, 0.2, 0.3};
-  for (int kind = 0; kind < 3; ++kind)
+  for (const lbm::CollisionInfo& op : lbm::collision_table)
     for (double tau : taus)
       for (double ma : machs) {
         if (tau == 0.5 && ma != machs.front()) continue;  // refused at construction: once per operator
-        out.push_back(lbm_case(kind, tau, ma, quick));
+        out.push_back(lbm_case(op.kind, tau, ma, quick));
       }
   return out;
 }

@@ -19,15 +19,6 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::variant<lbm::Bgk, lbm::Trt, lbm::Regularized> base_op(const lbm::CollisionParams& p) {
-  switch (p.kind) {
-    case lbm::CollisionKind::bgk: return lbm::Bgk(p.tau);
-    case lbm::CollisionKind::trt: return lbm::Trt(p.tau, p.trt_lambda);
-    case lbm::CollisionKind::regularized: return lbm::Regularized(p.tau);
-  }
-  throw InputError("coupling: unknown collision operator");
-}
-
 CouplingOptions checked(CouplingOptions o) {
   if (o.dem_substeps < 0) throw InputError("coupling: dem_substeps must be >= 0 (0: choose)");
   return o;
@@ -121,7 +112,7 @@ void CoupledSystem::lbm_step() {
         else
           go(lbm::NoForce{});
       },
-      base_op(collision_));
+      lbm::make_collision(collision_));  // the base operator PSM wraps
   solver_->set_steps_done(solver_->steps_done() + 1);
 }
 

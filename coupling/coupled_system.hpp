@@ -27,7 +27,7 @@
 #include "coupling/subcycling.hpp"
 #include "dem/dem_system.hpp"
 #include "dem/state_io.hpp"
-#include "lbm/collision.hpp"
+#include "lbm/collision_table.hpp"
 #include "lbm/lattice.hpp"
 #include "lbm/solver.hpp"
 #include "lbm/units.hpp"

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "coupling/solid_fraction.hpp"
-#include "lbm/collision.hpp"
+#include "lbm/collision_table.hpp"
 
 namespace softsand::coupling {
 

@@ -2,6 +2,7 @@
 add_library(softsand_lbm STATIC
   lattice.cpp
   solver.cpp
+  collision_table.cpp
   units.cpp
   stability.cpp
   fields.cpp

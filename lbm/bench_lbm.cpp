@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "core/parallel.hpp"
-#include "lbm/collision.hpp"
+#include "lbm/collision_table.hpp"
 #include "lbm/stream_collide.hpp"
 
 namespace softsand::lbm {

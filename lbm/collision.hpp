@@ -26,9 +26,7 @@
 
 namespace softsand::lbm {
 
-// The names a case file selects an operator by.
-enum class CollisionKind { bgk, trt, regularized };
-const char* to_string(CollisionKind kind);  // "bgk", "trt", "regularized"
+// The operators by kind and name, their factory and stability limits: collision_table.hpp.
 
 struct Bgk {
   double omega;  // 1/tau

@@ -11,41 +11,9 @@
 
 namespace softsand::lbm {
 
-const char* to_string(CollisionKind kind) {
-  switch (kind) {
-    case CollisionKind::bgk: return "bgk";
-    case CollisionKind::trt: return "trt";
-    case CollisionKind::regularized: return "regularized";
-  }
-  return "?";
-}
-
-namespace {
-
-std::variant<Bgk, Trt, Regularized> make_op(const CollisionParams& p) {
-  if (!(p.tau > 0.5) || !std::isfinite(p.tau)) {
-    std::ostringstream m;
-    m << "LBM relaxation time tau = " << p.tau
-      << " must be > 0.5 (the lattice viscosity (tau - 0.5)/3 would be <= 0); increase the"
-         " viscosity or the time step, or refine dx less";
-    throw InputError(m.str());
-  }
-  switch (p.kind) {
-    case CollisionKind::bgk: return Bgk(p.tau);
-    case CollisionKind::trt:
-      if (!(p.trt_lambda > 0) || !std::isfinite(p.trt_lambda))
-        throw InputError("TRT magic parameter Lambda must be > 0 (3/16 or 1/4 are usual)");
-      return Trt(p.tau, p.trt_lambda);
-    case CollisionKind::regularized: return Regularized(p.tau);
-  }
-  throw InputError("unknown collision operator");
-}
-
-}  // namespace
-
 Solver::Solver(Lattice& lattice, CollisionParams collision, std::array<double, 3> body_force,
                WatchdogParams watchdog)
-    : lat_(lattice), params_(collision), op_(make_op(collision)), force_(body_force),
+    : lat_(lattice), params_(collision), op_(make_collision(collision)), force_(body_force),
       watchdog_(watchdog) {
   if (watchdog_.interval < 1) watchdog_.interval = 1;
 }
@@ -119,19 +87,19 @@ WatchdogReport Solver::scan() const {
   else m << "non-finite density or velocity";
   m << ". Likely cause: ";
   const double nu = (params_.tau - 0.5) / 3.0;
-  if (params_.tau - 0.5 < 0.01 && params_.kind != CollisionKind::regularized) {
+  if (params_.tau - 0.5 < 0.01 && !collision_info(params_.kind).damps_ghost_modes) {
     m << "tau = " << params_.tau << " is close to 1/2 (lattice viscosity " << nu << ") and the "
       << to_string(params_.kind)
-      << " operator does not damp its ghost modes there; use collision: regularized, a larger"
-         " tau (larger dt at fixed dx, or coarser dx), or a lower driving pressure";
+      << " operator does not damp its ghost modes there; use collision: " << ghost_damping_collision().name
+      << ", a larger tau (larger dt at fixed dx, or coarser dx), or a lower driving pressure";
   } else if (finite && rep.speed > 0.3) {
     m << "the flow reached Mach " << rep.speed / std::sqrt(cs2)
       << " (> 0.5 is not representable); reduce the time step dt (velocity in lattice units"
          " scales with dt/dx) or the driving pressure/force";
   } else {
     m << "under-resolved flow (tau = " << params_.tau << ", lattice viscosity " << nu
-      << "): the cell Reynolds number is too high; refine dx, increase tau, or use collision:"
-         " regularized";
+      << "): the cell Reynolds number is too high; refine dx, increase tau, or use collision: "
+      << ghost_damping_collision().name;
   }
   rep.message = m.str();
   return rep;

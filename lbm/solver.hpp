@@ -1,5 +1,6 @@
 #pragma once
-// The runtime face of the LBM: a Lattice plus the collision operator a case selected,
+// The runtime face of the LBM: a Lattice plus the collision operator a case selected
+// (built from lbm/collision_table.hpp),
 // the body force, and the watchdog. One std::visit per step picks the compiled kernel
 // (no virtual call per cell). Code that needs its own operator (the coupling's partially
 // saturated cells) calls lbm::step(lattice, its_op, its_force) from stream_collide.hpp
@@ -8,16 +9,10 @@
 #include <string>
 #include <variant>
 
-#include "lbm/collision.hpp"
+#include "lbm/collision_table.hpp"
 #include "lbm/lattice.hpp"
 
 namespace softsand::lbm {
-
-struct CollisionParams {
-  CollisionKind kind = CollisionKind::trt;
-  double tau = 0.8;                // relaxation time: nu = (tau - 1/2)/3 (lattice)
-  double trt_lambda = 3.0 / 16.0;  // TRT magic parameter
-};
 
 struct WatchdogParams {
   Index interval = 100;                // steps between checks (<= the output interval)
@@ -58,7 +53,7 @@ class Solver {
  private:
   Lattice& lat_;
   CollisionParams params_;
-  std::variant<Bgk, Trt, Regularized> op_;
+  AnyCollision op_;
   std::array<double, 3> force_;
   WatchdogParams watchdog_;
   Index steps_ = 0;

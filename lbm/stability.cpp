@@ -8,17 +8,8 @@
 namespace softsand::lbm {
 
 double max_cell_reynolds(CollisionKind kind, double tau) {
-  // Measured in tests/lbm/test_taylor_green.cpp at tau = 0.5 + 1e-4 (3-D Taylor-Green,
-  // 24^3): BGK and TRT bounded at Re_cell 90 (4000 steps), caught at 300 and 1500; the
-  // regularized operator bounded at 300 and 1500. Larger tau only makes Re_cell smaller
-  // for a given speed, so the limits are applied as they are.
-  (void)tau;
-  switch (kind) {
-    case CollisionKind::bgk: return 100.0;
-    case CollisionKind::trt: return 100.0;
-    case CollisionKind::regularized: return 1500.0;
-  }
-  return 0;
+  (void)tau;  // measured at tau = 0.5 + 1e-4 and applied at any tau (collision_table.hpp)
+  return collision_info(kind).max_cell_reynolds;
 }
 
 bool StabilityReport::has(Severity s) const {
@@ -100,14 +91,17 @@ StabilityReport assess_stability(const LbmUnits& u, const StabilityInput& in) {
     std::ostringstream a;
     a << "refine dx to about " << re_max * u.nu() / r.velocity << " m (Re_cell = u dx / nu does"
       << " not depend on dt)";
-    if (in.collision != CollisionKind::regularized) a << ", or use collision: regularized";
+    if (!collision_info(in.collision).damps_ghost_modes) a << ", or use collision: " << ghost_damping_collision().name;
     if (in.max_velocity <= 0) a << ", or give the expected speed if it is below the Bernoulli bound";
     add(Severity::error, p.str(), a.str());
   }
-  if (in.collision == CollisionKind::bgk && r.tau < 0.55) {
+  if (const double weak = collision_info(in.collision).weak_ghost_damping_below; r.tau < weak) {
     p.str("");
-    p << "tau = " << r.tau << " < 0.55 with BGK: weakly damped ghost modes";
-    add(Severity::warning, p.str(), "use collision: trt or regularized");
+    p << "tau = " << r.tau << " < " << weak << " with " << to_string(in.collision) << ": weakly damped ghost modes";
+    std::string others;
+    for (const CollisionInfo& c : collision_table)
+      if (c.weak_ghost_damping_below <= r.tau) others += std::string(others.empty() ? "" : " or ") + c.name;
+    add(Severity::warning, p.str(), "use collision: " + others);
   }
   if (in.pressure_boundaries && r.tau < 0.55) {
     // tests/lbm "Hele-Shaw cell at tau = 0.51": only the regularized bulk with
@@ -118,18 +112,21 @@ StabilityReport assess_stability(const LbmUnits& u, const StabilityInput& in) {
         << " they blew up at staircase cells in the low-tau Hele-Shaw test";
       add(Severity::error, p.str(), "set extrapolate_velocity: false on the pressure boundaries");
     }
-    if (in.collision != CollisionKind::regularized) {
+    if (!collision_info(in.collision).damps_ghost_modes) {
       p.str("");
       p << "tau = " << r.tau << " < 0.55 with pressure boundaries and " << to_string(in.collision)
         << ": unstable in the low-tau Hele-Shaw test";
-      add(Severity::error, p.str(), "use collision: regularized");
+      add(Severity::error, p.str(), std::string("use collision: ") + ghost_damping_collision().name);
     }
   }
   if (r.tau > 2.0) {
     p.str("");
     p << "tau = " << r.tau << " > 2: bounce-back walls slip by a tau-dependent amount"
-      << (in.collision == CollisionKind::trt ? " (TRT keeps them in place)" : "");
-    add(Severity::warning, p.str(), "reduce dt, or use collision: trt (Lambda = 3/16)");
+      << (collision_info(in.collision).walls_in_place ? " (" + std::string(to_string(in.collision)) + " keeps them in place)" : "");
+    std::string keeps;
+    for (const CollisionInfo& c : collision_table)
+      if (c.walls_in_place) keeps += std::string(keeps.empty() ? "" : " or ") + c.name;
+    add(Severity::warning, p.str(), "reduce dt, or use collision: " + keeps + " (Lambda = 3/16)");
   }
   return r;
 }

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "lbm/collision.hpp"
+#include "lbm/collision_table.hpp"
 #include "lbm/units.hpp"
 
 namespace softsand::lbm {

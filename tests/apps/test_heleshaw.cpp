@@ -4,6 +4,7 @@
 // screens (octagon pistons, inlet), the fluid mass balances once steady, the fracture area
 // is zero at low pressure and positive well above it, and bad fluid input exits with 2.
 #include "apps/run_folder.hpp"
+#include "cli_test_util.hpp"
 #include "core/checkpoint.hpp"
 #include "dem/state_io.hpp"
 
@@ -206,4 +207,19 @@ TEST_CASE("heleshaw: bad fluid input exits with code 2") {
   CHECK(run(base + "fluid.lattice.spacing=0.4mm") == 2);  // not a whole number of cells
   CHECK(run(base + "fluid.viscosity=0.1cP") == 2);
   CHECK(run(base + "stages.2.fluid=true --set stages.2.until.time=0.001s") == 0);
+  // An operator the table does not know: refused at input with the file, line and key.
+  const fs::path dir = softsand::test::scratch("softsand_heleshaw_", "collision");
+  std::string text = softsand::test::slurp(std::string(SOFTSAND_SOURCE) + "/tests/cases/heleshaw_mini.yaml");
+  const std::size_t at = text.find("collision: trt");
+  REQUIRE(at != std::string::npos);
+  text.replace(at, 14, "collision: lbgk");
+  const int line = 1 + int(std::count(text.begin(), text.begin() + std::ptrdiff_t(at), '\n'));
+  std::ofstream(dir / "case.yaml") << text;
+  const auto r = softsand::test::run_program(SOFTSAND_EXE, "check " + softsand::test::quote((dir / "case.yaml").string()));
+  INFO(r.output);
+  CHECK(r.code == 2);
+  CHECK(softsand::test::has(r.output, "case.yaml:" + std::to_string(line) + ":"));
+  CHECK(softsand::test::has(r.output, "fluid.collision"));
+  CHECK(softsand::test::has(r.output, "'lbgk'"));
+  fs::remove_all(dir);
 }

@@ -70,14 +70,14 @@ TEST_CASE("verify: automatic time step is stable and accurate for a stiff cohesi
 }
 
 TEST_CASE("verify: LBM BGK at tau = 0.5 + 1e-5, Mach 0.3 is stopped, tau = 0.5 is refused") {
-  const StabilityCase c = lbm_case(0, 0.5 + 1e-5, 0.3, true);
+  const StabilityCase c = lbm_case(softsand::lbm::CollisionKind::bgk, 0.5 + 1e-5, 0.3, true);
   CHECK(c.outcome == "stopped");
   CHECK(c.exit_code == 3);
   CHECK(c.cause.find("cell (") != std::string::npos);
-  const StabilityCase r = lbm_case(0, 0.5, 0.05, true);
+  const StabilityCase r = lbm_case(softsand::lbm::CollisionKind::bgk, 0.5, 0.05, true);
   CHECK(r.outcome == "stopped");
   CHECK(r.exit_code == 2);
-  const StabilityCase s = lbm_case(2, 0.6, 0.1, true);
+  const StabilityCase s = lbm_case(softsand::lbm::CollisionKind::regularized, 0.6, 0.1, true);
   CHECK(s.outcome == "stable");
   CHECK_FALSE(s.silent_failure);
 }

@@ -12,9 +12,9 @@ using namespace softsand::coupling;
 
 namespace {
 lbm::CollisionKind kind_of(const std::string& s) {
-  if (s == "bgk") return lbm::CollisionKind::bgk;
-  if (s == "regularized") return lbm::CollisionKind::regularized;
-  return lbm::CollisionKind::trt;
+  if (const auto k = lbm::collision_kind(s)) return *k;
+  std::fprintf(stderr, "unknown collision operator '%s'\n", s.c_str());
+  std::exit(2);
 }
 }  // namespace
 

@@ -6,6 +6,7 @@ softsand_add_test_exe(test_lbm
   test_taylor_green.cpp
   test_input.cpp
   test_flux.cpp
+  test_collision_table.cpp
 )
 target_link_libraries(test_lbm PRIVATE softsand_lbm)
 

@@ -6,7 +6,7 @@ TEST_SUITE_BEGIN("unit");
 
 #include <cmath>
 
-#include "lbm/collision.hpp"
+#include "lbm/collision_table.hpp"
 
 using namespace softsand::lbm;
 
