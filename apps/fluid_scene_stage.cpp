@@ -3,6 +3,7 @@
 #include "apps/dem_scene.hpp"
 #include "apps/cost_model.hpp"
 #include "apps/fluid_stage.hpp"
+#include "apps/peak_memory.hpp"
 
 #include "apps/text_format.hpp"
 #include "coupling/fracture_pattern.hpp"
@@ -20,6 +21,23 @@
 namespace softsand::app {
 
 namespace {
+
+using StageClock = std::chrono::steady_clock;
+double seconds_since(StageClock::time_point t0) {
+  return std::chrono::duration<double>(StageClock::now() - t0).count();
+}
+
+// Wall time of the parts of a fluid stage around its coupled steps (s); with the step's own
+// parts (coupling::StepTimes) they account for the stage's wall time, the rest is "other".
+struct StageParts {
+  double setup = 0;         // the fluid system (lattice, boundaries, first map), the stage's files
+  double records = 0;       // the rows of the fluid CSV: fluid mass, inflow, storage, energy
+  double fracture = 0;      // the fracture measures of each row (slice coverage, clusters, pattern)
+  double watchdog = 0;      // the LBM watchdog scans
+  double output = 0;        // VTK of grains, walls and the fluid slice
+  double end_measures = 0;  // the stage's summary: speeds, measurements, fracture pattern and images
+};
+
 
 
 struct Diameters {
@@ -140,8 +158,9 @@ namespace {
 // and the fluid's watchdog and the progress line every check_every steps.
 class CoupledStepper : public Stepper {
  public:
-  CoupledStepper(FluidStage& fl, const dem::DemSystem& dem, std::string stage, double t0, double span)
-      : fl_(fl), dem_(dem), stage_(std::move(stage)), t0_(t0), span_(span),
+  CoupledStepper(FluidStage& fl, const dem::DemSystem& dem, std::string stage, double t0, double span,
+                 double& watchdog_s)
+      : fl_(fl), dem_(dem), stage_(std::move(stage)), t0_(t0), span_(span), watchdog_s_(watchdog_s),
         check_every_(std::max<Index>(1, static_cast<Index>(fl.spec().check_every))) {}
   void before_step() override { fl_.apply_ramps(dem_.time()); }
   void step() override { fl_.system().step(); }
@@ -149,16 +168,23 @@ class CoupledStepper : public Stepper {
   double step_size() const override { return fl_.system().units().dt(); }
   void after_step(Index n) override {
     if (n % check_every_ != 0) return;
+    const auto t = StageClock::now();
     fl_.system().check_fluid();
+    watchdog_s_ += seconds_since(t);
     Log::get().progress(stage_, dem_.time() - t0_, span_, n);
   }
-  void finish() override { fl_.system().check_fluid(); }
+  void finish() override {
+    const auto t = StageClock::now();
+    fl_.system().check_fluid();
+    watchdog_s_ += seconds_since(t);
+  }
 
  private:
   FluidStage& fl_;
   const dem::DemSystem& dem_;
   std::string stage_;
   double t0_, span_;
+  double& watchdog_s_;
   Index check_every_;
 };
 
@@ -197,10 +223,18 @@ Index displaced_grains(const dem::DemSystem& dem, const StageProgress& pr) {
 class FractureRecorder : public Recorder {
  public:
   FractureRecorder(const FluidStage& fl, const FluidStageSpec& stage, const dem::DemSystem& dem, const DemCase& c,
-                   const RunContext& ctx, std::string name)
-      : fl_(fl), stage_(stage), dem_(dem), case_(c), ctx_(ctx), name_(std::move(name)) {}
+                   const RunContext& ctx, std::string name, double& seconds)
+      : fl_(fl), stage_(stage), dem_(dem), case_(c), ctx_(ctx), name_(std::move(name)), seconds_(seconds) {}
   void after_step(const StepInfo&) override {}
   void finish() override {
+    const auto t_start = StageClock::now();
+    measure();
+    seconds_ += seconds_since(t_start);
+  }
+  void summarize(nlohmann::json& entry) const override { entry.update(figures_); }
+
+ private:
+  void measure() {
     const FluidStage& fl = fl_;
     const coupling::FractureSlice after = fl.fracture_slice();
     const coupling::FractureArea a = coupling::fracture_area(fl.fracture_baseline(), after);
@@ -242,15 +276,14 @@ class FractureRecorder : public Recorder {
       write_vti(ctx_.dir / ("fracture_" + name_ + ".vti"), img);
     }
   }
-  void summarize(nlohmann::json& entry) const override { entry.update(figures_); }
 
- private:
   const FluidStage& fl_;
   const FluidStageSpec& stage_;
   const dem::DemSystem& dem_;
   const DemCase& case_;
   const RunContext& ctx_;
   std::string name_;
+  double& seconds_;  // time spent in the end measures
   nlohmann::json figures_ = nlohmann::json::object();
 };
 
@@ -259,12 +292,14 @@ class FractureRecorder : public Recorder {
 nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   const StageSpec& s = case_.stages.at(k);
   Log& log = Log::get();
-  const auto wall_start = std::chrono::steady_clock::now();
+  const auto wall_start = StageClock::now();
+  StageParts parts;
   const bool resuming = progress_.active && progress_.stage == static_cast<std::int64_t>(k);
   if (!resuming) begin_stage(k);
   ensure_fluid();
   FluidStage& fl = *fluid_;
   coupling::CoupledSystem& cs = fl.system();
+  cs.reset_times();  // this stage's split only
   cs.set_freeze_particles(s.fluid.freeze_grains);
   StageProgress& pr = progress_;
   if (!resuming) {
@@ -304,6 +339,8 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   CsvRecorder csv(
       ctx.dir / ("fluid_" + s.name + ".csv"), cols, record_every, pr.rows,
       [&](const StepInfo& at) {
+        const auto t_row = StageClock::now();
+        double fracture_s = 0;
         last_inflow = fl.inflow();
         last_storage = fl.storage_rate(mass_before);
         std::vector<double> row = {at.t - t0};
@@ -312,28 +349,40 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
         row.insert(row.end(), {last_storage, kinetic_energy(), double(sys_->particles().size()),
                                double(displaced_grains(*sys_, pr))});
         if (fl.measures_fracture()) {
+          const auto t_frac = StageClock::now();
           const coupling::FractureSlice after = fl.fracture_slice();
           const coupling::FractureArea a = coupling::fracture_area(fl.fracture_baseline(), after);
           const coupling::FracturePattern pat = opened_pattern(fl, s.fluid, *sys_, case_, after);
           row.insert(row.end(), {double(a.cells), a.m2, double(a.clusters_after), double(pat.branches),
                                  double(pat.tips), pat.radial_reach, pat.angular_coverage, pat.dimension});
+          fracture_s = seconds_since(t_frac);
         }
+        parts.fracture += fracture_s;
+        parts.records += seconds_since(t_row) - fracture_s;
         return row;
       },
-      [&] { mass_before = fl.fluid_mass(); });
+      [&] {
+        const auto t = StageClock::now();
+        mass_before = fl.fluid_mass();
+        parts.records += seconds_since(t);
+      });
   SnapshotRecorder vtk(vtk_every, [&] {
+    const auto t = StageClock::now();
     write_vtk(ctx);
     write_fluid_vtk(ctx);
+    parts.output += seconds_since(t);
   });
-  FractureRecorder fracture(fl, s.fluid, *sys_, case_, ctx, s.name);
+  FractureRecorder fracture(fl, s.fluid, *sys_, case_, ctx, s.name, parts.end_measures);
   std::vector<Recorder*> recorders = {&csv, &vtk};
   if (fl.measures_fracture()) recorders.push_back(&fracture);
   TimeReached time_end(t_end);
   EndCriterion* const ends[] = {&time_end};
-  CoupledStepper stepper(fl, *sys_, s.name, t0, t_end - t0);
+  CoupledStepper stepper(fl, *sys_, s.name, t0, t_end - t0, parts.watchdog);
   Index& n = pr.steps;
   const Index n_start = n;
+  parts.setup = seconds_since(wall_start);
   const std::string reason = run_stage_loop(s.name, n, resuming, stepper, recorders, ends);
+  const auto t_end_measures = StageClock::now();
 
   // After the fluid: plain DEM stages go on at the scene's step without fluid forces.
   sys_->set_time_step(dt_);
@@ -341,7 +390,6 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   std::fill(P.ext_f.begin(), P.ext_f.end(), Vec3::Zero());
   std::fill(P.ext_torque.begin(), P.ext_torque.end(), Vec3::Zero());
 
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   nlohmann::json entry = pr.entry;
   entry["end_reason"] = reason;
   entry["steps"] = n;
@@ -350,10 +398,6 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   entry["lbm_dt_s"] = dt;
   entry["tau"] = cs.units().tau();
   entry["simulated_time_s"] = sys_->time() - t0;
-  entry["wall_time_s"] = wall_s;
-  entry["steps_per_s"] = wall_s > 0 ? (n - n_start) / wall_s : 0.0;
-  const coupling::StepTimes& st = cs.times();
-  entry["time_split_s"] = {{"solid_fraction", st.solid_fraction}, {"lbm", st.lbm}, {"forces", st.forces}, {"dem", st.dem}};
   nlohmann::json pj = nlohmann::json::object(), qj = nlohmann::json::object();
   double p_in = 0, q_in = 0, q_out = 0;
   std::string inlet;
@@ -398,6 +442,27 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
     top["sigma_pa"] = entry["sigma_pa_before"];
   }
   entry["grains_lost_total"] = sys_->lost_particles().size();
+  // With the fracture recorder's end measures (pattern, images), timed in the loop's finish.
+  parts.end_measures += seconds_since(t_end_measures);
+  // Every second of the stage in one part: the coupled step's own parts, the stage's, and
+  // what is in none of them as "other".
+  const double wall_s = seconds_since(wall_start);
+  entry["wall_time_s"] = wall_s;
+  entry["steps_per_s"] = wall_s > 0 ? (n - n_start) / wall_s : 0.0;
+  const coupling::StepTimes& st = cs.times();
+  nlohmann::json split = {{"solid_fraction", st.solid_fraction}, {"solid_velocity", st.solid_velocity},
+                          {"lbm", st.lbm},           {"forces", st.forces},
+                          {"dem", st.dem},           {"setup", parts.setup},
+                          {"records", parts.records}, {"fracture_area", parts.fracture},
+                          {"watchdog", parts.watchdog}, {"output", parts.output},
+                          {"end_measures", parts.end_measures}};
+  double accounted = 0;
+  for (const auto& [name, v] : split.items()) accounted += v.get<double>();
+  split["other"] = wall_s - accounted;
+  entry["time_split_s"] = split;
+  entry["peak_rss_mib"] = peak_rss_mib();  // before the stage's checkpoint (the run's peak: top level)
+  entry["psm_entries"] = cs.map().entries();
+  entry["psm_shared_entries"] = cs.map().shared_entries();
   log.info("stage " + s.name + ": " + std::to_string(n) + " coupled steps (" + fmt("%.4g", sys_->time() - t0) +
            " s simulated, " + fmt("%.1f", wall_s) + " s wall), inflow " + fmt("%.4g", q_in) + " m^3/s at " +
            fmt("%.4g", p_in) + " Pa");

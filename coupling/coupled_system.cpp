@@ -19,15 +19,6 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::variant<lbm::Bgk, lbm::Trt, lbm::Regularized> base_op(const lbm::CollisionParams& p) {
-  switch (p.kind) {
-    case lbm::CollisionKind::bgk: return lbm::Bgk(p.tau);
-    case lbm::CollisionKind::trt: return lbm::Trt(p.tau, p.trt_lambda);
-    case lbm::CollisionKind::regularized: return lbm::Regularized(p.tau);
-  }
-  throw InputError("coupling: unknown collision operator");
-}
-
 CouplingOptions checked(CouplingOptions o) {
   if (o.dem_substeps < 0) throw InputError("coupling: dem_substeps must be >= 0 (0: choose)");
   return o;
@@ -122,15 +113,17 @@ void CoupledSystem::lbm_step() {
         else
           go(lbm::NoForce{});
       },
-      base_op(collision_), solid_policy(opt_.solid_collision, collision_.tau));
+      lbm::make_collision(collision_), solid_policy(opt_.solid_collision, collision_.tau));
   solver_->set_steps_done(solver_->steps_done() + 1);
 }
 
 void CoupledSystem::step() {
   auto t0 = Clock::now();
   map_.update(dem_->particles(), collision_.tau);       // 1. solid fractions where moved
-  map_.set_solid_velocities(dem_->particles(), units_.dt());  // 2. v + omega x r
   times_.solid_fraction += seconds_since(t0);
+  t0 = Clock::now();
+  map_.set_solid_velocities(dem_->particles(), units_.dt());  // 2. v + omega x r
+  times_.solid_velocity += seconds_since(t0);
 
   t0 = Clock::now();
   lbm_step();                                          // 3. LBM with PSM

@@ -6,7 +6,7 @@
 
 #include "coupling/psm_solid_collision.hpp"
 #include "coupling/solid_fraction.hpp"
-#include "lbm/collision.hpp"
+#include "lbm/collision_table.hpp"
 
 namespace softsand::coupling {
 

@@ -4,6 +4,7 @@
 // screens (octagon pistons, inlet), the fluid mass balances once steady, the fracture area
 // is zero at low pressure and positive well above it, and bad fluid input exits with 2.
 #include "apps/run_folder.hpp"
+#include "cli_test_util.hpp"
 #include "core/checkpoint.hpp"
 #include "dem/state_io.hpp"
 
@@ -107,6 +108,22 @@ TEST_CASE("heleshaw: miniature injection keeps grains in, balances mass, fractur
     // The paper's figures in summary.json.
     for (const char* k : {"fracture_area_cells", "fracture_area_m2", "sigma_pa", "inlet_pressure_pa", "inflow_rate_m3s"})
       CHECK_MESSAGE(s.contains(k), "summary lacks " << k);
+    // Every second of the stage in a part of time_split_s: the parts (other included) sum
+    // to the stage's wall time; the measured ones never exceed it.
+    const nlohmann::json& split = st["time_split_s"];
+    REQUIRE(split.contains("other"));
+    double measured = 0;
+    for (const auto& [part, seconds] : split.items()) {
+      CHECK_MESSAGE(seconds.get<double>() >= (part == "other" ? -1e-9 : 0.0), part);
+      if (part != "other") measured += seconds.get<double>();
+    }
+    const double wall = st["wall_time_s"];
+    CHECK(measured <= wall * (1 + 1e-12));
+    CHECK(std::abs(measured + split["other"].get<double>() - wall) <= 1e-9 * wall);
+    for (const char* part : {"lbm", "solid_fraction", "solid_velocity", "records", "watchdog", "output", "setup"})
+      CHECK_MESSAGE(split.contains(part), "time_split_s lacks " << part);
+    CHECK(s["peak_rss_mib"].get<double>() >= st["peak_rss_mib"].get<double>());
+    CHECK(st["peak_rss_mib"].get<double>() > 0);
     CHECK(fs::exists(dir / "fracture_inject.png"));
     CHECK(fs::exists(dir / "fracture_inject.vti"));
     CHECK(fs::exists(dir / "fluid_slice.pvd"));
@@ -190,4 +207,19 @@ TEST_CASE("heleshaw: bad fluid input exits with code 2") {
   CHECK(run(base + "fluid.lattice.spacing=0.4mm") == 2);  // not a whole number of cells
   CHECK(run(base + "fluid.viscosity=0.1cP") == 2);
   CHECK(run(base + "stages.2.fluid=true --set stages.2.until.time=0.001s") == 0);
+  // An operator the table does not know: refused at input with the file, line and key.
+  const fs::path dir = softsand::test::scratch("softsand_heleshaw_", "collision");
+  std::string text = softsand::test::slurp(std::string(SOFTSAND_SOURCE) + "/tests/cases/heleshaw_mini.yaml");
+  const std::size_t at = text.find("collision: trt");
+  REQUIRE(at != std::string::npos);
+  text.replace(at, 14, "collision: lbgk");
+  const int line = 1 + int(std::count(text.begin(), text.begin() + std::ptrdiff_t(at), '\n'));
+  std::ofstream(dir / "case.yaml") << text;
+  const auto r = softsand::test::run_program(SOFTSAND_EXE, "check " + softsand::test::quote((dir / "case.yaml").string()));
+  INFO(r.output);
+  CHECK(r.code == 2);
+  CHECK(softsand::test::has(r.output, "case.yaml:" + std::to_string(line) + ":"));
+  CHECK(softsand::test::has(r.output, "fluid.collision"));
+  CHECK(softsand::test::has(r.output, "'lbgk'"));
+  fs::remove_all(dir);
 }
