@@ -99,9 +99,42 @@ dem::Material read_material(ConfigNode m) {
   out.poisson = m.number("poisson", Range::open(-1.0, 0.5), "Poisson ratio");
   out.friction = m.number("friction", Range::non_negative(), "Coulomb friction coefficient mu");
   out.restitution = m.number("restitution", Range::closed(1e-6, 1.0), "normal coefficient of restitution e");
+  out.rolling_friction = m.number("rolling_friction", 0.0, Range::closed(0.0, 10.0),
+                                  "rolling friction coefficient mu_r (contact.rolling: cdt; torque mu_r R* |Fn|)");
   m.finish();
   return out;
 }
+
+// One slot of the contact law: a word from the slot's table in dem/contact_law.hpp.
+template <class List>
+std::uint8_t read_slot(ConfigNode& k, std::string_view key, std::string_view def, std::string_view doc) {
+  std::vector<std::string> names;
+  for (std::string_view n : dem::slot_names(List{})) names.emplace_back(n);
+  return *dem::slot_index(List{}, k.choice(key, names, def, doc));
+}
+
+void read_contact(ConfigNode& root, DemCase& c) {
+  std::optional<ConfigNode> section = root.optional_child(
+      "contact", "the contact law as one model per slot (defaults: LIGGGHTS' hertz tangential history cohesion sjkr)");
+  if (!section) return;  // every slot at its default
+  ConfigNode& k = *section;
+  c.contact.normal = read_slot<dem::NormalSlots>(
+      k, "normal", "hertz",
+      "normal force: hertz (Hertz with LIGGGHTS' damping) or linear (spring-dashpot; kn = the Hertz secant "
+      "stiffness at linear_overlap, damping from the restitution)");
+  c.contact.tangential = read_slot<dem::TangentialSlots>(
+      k, "tangential", "history", "tangential force: history (Mindlin spring with Coulomb limit, LIGGGHTS)");
+  c.contact.cohesion = read_slot<dem::CohesionSlots>(
+      k, "cohesion", "sjkr", "cohesion: sjkr (Ch times the contact area, set by the stages) or none");
+  c.contact.rolling = read_slot<dem::RollingSlots>(
+      k, "rolling", "none",
+      "rolling resistance: none or cdt (constant torque mu_r R* |Fn| against the rolling; mu_r per material)");
+  c.linear_reference_overlap =
+      k.number("linear_overlap", 0.01, Range::open(0.0, 1.0),
+               "normal: linear only: the overlap / R* at which its stiffness equals the Hertz secant stiffness");
+  k.finish();
+}
+
 
 WallSpec read_wall(ConfigNode w, std::size_t ntypes) {
   WallSpec s;
@@ -226,12 +259,19 @@ dem::Region RegionSpec::build() const {
   return dem::Region::octagonal_prism(centre, axis, radius, from, to);
 }
 
+dem::MaterialTable material_table(const DemCase& c) {
+  dem::MaterialTable t(c.materials);
+  t.set_linear_reference_overlap(c.linear_reference_overlap);
+  return t;
+}
+
 DemCase load_dem_case(ConfigNode root) {
   DemCase c;
   c.name = root.name("name", "case", "name of the case (the default run folder is runs/<name>)");
   c.seed = static_cast<unsigned long long>(root.integer("seed", 1, Range::non_negative(), "random seed"));
   for (ConfigNode m : root.list("materials", "material types; grains and walls refer to them by index"))
     c.materials.push_back(read_material(m));
+  read_contact(root, c);
 
   ConfigNode d = root.child("domain", "simulation box");
   c.domain_lo = vec(d.quantity_vector("lo", 3, dim::length, "lower corner"));
@@ -316,6 +356,10 @@ DemCase load_dem_case(ConfigNode root) {
   c.fluid = load_fluid_spec(root, c.domain_lo, c.domain_hi, wall_names);
   for (ConfigNode s : root.list("stages", "the protocol, run in order")) {
     c.stages.push_back(read_stage(s, c.walls, c.fluid));
+    const StageSpec& st = c.stages.back();
+    if (c.contact.cohesion == 0 && (st.cohesion_pp.value_or(0) > 0 || st.cohesion_pw.value_or(0) > 0))
+      s.fail(st.cohesion_pp.value_or(0) > 0 ? "cohesion" : "wall_cohesion",
+             "a cohesion above 0 needs a cohesion law (contact: {cohesion: sjkr}); the case has contact.cohesion: none");
     for (std::size_t j = 0; j + 1 < c.stages.size(); ++j)
       if (c.stages[j].name == c.stages.back().name)
         s.fail("name", "the stage name '" + c.stages.back().name + "' is used twice (stages[" + std::to_string(j) +

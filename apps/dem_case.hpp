@@ -6,6 +6,7 @@
 #include "apps/region_spec.hpp"
 #include "core/config.hpp"
 #include "core/types.hpp"
+#include "dem/contact_law.hpp"
 #include "dem/material.hpp"
 #include "dem/region.hpp"
 #include "dem/wall.hpp"
@@ -102,6 +103,8 @@ struct DemCase {
   std::string name;
   unsigned long long seed = 1;
   std::vector<dem::Material> materials;
+  dem::ContactLaw contact;                 // the `contact:` section: one law per slot
+  double linear_reference_overlap = 0.01;  // normal law linear: kn = Hertz secant at this overlap / R*
   Vec3 domain_lo = Vec3::Zero(), domain_hi = Vec3::Zero();
   std::array<bool, 3> periodic{false, false, false};
   ParticlesSpec particles;
@@ -113,5 +116,8 @@ struct DemCase {
 
 // Reads the whole DEM case and refuses anything unknown or inconsistent.
 DemCase load_dem_case(ConfigNode root);
+
+// The material table of the case: its materials and the parameters of its contact law.
+dem::MaterialTable material_table(const DemCase& c);
 
 }  // namespace softsand::app

@@ -43,7 +43,7 @@ std::pair<double, double> radius_range(const DemCase& c) {
 
 }  // namespace
 
-DemScene::DemScene(DemCase c) : case_(std::move(c)), materials_(case_.materials) {}
+DemScene::DemScene(DemCase c) : case_(std::move(c)), materials_(material_table(case_)) {}
 DemScene::~DemScene() = default;
 
 void DemScene::create_system() {
@@ -52,6 +52,7 @@ void DemScene::create_system() {
   domain.hi = case_.domain_hi;
   domain.periodic = case_.periodic;
   dem::DemSettings settings;
+  settings.contact = case_.contact;
   settings.skin = case_.time.skin;
   settings.gravity = case_.time.gravity;
   settings.max_overlap_ratio = case_.time.max_overlap_ratio;
@@ -84,14 +85,14 @@ void DemScene::create_system() {
 }
 
 double DemScene::expected_overlap_ratio() const {
-  // The contact stiffness grows with sqrt(overlap), so the stable time step falls as the
-  // overlaps deepen. Two things deepen them: cohesion pulls a contact to the overlap where
-  // Hertz (4/3) Y* sqrt(R*) delta^(3/2) equals Ch A, A ~ 2 pi R* delta (delta / R* =
-  // (3 pi Ch / (2 Y*))^2 = 0.076 for the paper's Y = 1e7 Pa and Ch = 3e5 Pa), and the
-  // confining stress p of servo walls adds a force of about p d^2 per contact. A step sized
-  // for 1% overlaps blew up at both (seen: ucs_small at Ch = 3e5 Pa, and the miniature
-  // sample at 30-65 kPa). The estimate solves Hertz = p d^2 + Ch A for the mean grain and
-  // the largest cohesion and stress of any stage, with a margin of 1.5.
+  // The contact stiffness grows with the overlap (Hertz: with its square root), so the stable
+  // time step falls as the overlaps deepen. Two things deepen them: cohesion pulls a contact
+  // to the overlap where the normal force equals Ch A (Hertz: delta / R* ~ (3 pi Ch / (2 Y*))^2
+  // = 0.076 for the paper's Y = 1e7 Pa and Ch = 3e5 Pa), and the confining stress p of servo
+  // walls adds a force of about p d^2 per contact. A step sized for 1% overlaps blew up at
+  // both (seen: ucs_small at Ch = 3e5 Pa, and the miniature sample at 30-65 kPa). The
+  // estimate is the law's equilibrium overlap (dem::equilibrium_overlap) under p d^2 and the
+  // largest cohesion of any stage for two mean grains, with a margin of 1.5.
   if (case_.time.expected_overlap > 0) return case_.time.expected_overlap;
   double ch = 0, p = 0;
   for (const StageSpec& st : case_.stages) {
@@ -114,29 +115,20 @@ double DemScene::expected_overlap_ratio() const {
   else if (sys_) r = dem::radius_stats(sys_->particles().radius).mean;
   double ratio = 0.01;
   if (r <= 0) return ratio;
-  for (const dem::Material& m : case_.materials) {
-    const double y_eff = m.young / (2.0 * (1.0 - m.poisson * m.poisson));
-    const double r_eff = 0.5 * r;
-    const double f_p = p * 4 * r * r;
-    auto excess = [&](double d) {
-      return (4.0 / 3.0) * y_eff * std::sqrt(r_eff) * std::pow(d, 1.5) - ch * 2 * std::numbers::pi * r_eff * d - f_p;
-    };
-    // Bisection for the positive root above the cohesive one (excess < 0 below it).
-    double lo = 0, hi = r;
-    if (excess(hi) < 0) {
+  for (std::size_t t = 0; t < materials_.num_types(); ++t) {
+    dem::PairCoeffs c = materials_.pp(t, t);
+    c.cohesion = ch;
+    const std::optional<double> d = dem::equilibrium_overlap(case_.contact, c, r, r, p * 4 * r * r, r);
+    if (!d) {
       char buf[320];
       std::snprintf(buf, sizeof buf,
                     "cohesion Ch = %g Pa with a confining stress of %g Pa is too strong for Young's modulus %g "
-                    "Pa: Hertz repulsion cannot balance it at any overlap below the grain radius (grains would "
-                    "fuse and blow apart); keep Ch below about %g Pa (or raise Y)",
-                    ch, p, m.young, y_eff * 2 / (3 * std::numbers::pi) * std::sqrt(0.5) * 0.9);
+                    "Pa: the %s repulsion cannot balance it at any overlap below the grain radius (grains would "
+                    "fuse and blow apart); lower Ch (or raise Y)",
+                    ch, p, materials_.material(t).young, dem::describe(case_.contact).c_str());
       throw InputError(buf);
     }
-    for (int k = 0; k < 200; ++k) {
-      const double mid = 0.5 * (lo + hi);
-      (excess(mid) < 0 ? lo : hi) = mid;
-    }
-    ratio = std::max(ratio, 1.5 * hi / r);
+    ratio = std::max(ratio, 1.5 * *d / r);
   }
   return std::min(ratio, 0.3);
 }
@@ -172,6 +164,7 @@ void DemScene::build() {
   opt.impact_speed = case_.time.impact_speed;
   opt.safety = 0.7 * case_.time.safety;
   opt.overlap_ratio = expected_overlap_ratio();
+  opt.contact = case_.contact;
   dem::TimeStepReport rep = dem::recommend_time_step(materials_, r_min, r_mean, opt);
   std::string warning;
   if (case_.time.mode == "fixed") {

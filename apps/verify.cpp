@@ -207,17 +207,9 @@ Benchmark cohesive_pair(bool quick) {
   Benchmark b;
   b.name = "cohesive_pair";
   b.parameter = "dt";
-  const double ch = 3e5, ys = ystar(1e7);
-  // Root of 4/3 Y* sqrt(R/2) delta^(3/2) = Ch A(2R - delta) by bisection.
-  auto f = [&](double d) {
-    return 4.0 / 3.0 * ys * std::sqrt(kR / 2) * std::pow(d, 1.5) - ch * dem::overlap_area(2 * kR - d, kR, kR);
-  };
-  double lo = 1e-15, hi = 0.5 * kR;
-  for (int it = 0; it < 200; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (f(mid) < 0 ? lo : hi) = mid;
-  }
-  const double dref = 0.5 * (lo + hi);
+  const double ch = 3e5;
+  // Root of 4/3 Y* sqrt(R/2) delta^(3/2) = Ch A(2R - delta): the default law's balance.
+  const double dref = *dem::equilibrium_overlap(dem::ContactLaw{}, material(1e7, 0.055, 0.7, ch).pp(0, 0), kR, kR, 0, 0.5 * kR);
   {
     std::ostringstream r;
     r << "analytic root of 4/3 Y* sqrt(R*) delta^1.5 = Ch A (Ch = 3e5 Pa, R = 0.68 mm, Y = 1e7 Pa, e = 0.055): "

@@ -76,7 +76,7 @@ double cohesive_energy(const dem::DemSystem& s, double ch) {
 }
 
 double total_energy(const dem::DemSystem& s, double ch) {
-  return dem::kinetic_energy(s).total() + dem::hertz_elastic_energy(s) + cohesive_energy(s, ch);
+  return dem::kinetic_energy(s).total() + dem::elastic_energy(s) + cohesive_energy(s, ch);
 }
 
 struct DemRun {
@@ -122,7 +122,7 @@ DemRun run_dem(const std::string& scene, const dem::MaterialTable& mat, double c
           }
     }
     s.setup();
-    const double ke0 = dem::kinetic_energy(s).total(), el0 = dem::hertz_elastic_energy(s), uc0 = cohesive_energy(s, ch);
+    const double ke0 = dem::kinetic_energy(s).total(), el0 = dem::elastic_energy(s), uc0 = cohesive_energy(s, ch);
     out.h0 = ke0 + el0 + uc0;
     out.scale = ke0 + el0 + std::abs(uc0);
     // At least three watchdog intervals: the watchdog checks every watchdog_every steps only.

@@ -1,6 +1,7 @@
 # The discrete element method: particles, contacts, walls, integrator, measurements.
 add_library(softsand_dem STATIC
   bench_dem.cpp
+  contact_law.cpp
   dem_system.cpp
   state_io.cpp
   fields.cpp

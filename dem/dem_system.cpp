@@ -15,20 +15,29 @@ namespace softsand::dem {
 
 namespace {
 
-// Refuses a cohesion that Hertz repulsion cannot balance at a sane overlap. For two equal
-// spheres (4/3) Y* sqrt(R*) delta^(3/2) = Ch 2 pi R* delta at delta / R* = (3 pi Ch / (2 Y*))^2,
-// the same relation as a sphere on a wall with R* = R. Above delta = R*/2 (a quarter of the
-// radius of equal spheres) the grains would fuse and then fly apart: refuse the input.
-void check_cohesion_balance(const MaterialTable& m) {
-  for (const auto* table : {&m.pp_table(), &m.pw_table()})
-    for (const PairCoeffs& c : *table) {
+// Refuses a cohesion that the normal law cannot balance at a sane overlap: for two equal
+// spheres (and a sphere on a wall) the repulsion must balance the SJKR pull below an overlap
+// of R*/2 (a quarter of the radius of equal spheres); beyond it the grains would fuse and
+// then fly apart. Both laws scale with the radius (Hertz and the linear kn ~ R*), so unit
+// radii decide for every size.
+void check_cohesion_balance(const ContactLaw& law, const MaterialTable& m) {
+  if (law.cohesion == 0) return;
+  for (const bool wall : {false, true})
+    for (const PairCoeffs& c : wall ? m.pw_table() : m.pp_table()) {
       if (!(c.cohesion > 0)) continue;
-      const Real q = 3.0 * std::numbers::pi * c.cohesion / (2.0 * c.y_eff);
-      if (q * q > 0.5)
-        throw InputError("dem: cohesion energy density " + std::to_string(c.cohesion) + " Pa is too strong for Y* = " +
-                         std::to_string(c.y_eff) + " Pa: the Hertz repulsion balances it only at an overlap of " +
-                         std::to_string(q * q) + " R* (grains would fuse and blow apart); keep Ch below " +
-                         std::to_string(2.0 * c.y_eff * std::sqrt(0.5) / (3.0 * std::numbers::pi)) + " Pa");
+      const Real rj = wall ? 0.0 : 1.0, reff = wall ? 1.0 : 0.5;
+      if (equilibrium_overlap(law, c, 1.0, rj, 0.0, 0.5 * reff)) continue;
+      // The largest cohesion that still balances, for the message.
+      Real lo = 0, hi = c.cohesion;
+      for (int k = 0; k < 60; ++k) {
+        PairCoeffs t = c;
+        t.cohesion = 0.5 * (lo + hi);
+        (equilibrium_overlap(law, t, 1.0, rj, 0.0, 0.5 * reff) ? lo : hi) = t.cohesion;
+      }
+      throw InputError("dem: cohesion energy density " + std::to_string(c.cohesion) + " Pa is too strong for Y* = " +
+                       std::to_string(c.y_eff) + " Pa with the " + std::string(slot_name(NormalSlots{}, law.normal)) +
+                       " normal law: the repulsion balances it only beyond an overlap of R*/2 (grains would fuse "
+                       "and blow apart); keep Ch below " + std::to_string(lo) + " Pa");
     }
 }
 
@@ -74,7 +83,7 @@ std::size_t WallContactList::bytes() const {
 DemSystem::DemSystem(const Domain& domain, const MaterialTable& materials, const DemSettings& settings)
     : domain_(domain), materials_(materials), settings_(settings) {
   domain_.validate();
-  check_cohesion_balance(materials_);
+  check_cohesion_balance(settings_.contact, materials_);
   if (!(settings_.skin > 0)) throw InputError("dem: the neighbour skin must be > 0");
   if (settings_.dt < 0) throw InputError("dem: the time step must be > 0");
   const Vec3 L = domain_.length();
@@ -163,7 +172,7 @@ void DemSystem::remove_wall(Index wall_id) {
 }
 
 void DemSystem::set_materials(const MaterialTable& m) {
-  check_cohesion_balance(m);
+  check_cohesion_balance(settings_.contact, m);
   for (std::size_t i = 0; i < store_.size(); ++i)
     if (static_cast<std::size_t>(store_.type[i]) >= m.num_types())
       throw InputError("dem: new material table lacks type " + std::to_string(store_.type[i]));
@@ -300,6 +309,10 @@ void DemSystem::build_lists(const std::vector<Vec3>& pos, const std::vector<Vec3
   sized(L.shift);
   sized(L.shear);
   sized(L.rec);
+  if (settings_.contact.rolling != 0)
+    L.roll.assign(np, Vec3::Zero());
+  else
+    L.roll.clear();
   parallel_for(n, [&](std::size_t i) {
     std::size_t p = static_cast<std::size_t>(L.start[i]);
     for_each_partner(i, [&](std::size_t j, std::uint8_t code) {
@@ -458,8 +471,10 @@ bool DemSystem::needs_rebuild() const {
 
 // ---------------------------------------------------------------- forces
 
-template <class Coh>
+template <class Law>
 void DemSystem::pair_pass(bool update_history) {
+  using Coh = typename Law::Cohesion;
+  using Roll = typename Law::Rolling;
   const std::size_t n = store_.size();
   const std::size_t nt = materials_.num_types();
   const PairCoeffs* tab = materials_.pp_table().data();
@@ -476,6 +491,7 @@ void DemSystem::pair_pass(bool update_history) {
   const std::uint8_t* S = L.shift.data();
   Vec3* shear = L.shear.data();
   PairList::Rec* rec = L.rec.data();
+  Vec3* roll = L.roll.data();
   const Vec3* shifts = shifts_.data();
   // Runaway overlaps raise an alarm every step (a boolean, so the results stay independent
   // of scheduling); the full watchdog then names the particle.
@@ -498,6 +514,7 @@ void DemSystem::pair_pass(bool update_history) {
           if (rec[p].dn != 0) {  // contact just ended (or history handed over): clear it
             rec[p] = {Vec3::Zero(), Vec3::Zero(), 0.0};
             shear[p].setZero();
+            if constexpr (Roll::enabled) roll[p].setZero();
           }
           continue;
         }
@@ -521,18 +538,22 @@ void DemSystem::pair_pass(bool update_history) {
         k.vn = vn;
         k.vtr = (vr - vn * en) - wr.cross(en);
         const PairCoeffs& c = row[static_cast<std::size_t>(T[j])];
-        const ContactForce cf = HertzHistory::force(c, k, shear[p], dt, update_history);
+        const ContactForce cf =
+            contact_force<typename Law::Normal, typename Law::Tangential>(c, k, shear[p], dt, update_history);
         Real fn = cf.fn;
         if constexpr (Coh::enabled) fn += Coh::pair(c.cohesion, r, rinv, ri, rj);
         rec[p] = {fn * en + cf.ft, en.cross(cf.ft), deltan};
+        if constexpr (Roll::enabled) roll[p] = Roll::torque(c, en, k.reff, cf.fn, wi - Wm[j]);
         if (deltan > ovr * std::min(ri, rj)) alarm->store(true, std::memory_order_relaxed);
       }
     }
   });
 }
 
-template <class Coh>
+template <class Law>
 void DemSystem::wall_pass(bool update_history) {
+  using Coh = typename Law::Cohesion;
+  using Roll = typename Law::Rolling;
   const std::size_t nt = materials_.num_types();
   const PairCoeffs* tab = materials_.pw_table().data();
   const Real dt = settings_.dt;
@@ -565,13 +586,19 @@ void DemSystem::wall_pass(bool update_history) {
       kin.vn = vn;
       kin.vtr = (vr - vn * en) - (cr * store_.omega[i]).cross(en);
       const PairCoeffs& c = tab[static_cast<std::size_t>(store_.type[i]) * nt + static_cast<std::size_t>(wall.material_type)];
-      const ContactForce cf = HertzHistory::force(c, kin, W.shear[e], dt, update_history);
+      const ContactForce cf =
+          contact_force<typename Law::Normal, typename Law::Tangential>(c, kin, W.shear[e], dt, update_history);
       Real fn = cf.fn;
       if constexpr (Coh::enabled) fn += Coh::wall(c.cohesion, g.dist, ri);
       const Vec3 F = fn * en + cf.ft;
       W.force[e] = F;
       W.torque_p[e] = -cr * en.cross(cf.ft);
       W.torque_w[e] = (g.q - wall.origin).cross(-F);
+      if constexpr (Roll::enabled) {  // the wall takes the reaction of the rolling torque
+        const Vec3 tr = Roll::torque(c, en, ri, cf.fn, store_.omega[i]);
+        W.torque_p[e] += tr;
+        W.torque_w[e] -= tr;
+      }
       W.dn[e] = deltan;
       if (deltan > settings_.max_overlap_ratio * ri) overlap_alarm_.raised.store(true, std::memory_order_relaxed);
     });
@@ -588,7 +615,7 @@ void DemSystem::wall_pass(bool update_history) {
   }
 }
 
-template <bool Walls>
+template <bool Walls, bool Rolling>
 void DemSystem::gather(bool kick) {
   const Real hdt = 0.5 * settings_.dt;
   const std::size_t n = store_.size();
@@ -612,6 +639,11 @@ void DemSystem::gather(bool kick) {
         const PairList::Rec& o = rec[static_cast<std::size_t>(L.rev[static_cast<std::size_t>(k)])];
         F -= o.f;
         Tq -= (ri - 0.5 * o.dn) * o.tor;
+      }
+      if constexpr (Rolling) {  // after the contact torques, in the same pair orders
+        for (std::int32_t pp = L.start[i]; pp < L.start[i + 1]; ++pp) Tq += L.roll[static_cast<std::size_t>(pp)];
+        for (std::int32_t k = L.rev_start[i]; k < L.rev_start[i + 1]; ++k)
+          Tq -= L.roll[static_cast<std::size_t>(L.rev[static_cast<std::size_t>(k)])];
       }
       if constexpr (Walls) {
         for (std::int32_t k = W.p_start[i]; k < W.p_start[i + 1]; ++k) {
@@ -638,18 +670,15 @@ void DemSystem::gather(bool kick) {
 }
 
 void DemSystem::compute_forces(bool update_history, bool kick) {
-  if (materials_.any_pp_cohesion())
-    pair_pass<SjkrCohesion>(update_history);
-  else
-    pair_pass<NoCohesion>(update_history);
+  // The law is dispatched once per pass to the kernel templated on its slots.
+  const ContactLaw& law = settings_.contact;
+  visit_contact_law(law, materials_.any_pp_cohesion(), [&]<class K>(std::type_identity<K>) { pair_pass<K>(update_history); });
+  const bool rolling = law.rolling != 0;
   if (walls_.empty()) {
-    gather<false>(kick);
+    if (rolling) gather<false, true>(kick); else gather<false, false>(kick);
   } else {
-    if (materials_.any_pw_cohesion())
-      wall_pass<SjkrCohesion>(update_history);
-    else
-      wall_pass<NoCohesion>(update_history);
-    gather<true>(kick);
+    visit_contact_law(law, materials_.any_pw_cohesion(), [&]<class K>(std::type_identity<K>) { wall_pass<K>(update_history); });
+    if (rolling) gather<true, true>(kick); else gather<true, false>(kick);
   }
   forces_valid_ = true;
 }

@@ -15,6 +15,7 @@
 // Errors: InputError for bad input (particle outside the domain, radius <= 0, ...),
 // InstabilityError from the watchdog (non-finite values, runaway overlap or motion).
 #include "core/types.hpp"
+#include "dem/contact_law.hpp"
 #include "dem/domain.hpp"
 #include "dem/material.hpp"
 #include "dem/particle_store.hpp"
@@ -30,6 +31,7 @@
 namespace softsand::dem {
 
 struct DemSettings {
+  ContactLaw contact;              // the slots of the contact law (dem/contact_law.hpp); fixed for a system
   Real dt = 0;                     // time step, s (> 0 before stepping; see time_step.hpp)
   Real skin = 2e-4;                // Verlet skin, m
   bool gravity = false;            // the paper's tests run without gravity
@@ -58,6 +60,8 @@ struct PairList {
   struct alignas(64) Rec { Vec3 f; Vec3 tor; Real dn; };
   std::vector<Vec3> shear;             // tangential history xi, m (as seen from the owner)
   std::vector<Rec> rec;
+  std::vector<Vec3> roll;              // rolling-resistance torque on the owner (N m; the partner gets
+                                       // the opposite); empty unless the law has a rolling slot
   std::vector<std::int32_t> rev_start; // n + 1
   std::vector<std::int32_t> rev;       // pair indices where the particle is the partner
   std::size_t size() const { return j.size(); }
@@ -172,9 +176,9 @@ class DemSystem {
   std::size_t bytes() const;
 
  private:
-  template <class Coh> void pair_pass(bool update_history);
-  template <class Coh> void wall_pass(bool update_history);
-  template <bool Walls> void gather(bool kick);
+  template <class Law> void pair_pass(bool update_history);
+  template <class Law> void wall_pass(bool update_history);
+  template <bool Walls, bool Rolling> void gather(bool kick);
   void compute_forces(bool update_history, bool kick);
   void integrate_first();
   void integrate_second();

@@ -26,6 +26,7 @@ struct Material {
   Real poisson = 0.15;        // nu, -
   Real friction = 0.7;        // mu (default for pairs involving this type), -
   Real restitution = 0.055;   // e (default for pairs involving this type), in (0, 1]
+  Real rolling_friction = 0;  // mu_r (rolling law "cdt"; default for pairs involving this type), -
 };
 
 // Coefficients of one (type i, type j) pair, derived once; the hot loop reads only these.
@@ -38,6 +39,8 @@ struct PairCoeffs {
   Real sqrt_st_over_sn = 0;
   Real friction = 0;    // mu
   Real cohesion = 0;    // Ch (SJKR cohesion energy density), Pa
+  Real rolling_friction = 0;   // mu_r (rolling law "cdt"), -
+  Real linear_kn_per_reff = 0; // normal law "linear": kn = this x R*, Pa (see contact/normal_linear.hpp)
 };
 
 inline Real beta_from_restitution(Real e) {
@@ -55,6 +58,7 @@ class MaterialTable {
     const std::size_t n = types_.size();
     restitution_.assign(n * n, 0);
     friction_.assign(n * n, 0);
+    rolling_.assign(n * n, 0);
     coh_pp_.assign(n * n, 0);
     coh_pw_.assign(n * n, 0);
     for (std::size_t i = 0; i < n; ++i)
@@ -63,6 +67,7 @@ class MaterialTable {
         // a case file that gives all pairs overrides these).
         restitution_[i * n + j] = 0.5 * (types_[i].restitution + types_[j].restitution);
         friction_[i * n + j] = 0.5 * (types_[i].friction + types_[j].friction);
+        rolling_[i * n + j] = 0.5 * (types_[i].rolling_friction + types_[j].rolling_friction);
       }
     derive();
   }
@@ -83,6 +88,17 @@ class MaterialTable {
     if (!(mu >= 0)) throw InputError("dem: friction must be >= 0, got " + std::to_string(mu));
     set_sym(friction_, i, j, mu);
   }
+  void set_rolling_friction(std::size_t i, std::size_t j, Real mu_r) {
+    if (!(mu_r >= 0)) throw InputError("dem: rolling friction must be >= 0, got " + std::to_string(mu_r));
+    set_sym(rolling_, i, j, mu_r);
+  }
+  // Normal law "linear": kn is the Hertz secant stiffness at an overlap of x R* (x in (0, 1)).
+  void set_linear_reference_overlap(Real x) {
+    if (!(x > 0 && x < 1)) throw InputError("dem: the linear law's reference overlap must be in (0, 1), got " + std::to_string(x));
+    linear_reference_overlap_ = x;
+    derive();
+  }
+  Real linear_reference_overlap() const { return linear_reference_overlap_; }
   // SJKR cohesion energy density between particle types (Pa); may change between stages.
   void set_cohesion(std::size_t i, std::size_t j, Real ch) {
     if (!(ch >= 0)) throw InputError("dem: cohesion energy density must be >= 0, got " + std::to_string(ch));
@@ -117,6 +133,7 @@ class MaterialTable {
     if (!(m.poisson > -1 && m.poisson < 0.5)) throw InputError(where + "Poisson ratio must be in (-1, 0.5)");
     if (!(m.friction >= 0)) throw InputError(where + "friction must be >= 0");
     if (!(m.restitution > 0 && m.restitution <= 1)) throw InputError(where + "restitution must be in (0, 1]");
+    if (!(m.rolling_friction >= 0)) throw InputError(where + "rolling friction must be >= 0");
   }
   void check_type(std::size_t t) const {
     if (t >= num_types())
@@ -147,6 +164,8 @@ class MaterialTable {
         c.st_over_sn = 4.0 * c.g_eff / c.y_eff;
         c.sqrt_st_over_sn = std::sqrt(c.st_over_sn);
         c.friction = friction_[i * n + j];
+        c.rolling_friction = rolling_[i * n + j];
+        c.linear_kn_per_reff = (4.0 / 3.0) * c.y_eff * std::sqrt(linear_reference_overlap_);
         c.cohesion = coh_pp_[i * n + j];
         pp_[i * n + j] = c;
         c.cohesion = coh_pw_[i * n + j];
@@ -155,7 +174,8 @@ class MaterialTable {
   }
 
   std::vector<Material> types_;
-  std::vector<Real> restitution_, friction_, coh_pp_, coh_pw_;  // n*n, row-major
+  std::vector<Real> restitution_, friction_, rolling_, coh_pp_, coh_pw_;  // n*n, row-major
+  Real linear_reference_overlap_ = 0.01;
   std::vector<PairCoeffs> pp_, pw_;
 };
 

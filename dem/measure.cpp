@@ -43,33 +43,34 @@ Real max_speed(const DemSystem& s) {
   return m;
 }
 
-Real hertz_elastic_energy(const DemSystem& s) {
+Real elastic_energy(const DemSystem& s) {
   const ParticleStore& p = s.particles();
   const PairList& L = s.pairs();
   const WallContactList& W = s.wall_contacts();
   const MaterialTable& mt = s.materials();
-  const Real pp = deterministic_sum<Real>(p.size(), [&](std::size_t i) {
-    Real e = 0;
-    for (std::int32_t k = L.start[i]; k < L.start[i + 1]; ++k) {
-      const std::size_t q = static_cast<std::size_t>(k);
-      if (L.rec[q].dn <= 0) continue;
-      const std::size_t j = static_cast<std::size_t>(L.j[q]);
-      const Real reff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-      const Real ye = mt.pp(static_cast<std::size_t>(p.type[i]), static_cast<std::size_t>(p.type[j])).y_eff;
-      e += (8.0 / 15.0) * ye * std::sqrt(reff) * std::pow(L.rec[q].dn, 2.5);
-    }
-    return e;
+  return visit_normal(s.settings().contact, [&]<class N>(std::type_identity<N>) {
+    const Real pp = deterministic_sum<Real>(p.size(), [&](std::size_t i) {
+      Real e = 0;
+      for (std::int32_t k = L.start[i]; k < L.start[i + 1]; ++k) {
+        const std::size_t q = static_cast<std::size_t>(k);
+        if (L.rec[q].dn <= 0) continue;
+        const std::size_t j = static_cast<std::size_t>(L.j[q]);
+        const Real reff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+        e += N::energy(mt.pp(static_cast<std::size_t>(p.type[i]), static_cast<std::size_t>(p.type[j])), reff, L.rec[q].dn);
+      }
+      return e;
+    });
+    Real pw = 0;
+    for (std::size_t w = 0; w < s.walls().size(); ++w)
+      for (std::int32_t k = W.wall_start[w]; k < W.wall_start[w + 1]; ++k) {
+        const std::size_t q = static_cast<std::size_t>(k);
+        if (W.dn[q] <= 0) continue;
+        const std::size_t i = static_cast<std::size_t>(W.particle[q]);
+        pw += N::energy(mt.pw(static_cast<std::size_t>(p.type[i]), static_cast<std::size_t>(s.walls()[w].material_type)),
+                        p.radius[i], W.dn[q]);
+      }
+    return pp + pw;
   });
-  Real pw = 0;
-  for (std::size_t w = 0; w < s.walls().size(); ++w)
-    for (std::int32_t k = W.wall_start[w]; k < W.wall_start[w + 1]; ++k) {
-      const std::size_t q = static_cast<std::size_t>(k);
-      if (W.dn[q] <= 0) continue;
-      const std::size_t i = static_cast<std::size_t>(W.particle[q]);
-      const Real ye = mt.pw(static_cast<std::size_t>(p.type[i]), static_cast<std::size_t>(s.walls()[w].material_type)).y_eff;
-      pw += (8.0 / 15.0) * ye * std::sqrt(p.radius[i]) * std::pow(W.dn[q], 2.5);
-    }
-  return pp + pw;
 }
 
 std::vector<int> coordination_numbers(const DemSystem& s, bool include_walls) {

@@ -37,8 +37,9 @@ struct KineticEnergy {
   Real total() const { return translational + rotational; }
 };
 KineticEnergy kinetic_energy(const DemSystem& s);
-// Elastic energy of the Hertz normal springs, (8/15) Y* sqrt(R*) delta^(5/2), pairs and walls (J).
-Real hertz_elastic_energy(const DemSystem& s);
+// Elastic energy of the normal springs of the system's contact law, pairs and walls (J):
+// Hertz (8/15) Y* sqrt(R*) delta^(5/2), linear kn delta^2 / 2 (the normal slot's energy()).
+Real elastic_energy(const DemSystem& s);
 Real max_speed(const DemSystem& s);
 
 std::vector<int> coordination_numbers(const DemSystem& s, bool include_walls = false);

@@ -18,16 +18,6 @@ Real rayleigh_time(Real radius, Real density, Real young, Real poisson) {
   return std::numbers::pi * radius * std::sqrt(density / g) / (0.1631 * poisson + 0.8766);
 }
 
-Real hertz_max_overlap(Real reff, Real meff, Real yeff, Real speed) {
-  return std::pow(15.0 * meff * speed * speed / (16.0 * yeff * std::sqrt(reff)), 0.4);
-}
-
-Real hertz_contact_time(Real reff, Real meff, Real yeff, Real speed) {
-  // t_c = 2 (delta_max/v) (2/5) B(2/5, 1/2) = 2.9432... delta_max / v
-  const Real b = std::exp(std::lgamma(0.4) + std::lgamma(0.5) - std::lgamma(0.9));
-  return 2.0 * 0.4 * b * hertz_max_overlap(reff, meff, yeff, speed) / speed;
-}
-
 Real damped_central_difference_limit(Real omega, Real zeta) {
   return 2.0 / omega * (std::sqrt(1 + zeta * zeta) - zeta);
 }
@@ -49,13 +39,16 @@ TimeStepReport estimate(const MaterialTable& mt, Real r_min, Real r_mean, Real z
       const PairCoeffs& c = mt.pp(ti, tj);
       worst_beta = std::min(worst_beta, c.beta);
       const Real mj = ParticleStore::sphere_mass(r_min, mt.material(tj).density);
-      rep.contact_time = std::min(rep.contact_time,
-                                  hertz_contact_time(0.5 * r_min, mmin * mj / (mmin + mj), c.y_eff, opt.impact_speed));
       const Real reff = r_min * r_mean / (r_min + r_mean);
       const Real delta = overlap * r_mean;
-      const Real sn = 2 * c.y_eff * std::sqrt(reff * delta);
+      Real sn = 0, zeta_n = 0;
+      visit_normal(opt.contact, [&]<class N>(std::type_identity<N>) {
+        rep.contact_time =
+            std::min(rep.contact_time, N::contact_time(c, 0.5 * r_min, mmin * mj / (mmin + mj), opt.impact_speed));
+        sn = N::stiffness(c, reff, delta);
+        zeta_n = N::damping_ratio(c);
+      });
       const Real st = c.st_over_sn * sn;
-      const Real zeta_n = 0.5 * c.damp;
       const Real zeta_t = std::sqrt(3.5) * zeta_n;
       const Real wn = std::sqrt(2 * z * sn / mmin);
       const Real wt = std::sqrt(2 * z * 3.5 * st / mmin);
@@ -69,7 +62,7 @@ TimeStepReport estimate(const MaterialTable& mt, Real r_min, Real r_mean, Real z
   s.precision(4);
   s << "DEM time step (" << source << "):\n"
     << "  Rayleigh time t_R (smallest radius " << r_min << " m): " << rep.rayleigh << " s\n"
-    << "  Hertz contact time at " << opt.impact_speed << " m/s: " << rep.contact_time << " s\n"
+    << "  contact time (" << slot_name(NormalSlots{}, opt.contact.normal) << ") at " << opt.impact_speed << " m/s: " << rep.contact_time << " s\n"
     << "  stability limit of the damped multi-contact system (z = " << z << ", overlap " << overlap * 100
     << "% of the mean radius, beta = " << worst_beta << "):\n"
     << "    normal branch     " << rep.limit_normal << " s = " << rep.limit_normal / rep.rayleigh << " t_R\n"
@@ -112,10 +105,15 @@ TimeStepReport recommend_time_step(const DemSystem& system, const TimeStepOption
     overlap = std::max(overlap, dsum / static_cast<Real>(nc) / rmean);
     source = "current packing (measured mean overlap; coordination max(measured, assumed))";
   }
-  return estimate(system.materials(), rmin, rmean, z, overlap, opt, source);
+  TimeStepOptions o = opt;
+  o.contact = system.settings().contact;
+  return estimate(system.materials(), rmin, rmean, z, overlap, o, source);
 }
 
-ContactStepLimit contact_stability_limit(const DemSystem& system) {
+namespace {
+
+template <class N>
+ContactStepLimit stability_limit_for(const DemSystem& system) {
   const ParticleStore& p = system.particles();
   const PairList& L = system.pairs();
   const WallContactList& W = system.wall_contacts();
@@ -149,11 +147,11 @@ ContactStepLimit contact_stability_limit(const DemSystem& system) {
             if (!(dn > 0)) return;
             const PairCoeffs& c = mt.pp(ti, static_cast<std::size_t>(p.type[other]));
             const Real reff = p.radius[i] * p.radius[other] / (p.radius[i] + p.radius[other]);
-            const Real sn = 2 * c.y_eff * std::sqrt(reff * dn);
+            const Real sn = N::stiffness(c, reff, dn);
             const Real w = 1 / mi + 1 / std::sqrt(mi * p.mass[other]);
             kn += sn * w;
             kt += c.st_over_sn * sn * w;
-            damp = std::max(damp, c.damp);
+            damp = std::max(damp, N::damping_ratio(c));
           };
           for (std::int32_t k = L.start[i]; k < L.start[i + 1]; ++k) {
             const std::size_t q = static_cast<std::size_t>(k);
@@ -172,13 +170,13 @@ ContactStepLimit contact_stability_limit(const DemSystem& system) {
               std::size_t w = 0;
               while (w + 1 < W.wall_start.size() && static_cast<std::size_t>(W.wall_start[w + 1]) <= e) ++w;
               const PairCoeffs& c = mt.pw(ti, static_cast<std::size_t>(system.walls()[w].material_type));
-              const Real sn = 2 * c.y_eff * std::sqrt(p.radius[i] * W.dn[e]);
+              const Real sn = N::stiffness(c, p.radius[i], W.dn[e]);
               kn += sn / mi;
               kt += c.st_over_sn * sn / mi;
-              damp = std::max(damp, c.damp);
+              damp = std::max(damp, N::damping_ratio(c));
             }
           if (kn <= 0) continue;
-          const Real zeta_n = 0.5 * damp, zeta_t = std::sqrt(3.5) * zeta_n;
+          const Real zeta_n = damp, zeta_t = std::sqrt(3.5) * zeta_n;
           a.ln = std::min(a.ln, damped_central_difference_limit(std::sqrt(kn), zeta_n));
           a.lt = std::min(a.lt, damped_central_difference_limit(std::sqrt(3.5 * kt), zeta_t));
         }
@@ -192,6 +190,13 @@ ContactStepLimit contact_stability_limit(const DemSystem& system) {
   }
   out.limit = std::min(out.limit_normal, out.limit_tangential);
   return out;
+}
+
+}  // namespace
+
+ContactStepLimit contact_stability_limit(const DemSystem& system) {
+  return visit_normal(system.settings().contact,
+                      [&]<class N>(std::type_identity<N>) { return stability_limit_for<N>(system); });
 }
 
 AdaptiveTimeStep::AdaptiveTimeStep(const AdaptiveStepOptions& opt) : opt_(opt) {

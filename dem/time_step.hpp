@@ -1,6 +1,7 @@
 #pragma once
-// Time-step estimates for the Hertz contact law and the explicit (velocity Verlet =
-// central difference) integrator.
+// Time-step estimates for the contact law (its normal slot's stiffness, damping and contact
+// time; the formulas below are the Hertz ones, the default) and the explicit (velocity
+// Verlet = central difference) integrator.
 //
 // * Rayleigh time t_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766), G = Y/(2(1+nu)), R the
 //   smallest radius (the usual DEM yardstick; LIGGGHTS warns above 0.2-0.3 t_R).
@@ -20,6 +21,7 @@
 //   blow-up at 0.21 t_R) and for e = 0.5 0.30 t_R (measured stable at 0.21-0.31 t_R).
 //   The recommendation is safety (0.7) x limit, and at most t_c/20 at the impact speed.
 #include "core/types.hpp"
+#include "dem/contact_law.hpp"
 #include "dem/material.hpp"
 
 #include <string>
@@ -29,8 +31,7 @@ namespace softsand::dem {
 class DemSystem;
 
 Real rayleigh_time(Real radius, Real density, Real young, Real poisson);
-Real hertz_max_overlap(Real reff, Real meff, Real yeff, Real speed);
-Real hertz_contact_time(Real reff, Real meff, Real yeff, Real speed);
+// hertz_max_overlap(), hertz_contact_time(): dem/contact/normal_hertz.hpp.
 // (2/omega)(sqrt(1+zeta^2) - zeta)
 Real damped_central_difference_limit(Real omega, Real zeta);
 
@@ -39,11 +40,12 @@ struct TimeStepOptions {
   Real overlap_ratio = 0.01;   // expected typical overlap / mean radius
   Real impact_speed = 0.1;     // largest expected collision speed, m/s
   Real safety = 0.7;           // recommended = safety x stability limit
+  ContactLaw contact;          // whose stiffness and damping (recommend_time_step(system) takes the system's)
 };
 
 struct TimeStepReport {
   Real rayleigh = 0;          // s, of the smallest particle
-  Real contact_time = 0;      // s, Hertz contact time at the impact speed (smallest pair)
+  Real contact_time = 0;      // s, contact time of the normal law at the impact speed (smallest pair)
   Real limit_normal = 0;      // s
   Real limit_tangential = 0;  // s
   Real limit = 0;             // s, min of the two branches
@@ -61,7 +63,8 @@ TimeStepReport recommend_time_step(const DemSystem& system, const TimeStepOption
 // The stability limit of the pack as it is now (the same damped multi-contact limit as
 // above, but per particle from its actual contacts instead of an assumed z and overlap):
 // for particle i with touching contacts c (grains and walls), Gershgorin on M^-1/2 K M^-1/2,
-//   omega_n^2 = sum_c Sn_c (1/m_i + 1/sqrt(m_i m_c)),  Sn_c = 2 Y* sqrt(R* delta_c)
+//   omega_n^2 = sum_c Sn_c (1/m_i + 1/sqrt(m_i m_c)),  Sn_c = 2 Y* sqrt(R* delta_c) (the
+//   normal slot's tangent stiffness; linear: kn)
 //   omega_t^2 = 3.5 sum_c St_c (1/m_i + 1/sqrt(m_i m_c)), St_c = (4 G*/Y*) Sn_c
 // (a wall has no 1/sqrt(m_i m_c) term), the damping ratio of i's most damped contact, and
 // the limit is the smallest over particles of both branches. SJKR cohesion lowers the

@@ -62,13 +62,13 @@ bool same_state(const DemState& a, const DemState& b) {
 TEST_CASE("elastic frictionless gas conserves energy to 1e-6 over 1e4 steps") {
   DemSystem s = gas(1.0, 0.0, 0.008, 100, 3.5e-7, 0.3);  // dt = t_c/600 at 0.3 m/s
   s.setup();
-  const double e0 = kinetic_energy(s).total() + hertz_elastic_energy(s);
+  const double e0 = kinetic_energy(s).total() + elastic_energy(s);
   double worst = 0;
   Index in_contact = 0;  // sum over all steps of the number of touching pairs
   for (int k = 0; k < 10000; ++k) {
     s.step();
     in_contact += mean_coordination(s).contacts;
-    const double e = kinetic_energy(s).total() + hertz_elastic_energy(s);
+    const double e = kinetic_energy(s).total() + elastic_energy(s);
     worst = std::max(worst, std::abs(e - e0) / e0);
   }
   MESSAGE("max relative energy error over 1e4 steps: " << worst << "; pair-steps in contact: " << in_contact);
