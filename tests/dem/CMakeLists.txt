@@ -1,6 +1,7 @@
 # Tests of dem/.
 softsand_add_test_exe(test_dem
   test_contact.cpp
+  test_contact_laws.cpp
   test_system.cpp
   test_walls.cpp
   test_input.cpp
