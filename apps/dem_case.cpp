@@ -327,6 +327,9 @@ DemCase load_dem_case(ConfigNode root) {
   if (c.time.mode == "fixed" && !(c.time.dt >= 1e-12))
     t.fail("dt", "a fixed time step must be in [1e-12, 1] s (got " + fmt("%g", c.time.dt) +
                      " s; a smaller step would need more steps than any run can take)");
+  c.time.policy = t.choice("policy", {"refuse", "warn"}, "refuse",
+                           "a fixed dt above the estimated stability limit: refuse (exit 2) or warn and run it "
+                           "(for a step measured stable on the scene; the watchdog stays on)");
   c.time.safety = t.number("safety", 1.0, Range::closed(0.01, 1.0), "factor applied to the automatic time step");
   c.time.skin = t.quantity("skin", dim::length, 2e-4, Range::positive(), "Verlet skin of the neighbour lists");
   c.time.gravity = t.boolean("gravity", false, "gravity along -z (the paper runs without)");
@@ -354,12 +357,24 @@ DemCase load_dem_case(ConfigNode root) {
   std::vector<std::string> wall_names;
   for (const WallSpec& w : c.walls) wall_names.push_back(w.name);
   c.fluid = load_fluid_spec(root, c.domain_lo, c.domain_hi, wall_names);
+  dem::MaterialTable stage_materials = material_table(c);
   for (ConfigNode s : root.list("stages", "the protocol, run in order")) {
     c.stages.push_back(read_stage(s, c.walls, c.fluid));
     const StageSpec& st = c.stages.back();
+    const char* coh_key = st.cohesion_pp.value_or(0) > 0 ? "cohesion" : "wall_cohesion";
     if (c.contact.cohesion == 0 && (st.cohesion_pp.value_or(0) > 0 || st.cohesion_pw.value_or(0) > 0))
-      s.fail(st.cohesion_pp.value_or(0) > 0 ? "cohesion" : "wall_cohesion",
-             "a cohesion above 0 needs a cohesion law (contact: {cohesion: sjkr}); the case has contact.cohesion: none");
+      s.fail(coh_key, "a cohesion above 0 needs a cohesion law (contact: {cohesion: sjkr}); the case has "
+                      "contact.cohesion: none");
+    // The cohesion the stage sets must be one the normal law balances (as the run will check).
+    if (st.cohesion_pp) stage_materials.set_cohesion_all(*st.cohesion_pp);
+    if (st.cohesion_pw)
+      for (std::size_t i = 0; i < stage_materials.num_types(); ++i)
+        for (std::size_t j = 0; j < stage_materials.num_types(); ++j) stage_materials.set_wall_cohesion(i, j, *st.cohesion_pw);
+    try {
+      dem::check_cohesion_balance(c.contact, stage_materials);
+    } catch (const InputError& e) {
+      s.fail(coh_key, e.what());
+    }
     for (std::size_t j = 0; j + 1 < c.stages.size(); ++j)
       if (c.stages[j].name == c.stages.back().name)
         s.fail("name", "the stage name '" + c.stages.back().name + "' is used twice (stages[" + std::to_string(j) +

@@ -88,6 +88,7 @@ struct StageSpec {
 struct TimeSpec {
   std::string mode;       // auto, fixed or adaptive
   double dt = 0;          // fixed step
+  std::string policy = "refuse";  // a fixed step above the estimated limit: refuse or warn
   double safety = 1.0;    // multiplies the automatic step
   double skin = 2e-4;
   bool gravity = false;

@@ -169,15 +169,17 @@ void DemScene::build() {
   std::string warning;
   if (case_.time.mode == "fixed") {
     dt_ = case_.time.dt;
+    const dem::StepLimitPolicy policy =
+        case_.time.policy == "warn" ? dem::StepLimitPolicy::warn : dem::StepLimitPolicy::refuse;
     try {
-      warning = dem::check_time_step(dt_, rep);  // refuses a dt above the stability limit
+      warning = dem::check_time_step(dt_, rep, policy);  // refuses a dt above the stability limit
     } catch (const InputError& e) {
-      // Say what the limit assumes and how to change it (the estimate is for an assumed pack).
-      throw InputError(std::string(e.what()) + "\nThis limit assumes " + fmt("%g", opt.coordination) +
-                       " contacts per grain at a typical overlap of " + fmt("%.3g", 100 * opt.overlap_ratio) +
-                       "% of the mean radius (time.expected_overlap; when 0, from the largest cohesion and servo "
-                       "stress of the stages). If the scene's overlaps are smaller, lower time.expected_overlap, or "
-                       "use time.mode: adaptive to take the step from the actual contacts as the run goes.");
+      // How to change the limit's assumptions, in the case file's words.
+      throw InputError(std::string(e.what()) + "\nTo run this scene: if its overlaps are smaller, lower "
+                       "time.expected_overlap (now " + fmt("%.3g", opt.overlap_ratio) + "; 0 derives it from the "
+                       "largest cohesion and servo stress of the stages); or use time.mode: auto (the recommended "
+                       "step) or time.mode: adaptive (the step taken from the actual contacts as the run goes); or, "
+                       "if you have measured that this step is stable for this scene, time.policy: warn.");
     }
   } else {
     dt_ = rep.recommended;

@@ -123,4 +123,11 @@ decltype(auto) visit_normal(const ContactLaw& law, F&& f) {
 std::optional<Real> equilibrium_overlap(const ContactLaw& law, const PairCoeffs& c, Real ri, Real rj, Real load,
                                         Real upper);
 
+// Refuses (InputError) a cohesion that the normal law cannot balance at a sane overlap: for
+// two equal spheres (and a sphere on a wall) the repulsion must balance the SJKR pull below
+// an overlap of R*/2 (a quarter of the radius of equal spheres); beyond it the grains would
+// fuse and then fly apart. Both laws scale with the radius (Hertz, and the linear kn ~ R*),
+// so unit radii decide for every size. DemSystem calls it for every new material table.
+void check_cohesion_balance(const ContactLaw& law, const MaterialTable& m);
+
 }  // namespace softsand::dem

@@ -15,32 +15,6 @@ namespace softsand::dem {
 
 namespace {
 
-// Refuses a cohesion that the normal law cannot balance at a sane overlap: for two equal
-// spheres (and a sphere on a wall) the repulsion must balance the SJKR pull below an overlap
-// of R*/2 (a quarter of the radius of equal spheres); beyond it the grains would fuse and
-// then fly apart. Both laws scale with the radius (Hertz and the linear kn ~ R*), so unit
-// radii decide for every size.
-void check_cohesion_balance(const ContactLaw& law, const MaterialTable& m) {
-  if (law.cohesion == 0) return;
-  for (const bool wall : {false, true})
-    for (const PairCoeffs& c : wall ? m.pw_table() : m.pp_table()) {
-      if (!(c.cohesion > 0)) continue;
-      const Real rj = wall ? 0.0 : 1.0, reff = wall ? 1.0 : 0.5;
-      if (equilibrium_overlap(law, c, 1.0, rj, 0.0, 0.5 * reff)) continue;
-      // The largest cohesion that still balances, for the message.
-      Real lo = 0, hi = c.cohesion;
-      for (int k = 0; k < 60; ++k) {
-        PairCoeffs t = c;
-        t.cohesion = 0.5 * (lo + hi);
-        (equilibrium_overlap(law, t, 1.0, rj, 0.0, 0.5 * reff) ? lo : hi) = t.cohesion;
-      }
-      throw InputError("dem: cohesion energy density " + std::to_string(c.cohesion) + " Pa is too strong for Y* = " +
-                       std::to_string(c.y_eff) + " Pa with the " + std::string(slot_name(NormalSlots{}, law.normal)) +
-                       " normal law: the repulsion balances it only beyond an overlap of R*/2 (grains would fuse "
-                       "and blow apart); keep Ch below " + std::to_string(lo) + " Pa");
-    }
-}
-
 constexpr std::size_t kBlock = 1024;  // particles per block of the fixed-order reductions
 
 // A zero-initialised 3-vector for deterministic_sum (Eigen's default constructor does not zero).

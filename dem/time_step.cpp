@@ -49,6 +49,7 @@ TimeStepReport estimate(const MaterialTable& mt, Real r_min, Real r_mean, Real z
         zeta_n = N::damping_ratio(c);
       });
       const Real st = c.st_over_sn * sn;
+      rep.zeta_normal = std::max(rep.zeta_normal, zeta_n);
       const Real zeta_t = std::sqrt(3.5) * zeta_n;
       const Real wn = std::sqrt(2 * z * sn / mmin);
       const Real wt = std::sqrt(2 * z * 3.5 * st / mmin);
@@ -58,6 +59,9 @@ TimeStepReport estimate(const MaterialTable& mt, Real r_min, Real r_mean, Real z
   }
   rep.limit = std::min(rep.limit_normal, rep.limit_tangential);
   rep.recommended = std::min(opt.safety * rep.limit, rep.contact_time / 20.0);
+  rep.coordination = z;
+  rep.overlap_ratio = overlap;
+  rep.normal_law = std::string(slot_name(NormalSlots{}, opt.contact.normal));
   std::ostringstream s;
   s.precision(4);
   s << "DEM time step (" << source << "):\n"
@@ -71,6 +75,7 @@ TimeStepReport estimate(const MaterialTable& mt, Real r_min, Real r_mean, Real z
     << opt.safety << " x limit, and <= t_c/20)\n"
     << "  note: dense, strongly damped packs are unstable well below the usual 20% of t_R: the limit falls with\n"
     << "  the number of contacts and with damping (LIGGGHTS, e = 0.055, z ~ 5: blow-up at 0.21 t_R).\n";
+  rep.zeta_tangential = std::sqrt(3.5) * rep.zeta_normal;
   rep.text = s.str();
   return rep;
 }
@@ -220,20 +225,22 @@ bool AdaptiveTimeStep::after_step(DemSystem& system) {
   return true;
 }
 
-std::string check_time_step(Real dt, const TimeStepReport& r) {
+std::string check_time_step(Real dt, const TimeStepReport& r, StepLimitPolicy policy) {
   std::ostringstream s;
   s.precision(4);
   if (!(dt > 0)) throw InputError("dem: the time step must be > 0");
-  if (dt > r.limit)
-    throw InputError([&] {
-      std::ostringstream e;
-      e.precision(4);
-      e << "dem: time step " << dt << " s (" << dt / r.rayleigh << " t_R) is above the estimated stability limit "
-        << r.limit << " s (" << r.limit / r.rayleigh << " t_R) of the damped multi-contact system; use at most "
-        << r.recommended << " s.\n"
-        << r.text;
-      return e.str();
-    }());
+  if (dt > r.limit) {
+    std::ostringstream e;
+    e.precision(4);
+    e << "time step " << dt << " s (" << dt / r.rayleigh << " t_R) is above the estimated stability limit " << r.limit
+      << " s (" << r.limit / r.rayleigh << " t_R) of the damped multi-contact system; the recommended step is "
+      << r.recommended << " s. The limit assumes " << r.coordination << " contacts per grain at a typical overlap of "
+      << 100 * r.overlap_ratio << "% of the mean radius (" << r.normal_law
+      << " contacts stiffen as they deepen), damping ratios " << r.zeta_normal << " (normal) and "
+      << r.zeta_tangential << " (tangential-rotational, the restitution's)";
+    if (policy == StepLimitPolicy::refuse) throw InputError("dem: " + e.str() + ".\n" + r.text);
+    return "warning: " + e.str() + "; running it anyway (policy warn): the watchdog stops a blow-up.";
+  }
   if (dt > r.recommended)
     s << "warning: time step " << dt << " s (" << dt / r.rayleigh << " t_R) is above the recommended " << r.recommended
       << " s; dense strongly damped packs may slowly gain energy.";

@@ -50,6 +50,10 @@ struct TimeStepReport {
   Real limit_tangential = 0;  // s
   Real limit = 0;             // s, min of the two branches
   Real recommended = 0;       // s
+  // What the limit assumes (for messages): contacts per grain, typical overlap / mean radius,
+  // damping ratios of the normal and tangential-rotational branches, the normal law.
+  Real coordination = 0, overlap_ratio = 0, zeta_normal = 0, zeta_tangential = 0;
+  std::string normal_law;
   std::string text;           // human-readable breakdown (for `softsand check`)
 };
 
@@ -105,8 +109,12 @@ class AdaptiveTimeStep {
   AdaptiveStepOptions opt_;
 };
 
-// Refuses (InputError) a dt above the stability limit; returns a warning text (empty if
-// none) when dt is above the recommended value or above t_c/20.
-std::string check_time_step(Real dt, const TimeStepReport& report);
+// A dt above the stability limit: refused (InputError), or only warned about for a user who
+// has measured the scene's stability (as LIGGGHTS' check/timestep/gran warns).
+enum class StepLimitPolicy { refuse, warn };
+// Refuses (InputError, policy refuse) or warns about a dt above the stability limit, saying
+// what the limit assumes; returns a warning text (empty if none) when dt is above the limit
+// (policy warn), above the recommended value or above t_c/20.
+std::string check_time_step(Real dt, const TimeStepReport& report, StepLimitPolicy policy = StepLimitPolicy::refuse);
 
 }  // namespace softsand::dem
