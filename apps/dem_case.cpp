@@ -262,6 +262,13 @@ dem::Region RegionSpec::build() const {
 dem::MaterialTable material_table(const DemCase& c) {
   dem::MaterialTable t(c.materials);
   t.set_linear_reference_overlap(c.linear_reference_overlap);
+  for (const PairOverride& p : c.pairs) {
+    const auto a = static_cast<std::size_t>(p.a), b = static_cast<std::size_t>(p.b);
+    if (p.friction) t.set_friction(a, b, *p.friction);
+    if (p.restitution) t.set_restitution(a, b, *p.restitution);
+    if (p.rolling_friction) t.set_rolling_friction(a, b, *p.rolling_friction);
+    if (p.cohesion_scale) t.set_cohesion_scale(a, b, *p.cohesion_scale);
+  }
   return t;
 }
 
@@ -272,6 +279,29 @@ DemCase load_dem_case(ConfigNode root) {
   for (ConfigNode m : root.list("materials", "material types; grains and walls refer to them by index"))
     c.materials.push_back(read_material(m));
   read_contact(root, c);
+  for (ConfigNode q : root.optional_list(
+           "pairs", "coefficients of pairs of material types in place of the mean of the two materials' values "
+                    "(the default mixing rule); grain-grain and grain-wall alike, a wall counting as its material")) {
+    PairOverride o;
+    const std::vector<double> ab = q.quantity_vector("materials", 2, dim::none, "the two material types (indices)");
+    for (double v : ab)
+      if (!(v >= 0 && v < static_cast<double>(c.materials.size()) && v == std::floor(v)))
+        q.fail("materials", "material types are indices 0 to " + std::to_string(c.materials.size() - 1));
+    q.document("materials", "list of 2 numbers", "", "[0, number of materials - 1]");
+    o.a = static_cast<int>(ab[0]);
+    o.b = static_cast<int>(ab[1]);
+    o.friction = q.optional_quantity("friction", dim::none, Range::non_negative(), "Coulomb friction of the pair");
+    o.restitution = q.optional_quantity("restitution", dim::none, Range::closed(1e-6, 1.0), "restitution of the pair");
+    o.rolling_friction = q.optional_quantity("rolling_friction", dim::none, Range::closed(0.0, 10.0),
+                                             "rolling friction of the pair (contact.rolling: cdt)");
+    o.cohesion_scale = q.optional_quantity("cohesion_scale", dim::none, Range::non_negative(),
+                                           "factor on the stages' grain-grain cohesion for this pair (1: the stage's Ch)");
+    q.finish();
+    for (const PairOverride& e : c.pairs)
+      if ((e.a == o.a && e.b == o.b) || (e.a == o.b && e.b == o.a))
+        q.fail("materials", "the pair (" + std::to_string(o.a) + ", " + std::to_string(o.b) + ") is given twice");
+    c.pairs.push_back(o);
+  }
 
   ConfigNode d = root.child("domain", "simulation box");
   c.domain_lo = vec(d.quantity_vector("lo", 3, dim::length, "lower corner"));

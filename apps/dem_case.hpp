@@ -100,12 +100,20 @@ struct TimeSpec {
   long long watchdog_every = 20;  // steps between full watchdog checks  // watchdog: overlap / smaller radius that means a blow-up
 };
 
+// Coefficients of one pair of material types that replace the mean of the two materials'
+// values (grain-grain and grain-wall alike: walls have material types too).
+struct PairOverride {
+  int a = 0, b = 0;
+  std::optional<double> friction, restitution, rolling_friction, cohesion_scale;
+};
+
 struct DemCase {
   std::string name;
   unsigned long long seed = 1;
   std::vector<dem::Material> materials;
   dem::ContactLaw contact;                 // the `contact:` section: one law per slot
   double linear_reference_overlap = 0.01;  // normal law linear: kn = Hertz secant at this overlap / R*
+  std::vector<PairOverride> pairs;         // the `pairs:` section
   Vec3 domain_lo = Vec3::Zero(), domain_hi = Vec3::Zero();
   std::array<bool, 3> periodic{false, false, false};
   ParticlesSpec particles;

@@ -5,10 +5,12 @@
 //   1/Y* = (1-nu_i^2)/Y_i + (1-nu_j^2)/Y_j            (= Y/(2(1-nu^2)) for equal materials)
 //   1/G* = 2(2-nu_i)(1+nu_i)/Y_i + 2(2-nu_j)(1+nu_j)/Y_j (= Y/(4(2-nu)(1+nu)))
 //   beta = ln(e)/sqrt(ln(e)^2 + pi^2), e the restitution of the pair
-// Restitution, friction and cohesion are given per pair of types (as LIGGGHTS'
-// peratomtypepair properties); `MaterialTable::set_*` overrides one pair. Walls carry a
-// material type too; the cohesion energy density is kept separately for particle-particle
-// and particle-wall pairs. All values SI.
+// Restitution, friction, rolling friction and cohesion are given per pair of types (as
+// LIGGGHTS' peratomtypepair properties); by default a pair takes the mean of its two
+// materials' values, and `MaterialTable::set_*` overrides one pair. Walls carry a material
+// type too and use the same pair values (a wall of type w against grains of type p: pair
+// (p, w)), so a frictionless wall is set_friction(p, w, 0); the cohesion energy density is
+// kept separately for particle-particle and particle-wall pairs. All values SI.
 #include "core/error.hpp"
 #include "core/types.hpp"
 
@@ -60,6 +62,7 @@ class MaterialTable {
     friction_.assign(n * n, 0);
     rolling_.assign(n * n, 0);
     coh_pp_.assign(n * n, 0);
+    coh_scale_.assign(n * n, 1);
     coh_pw_.assign(n * n, 0);
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = 0; j < n; ++j) {
@@ -104,10 +107,19 @@ class MaterialTable {
     if (!(ch >= 0)) throw InputError("dem: cohesion energy density must be >= 0, got " + std::to_string(ch));
     set_sym(coh_pp_, i, j, ch);
   }
+  // Every particle-particle pair: Ch times the pair's cohesion scale (1 unless set).
   void set_cohesion_all(Real ch) {
     for (std::size_t i = 0; i < num_types(); ++i)
-      for (std::size_t j = 0; j < num_types(); ++j) set_cohesion(i, j, ch);
+      for (std::size_t j = 0; j < num_types(); ++j) set_cohesion(i, j, ch * coh_scale_[i * num_types() + j]);
   }
+  // A per-pair factor on the cohesion that set_cohesion_all gives (e.g. weaker cement
+  // between unlike grains); set_cohesion sets a pair's value itself.
+  void set_cohesion_scale(std::size_t i, std::size_t j, Real s) {
+    if (!(s >= 0)) throw InputError("dem: cohesion scale must be >= 0, got " + std::to_string(s));
+    set_sym(coh_scale_, i, j, s);
+  }
+  Real restitution(std::size_t i, std::size_t j) const { return restitution_.at(i * num_types() + j); }
+  Real friction(std::size_t i, std::size_t j) const { return friction_.at(i * num_types() + j); }
   // Cohesion between a particle type and a wall type (Pa).
   void set_wall_cohesion(std::size_t particle_type, std::size_t wall_type, Real ch) {
     if (!(ch >= 0)) throw InputError("dem: wall cohesion energy density must be >= 0");
@@ -174,7 +186,7 @@ class MaterialTable {
   }
 
   std::vector<Material> types_;
-  std::vector<Real> restitution_, friction_, rolling_, coh_pp_, coh_pw_;  // n*n, row-major
+  std::vector<Real> restitution_, friction_, rolling_, coh_pp_, coh_pw_, coh_scale_;  // n*n, row-major
   Real linear_reference_overlap_ = 0.01;
   std::vector<PairCoeffs> pp_, pw_;
 };

@@ -4,6 +4,11 @@
 // plane, magnitude not restored); Ft = -kt xi; if |Ft| > mu |Fn|: Ft scaled to mu |Fn| and
 // xi = -Ft/kt (no damping while sliding), else Ft -= gamma_t vtr. Fn is the repulsive normal
 // force without cohesion (LIGGGHTS' `tangential_reduce off`).
+// A frictionless pair (mu = 0) carries no tangential force and no history: the limit test
+// is |kt xi| >= mu |Fn|, where LIGGGHTS has >, which at mu = 0 is false while xi = 0 and so
+// applies the unlimited tangential dashpot at a contact's first evaluation (a kick that spun
+// grains sliding on a frictionless wall, tests/dem/test_contact_laws.cpp). The two differ
+// only at exact equality otherwise.
 #include "core/types.hpp"
 #include "dem/contact/kinematics.hpp"
 #include "dem/material.hpp"
@@ -25,7 +30,7 @@ struct HistoryTangential {
     const Real ft_fric = c.friction * std::abs(fn);
     const Real shr2 = shear.squaredNorm();
     Vec3 ft;
-    if (kt * kt * shr2 > ft_fric * ft_fric) {
+    if (kt * kt * shr2 >= ft_fric * ft_fric) {  // >=: see the note on mu = 0 above
       if (shr2 != 0.0) {
         const Real ratio = ft_fric / (kt * std::sqrt(shr2));
         ft = (-kt * ratio) * shear;

@@ -65,6 +65,12 @@ TEST_CASE("contact: the case file selects the slots, unknown laws and orphan coh
   CHECK(has(r.output, "contact.normal"));
   CHECK(has(r.output, "hooke"));
   CHECK(has(r.output, "linear"));  // the allowed words
+  r = run("check " + slots() + " --set pairs.0.materials=[0,2]");
+  CHECK(r.code == 2);
+  CHECK(has(r.output, "pairs[0].materials"));
+  r = run("check " + slots() + " --set pairs.0.friction=-1");
+  CHECK(r.code == 2);
+  CHECK(has(r.output, "pairs[0].friction"));
   r = run("check " + slots() + " --set stages.0.cohesion=1e5Pa");
   CHECK(r.code == 2);
   CHECK(has(r.output, "contact.cohesion: none"));
@@ -82,6 +88,7 @@ TEST_CASE("contact: a linear, rolling-resistant pour runs to the end") {
   REQUIRE(r.code == 0);
   const std::string resolved = softsand::test::slurp(d / "out" / "case.resolved.yaml");
   CHECK(has(resolved, "rolling: cdt"));
+  CHECK(has(resolved, "pairs:"));
   CHECK(fs::exists(d / "out" / "stage_pour.csv"));
   fs::remove_all(d);
 }

@@ -233,4 +233,40 @@ TEST_CASE("the time step follows the normal slot: the linear law's stiffness doe
   CHECK(recommend_time_step(mt, kR, kR, o).limit > h1);
 }
 
+TEST_CASE("per-pair friction: a frictionless wall against frictional grains lets them slide without spin") {
+  // A grain (type 0, mu 0.7) sliding at v0 without spin on a plane of material type 1 (mu 0.7
+  // too): with the mixing rule (mean 0.7) friction spins it up to rolling at (5/7) v0; with
+  // the pair (0, 1) frictionless it keeps v0 and no spin, while grain pairs keep 0.7.
+  const double v0 = 0.1, g = 9.81;
+  auto slide = [&](bool frictionless_wall, double& omega) {
+    Material m;
+    m.friction = 0.7;
+    MaterialTable mt({m, m});
+    if (frictionless_wall) mt.set_friction(0, 1, 0.0);
+    CHECK(mt.pp(0, 0).friction == 0.7);
+    DemSettings st;
+    st.gravity = true;
+    st.g = Vec3(0, 0, -g);
+    st.dt = 0.05 * rayleigh_time(kR, m.density, m.young, m.poisson);
+    DemSystem s(test::box_domain(0.05), mt, st);
+    Wall w = Wall::plane(Vec3::Zero(), Vec3::UnitZ());
+    w.material_type = 1;
+    s.add_wall(w);
+    const double dn = std::pow(sphere_mass() * g / (4.0 / 3.0 * mt.pw(0, 1).y_eff * std::sqrt(kR)), 2.0 / 3.0);
+    s.add_particle(0, 0, Vec3(-0.04, 0, kR - dn), kR, Vec3(v0, 0, 0));
+    while (s.time() < 0.05) s.step();  // sliding at mu = 0.7 ends after 2 v0 / (7 mu g) = 4 ms
+    omega = s.particles().omega[0].y();
+    return s.particles().v[0].x();
+  };
+  double w_mixed = 0, w_free = 0;
+  const double v_mixed = slide(false, w_mixed);
+  const double v_free = slide(true, w_free);
+  MESSAGE("mixed friction: v = ", v_mixed, " m/s, omega R = ", w_mixed * kR, " m/s; frictionless wall: v = ", v_free,
+          " m/s, omega = ", w_free, " rad/s");
+  CHECK(rel(v_mixed, 5.0 / 7.0 * v0) < 0.01);
+  CHECK(rel(w_mixed * kR, 5.0 / 7.0 * v0) < 0.01);
+  CHECK(rel(v_free, v0) < 1e-9);
+  CHECK(w_free == 0.0);
+}
+
 TEST_SUITE_END();
