@@ -115,6 +115,35 @@ double DemScene::expected_overlap_ratio() const {
   else if (sys_) r = dem::radius_stats(sys_->particles().radius).mean;
   double ratio = 0.01;
   if (r <= 0) return ratio;
+  if (case_.contact.normal == 0) {
+    // Hertz: the small-overlap lens A = 2 pi R* d, kept as it was so that the automatic step
+    // of existing cases stays bit for bit (dem::equilibrium_overlap's exact lens moves it by
+    // 1e-3 relative, which changes chaotic results such as heleshaw_mini's opened cells).
+    for (const dem::Material& m : case_.materials) {
+      const double y_eff = m.young / (2.0 * (1.0 - m.poisson * m.poisson));
+      const double r_eff = 0.5 * r;
+      const double f_p = p * 4 * r * r;
+      auto excess = [&](double d) {
+        return (4.0 / 3.0) * y_eff * std::sqrt(r_eff) * std::pow(d, 1.5) - ch * 2 * std::numbers::pi * r_eff * d - f_p;
+      };
+      double lo = 0, hi = r;
+      if (excess(hi) < 0) {
+        char buf[320];
+        std::snprintf(buf, sizeof buf,
+                      "cohesion Ch = %g Pa with a confining stress of %g Pa is too strong for Young's modulus %g "
+                      "Pa: Hertz repulsion cannot balance it at any overlap below the grain radius (grains would "
+                      "fuse and blow apart); keep Ch below about %g Pa (or raise Y)",
+                      ch, p, m.young, y_eff * 2 / (3 * std::numbers::pi) * std::sqrt(0.5) * 0.9);
+        throw InputError(buf);
+      }
+      for (int k = 0; k < 200; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (excess(mid) < 0 ? lo : hi) = mid;
+      }
+      ratio = std::max(ratio, 1.5 * hi / r);
+    }
+    return std::min(ratio, 0.3);
+  }
   for (std::size_t t = 0; t < materials_.num_types(); ++t) {
     dem::PairCoeffs c = materials_.pp(t, t);
     c.cohesion = ch;
