@@ -108,9 +108,42 @@ dem::Material read_material(ConfigNode m) {
   out.poisson = m.number("poisson", Range::open(-1.0, 0.5), "Poisson ratio");
   out.friction = m.number("friction", Range::non_negative(), "Coulomb friction coefficient mu");
   out.restitution = m.number("restitution", Range::closed(1e-6, 1.0), "normal coefficient of restitution e");
+  out.rolling_friction = m.number("rolling_friction", 0.0, Range::closed(0.0, 10.0),
+                                  "rolling friction coefficient mu_r (contact.rolling: cdt; torque mu_r R* |Fn|)");
   m.finish();
   return out;
 }
+
+// One slot of the contact law: a word from the slot's table in dem/contact_law.hpp.
+template <class List>
+std::uint8_t read_slot(ConfigNode& k, std::string_view key, std::string_view def, std::string_view doc) {
+  std::vector<std::string> names;
+  for (std::string_view n : dem::slot_names(List{})) names.emplace_back(n);
+  return *dem::slot_index(List{}, k.choice(key, names, def, doc));
+}
+
+void read_contact(ConfigNode& root, DemCase& c) {
+  std::optional<ConfigNode> section = root.optional_child(
+      "contact", "the contact law as one model per slot (defaults: LIGGGHTS' hertz tangential history cohesion sjkr)");
+  if (!section) return;  // every slot at its default
+  ConfigNode& k = *section;
+  c.contact.normal = read_slot<dem::NormalSlots>(
+      k, "normal", "hertz",
+      "normal force: hertz (Hertz with LIGGGHTS' damping) or linear (spring-dashpot; kn = the Hertz secant "
+      "stiffness at linear_overlap, damping from the restitution)");
+  c.contact.tangential = read_slot<dem::TangentialSlots>(
+      k, "tangential", "history", "tangential force: history (Mindlin spring with Coulomb limit, LIGGGHTS)");
+  c.contact.cohesion = read_slot<dem::CohesionSlots>(
+      k, "cohesion", "sjkr", "cohesion: sjkr (Ch times the contact area, set by the stages) or none");
+  c.contact.rolling = read_slot<dem::RollingSlots>(
+      k, "rolling", "none",
+      "rolling resistance: none or cdt (constant torque mu_r R* |Fn| against the rolling; mu_r per material)");
+  c.linear_reference_overlap =
+      k.number("linear_overlap", 0.01, Range::open(0.0, 1.0),
+               "normal: linear only: the overlap / R* at which its stiffness equals the Hertz secant stiffness");
+  k.finish();
+}
+
 
 WallSpec read_wall(ConfigNode w, std::size_t ntypes) {
   WallSpec s;
@@ -228,12 +261,49 @@ dem::Region RegionSpec::build() const {
   return dem::Region::octagonal_prism(centre, axis, radius, from, to);
 }
 
+dem::MaterialTable material_table(const DemCase& c) {
+  dem::MaterialTable t(c.materials);
+  t.set_linear_reference_overlap(c.linear_reference_overlap);
+  for (const PairOverride& p : c.pairs) {
+    const auto a = static_cast<std::size_t>(p.a), b = static_cast<std::size_t>(p.b);
+    if (p.friction) t.set_friction(a, b, *p.friction);
+    if (p.restitution) t.set_restitution(a, b, *p.restitution);
+    if (p.rolling_friction) t.set_rolling_friction(a, b, *p.rolling_friction);
+    if (p.cohesion_scale) t.set_cohesion_scale(a, b, *p.cohesion_scale);
+  }
+  return t;
+}
+
 DemCase load_dem_case(ConfigNode root) {
   DemCase c;
   c.name = root.name("name", "case", "name of the case (the default run folder is runs/<name>)");
   c.seed = static_cast<unsigned long long>(root.integer("seed", 1, Range::non_negative(), "random seed"));
   for (ConfigNode m : root.list("materials", "material types; grains and walls refer to them by index"))
     c.materials.push_back(read_material(m));
+  read_contact(root, c);
+  for (ConfigNode q : root.optional_list(
+           "pairs", "coefficients of pairs of material types in place of the mean of the two materials' values "
+                    "(the default mixing rule); grain-grain and grain-wall alike, a wall counting as its material")) {
+    PairOverride o;
+    const std::vector<double> ab = q.quantity_vector("materials", 2, dim::none, "the two material types (indices)");
+    for (double v : ab)
+      if (!(v >= 0 && v < static_cast<double>(c.materials.size()) && v == std::floor(v)))
+        q.fail("materials", "material types are indices 0 to " + std::to_string(c.materials.size() - 1));
+    q.document("materials", "list of 2 numbers", "", "[0, number of materials - 1]");
+    o.a = static_cast<int>(ab[0]);
+    o.b = static_cast<int>(ab[1]);
+    o.friction = q.optional_quantity("friction", dim::none, Range::non_negative(), "Coulomb friction of the pair");
+    o.restitution = q.optional_quantity("restitution", dim::none, Range::closed(1e-6, 1.0), "restitution of the pair");
+    o.rolling_friction = q.optional_quantity("rolling_friction", dim::none, Range::closed(0.0, 10.0),
+                                             "rolling friction of the pair (contact.rolling: cdt)");
+    o.cohesion_scale = q.optional_quantity("cohesion_scale", dim::none, Range::non_negative(),
+                                           "factor on the stages' grain-grain cohesion for this pair (1: the stage's Ch)");
+    q.finish();
+    for (const PairOverride& e : c.pairs)
+      if ((e.a == o.a && e.b == o.b) || (e.a == o.b && e.b == o.a))
+        q.fail("materials", "the pair (" + std::to_string(o.a) + ", " + std::to_string(o.b) + ") is given twice");
+    c.pairs.push_back(o);
+  }
 
   ConfigNode d = root.child("domain", "simulation box");
   c.domain_lo = vec(d.quantity_vector("lo", 3, dim::length, "lower corner"));
@@ -289,6 +359,9 @@ DemCase load_dem_case(ConfigNode root) {
   if (c.time.mode == "fixed" && !(c.time.dt >= 1e-12))
     t.fail("dt", "a fixed time step must be in [1e-12, 1] s (got " + fmt("%g", c.time.dt) +
                      " s; a smaller step would need more steps than any run can take)");
+  c.time.policy = t.choice("policy", {"refuse", "warn"}, "refuse",
+                           "a fixed dt above the estimated stability limit: refuse (exit 2) or warn and run it "
+                           "(for a step measured stable on the scene; the watchdog stays on)");
   c.time.safety = t.number("safety", 1.0, Range::closed(0.01, 1.0), "factor applied to the automatic time step");
   c.time.skin = t.quantity("skin", dim::length, 2e-4, Range::positive(), "Verlet skin of the neighbour lists");
   c.time.gravity = t.boolean("gravity", false, "gravity along -z (the paper runs without)");
@@ -316,8 +389,24 @@ DemCase load_dem_case(ConfigNode root) {
   std::vector<std::string> wall_names;
   for (const WallSpec& w : c.walls) wall_names.push_back(w.name);
   c.fluid = load_fluid_spec(root, c.domain_lo, c.domain_hi, wall_names);
+  dem::MaterialTable stage_materials = material_table(c);
   for (ConfigNode s : root.list("stages", "the protocol, run in order")) {
     c.stages.push_back(read_stage(s, c.walls, c.fluid));
+    const StageSpec& st = c.stages.back();
+    const char* coh_key = st.cohesion_pp.value_or(0) > 0 ? "cohesion" : "wall_cohesion";
+    if (c.contact.cohesion == 0 && (st.cohesion_pp.value_or(0) > 0 || st.cohesion_pw.value_or(0) > 0))
+      s.fail(coh_key, "a cohesion above 0 needs a cohesion law (contact: {cohesion: sjkr}); the case has "
+                      "contact.cohesion: none");
+    // The cohesion the stage sets must be one the normal law balances (as the run will check).
+    if (st.cohesion_pp) stage_materials.set_cohesion_all(*st.cohesion_pp);
+    if (st.cohesion_pw)
+      for (std::size_t i = 0; i < stage_materials.num_types(); ++i)
+        for (std::size_t j = 0; j < stage_materials.num_types(); ++j) stage_materials.set_wall_cohesion(i, j, *st.cohesion_pw);
+    try {
+      dem::check_cohesion_balance(c.contact, stage_materials);
+    } catch (const InputError& e) {
+      s.fail(coh_key, e.what());
+    }
     for (std::size_t j = 0; j + 1 < c.stages.size(); ++j)
       if (c.stages[j].name == c.stages.back().name)
         s.fail("name", "the stage name '" + c.stages.back().name + "' is used twice (stages[" + std::to_string(j) +

@@ -7,6 +7,7 @@
 #include "apps/wall_shapes.hpp"
 #include "core/config.hpp"
 #include "core/types.hpp"
+#include "dem/contact_law.hpp"
 #include "dem/material.hpp"
 #include "dem/region.hpp"
 #include "dem/wall.hpp"
@@ -101,6 +102,7 @@ struct StageSpec {
 struct TimeSpec {
   std::string mode;       // auto, fixed or adaptive
   double dt = 0;          // fixed step
+  std::string policy = "refuse";  // a fixed step above the estimated limit: refuse or warn
   double safety = 1.0;    // multiplies the automatic step
   double skin = 2e-4;
   bool gravity = false;
@@ -112,10 +114,20 @@ struct TimeSpec {
   long long watchdog_every = 20;   // steps between full watchdog checks
 };
 
+// Coefficients of one pair of material types that replace the mean of the two materials'
+// values (grain-grain and grain-wall alike: walls have material types too).
+struct PairOverride {
+  int a = 0, b = 0;
+  std::optional<double> friction, restitution, rolling_friction, cohesion_scale;
+};
+
 struct DemCase {
   std::string name;
   unsigned long long seed = 1;
   std::vector<dem::Material> materials;
+  dem::ContactLaw contact;                 // the `contact:` section: one law per slot
+  double linear_reference_overlap = 0.01;  // normal law linear: kn = Hertz secant at this overlap / R*
+  std::vector<PairOverride> pairs;         // the `pairs:` section
   Vec3 domain_lo = Vec3::Zero(), domain_hi = Vec3::Zero();
   std::array<bool, 3> periodic{false, false, false};
   ParticlesSpec particles;
@@ -130,5 +142,8 @@ DemCase load_dem_case(ConfigNode root);
 
 // Reads `key: x|y|z` (an axis of a shape) as 0, 1 or 2.
 int read_axis(ConfigNode& n, std::string_view key, std::string_view def);
+
+// The material table of the case: its materials and the parameters of its contact law.
+dem::MaterialTable material_table(const DemCase& c);
 
 }  // namespace softsand::app

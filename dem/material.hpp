@@ -5,10 +5,12 @@
 //   1/Y* = (1-nu_i^2)/Y_i + (1-nu_j^2)/Y_j            (= Y/(2(1-nu^2)) for equal materials)
 //   1/G* = 2(2-nu_i)(1+nu_i)/Y_i + 2(2-nu_j)(1+nu_j)/Y_j (= Y/(4(2-nu)(1+nu)))
 //   beta = ln(e)/sqrt(ln(e)^2 + pi^2), e the restitution of the pair
-// Restitution, friction and cohesion are given per pair of types (as LIGGGHTS'
-// peratomtypepair properties); `MaterialTable::set_*` overrides one pair. Walls carry a
-// material type too; the cohesion energy density is kept separately for particle-particle
-// and particle-wall pairs. All values SI.
+// Restitution, friction, rolling friction and cohesion are given per pair of types (as
+// LIGGGHTS' peratomtypepair properties); by default a pair takes the mean of its two
+// materials' values, and `MaterialTable::set_*` overrides one pair. Walls carry a material
+// type too and use the same pair values (a wall of type w against grains of type p: pair
+// (p, w)), so a frictionless wall is set_friction(p, w, 0); the cohesion energy density is
+// kept separately for particle-particle and particle-wall pairs. All values SI.
 #include "core/error.hpp"
 #include "core/types.hpp"
 
@@ -26,6 +28,7 @@ struct Material {
   Real poisson = 0.15;        // nu, -
   Real friction = 0.7;        // mu (default for pairs involving this type), -
   Real restitution = 0.055;   // e (default for pairs involving this type), in (0, 1]
+  Real rolling_friction = 0;  // mu_r (rolling law "cdt"; default for pairs involving this type), -
 };
 
 // Coefficients of one (type i, type j) pair, derived once; the hot loop reads only these.
@@ -38,6 +41,8 @@ struct PairCoeffs {
   Real sqrt_st_over_sn = 0;
   Real friction = 0;    // mu
   Real cohesion = 0;    // Ch (SJKR cohesion energy density), Pa
+  Real rolling_friction = 0;   // mu_r (rolling law "cdt"), -
+  Real linear_kn_per_reff = 0; // normal law "linear": kn = this x R*, Pa (see contact/normal_linear.hpp)
 };
 
 inline Real beta_from_restitution(Real e) {
@@ -55,7 +60,9 @@ class MaterialTable {
     const std::size_t n = types_.size();
     restitution_.assign(n * n, 0);
     friction_.assign(n * n, 0);
+    rolling_.assign(n * n, 0);
     coh_pp_.assign(n * n, 0);
+    coh_scale_.assign(n * n, 1);
     coh_pw_.assign(n * n, 0);
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = 0; j < n; ++j) {
@@ -63,6 +70,7 @@ class MaterialTable {
         // a case file that gives all pairs overrides these).
         restitution_[i * n + j] = 0.5 * (types_[i].restitution + types_[j].restitution);
         friction_[i * n + j] = 0.5 * (types_[i].friction + types_[j].friction);
+        rolling_[i * n + j] = 0.5 * (types_[i].rolling_friction + types_[j].rolling_friction);
       }
     derive();
   }
@@ -83,15 +91,35 @@ class MaterialTable {
     if (!(mu >= 0)) throw InputError("dem: friction must be >= 0, got " + std::to_string(mu));
     set_sym(friction_, i, j, mu);
   }
+  void set_rolling_friction(std::size_t i, std::size_t j, Real mu_r) {
+    if (!(mu_r >= 0)) throw InputError("dem: rolling friction must be >= 0, got " + std::to_string(mu_r));
+    set_sym(rolling_, i, j, mu_r);
+  }
+  // Normal law "linear": kn is the Hertz secant stiffness at an overlap of x R* (x in (0, 1)).
+  void set_linear_reference_overlap(Real x) {
+    if (!(x > 0 && x < 1)) throw InputError("dem: the linear law's reference overlap must be in (0, 1), got " + std::to_string(x));
+    linear_reference_overlap_ = x;
+    derive();
+  }
+  Real linear_reference_overlap() const { return linear_reference_overlap_; }
   // SJKR cohesion energy density between particle types (Pa); may change between stages.
   void set_cohesion(std::size_t i, std::size_t j, Real ch) {
     if (!(ch >= 0)) throw InputError("dem: cohesion energy density must be >= 0, got " + std::to_string(ch));
     set_sym(coh_pp_, i, j, ch);
   }
+  // Every particle-particle pair: Ch times the pair's cohesion scale (1 unless set).
   void set_cohesion_all(Real ch) {
     for (std::size_t i = 0; i < num_types(); ++i)
-      for (std::size_t j = 0; j < num_types(); ++j) set_cohesion(i, j, ch);
+      for (std::size_t j = 0; j < num_types(); ++j) set_cohesion(i, j, ch * coh_scale_[i * num_types() + j]);
   }
+  // A per-pair factor on the cohesion that set_cohesion_all gives (e.g. weaker cement
+  // between unlike grains); set_cohesion sets a pair's value itself.
+  void set_cohesion_scale(std::size_t i, std::size_t j, Real s) {
+    if (!(s >= 0)) throw InputError("dem: cohesion scale must be >= 0, got " + std::to_string(s));
+    set_sym(coh_scale_, i, j, s);
+  }
+  Real restitution(std::size_t i, std::size_t j) const { return restitution_.at(i * num_types() + j); }
+  Real friction(std::size_t i, std::size_t j) const { return friction_.at(i * num_types() + j); }
   // Cohesion between a particle type and a wall type (Pa).
   void set_wall_cohesion(std::size_t particle_type, std::size_t wall_type, Real ch) {
     if (!(ch >= 0)) throw InputError("dem: wall cohesion energy density must be >= 0");
@@ -117,6 +145,7 @@ class MaterialTable {
     if (!(m.poisson > -1 && m.poisson < 0.5)) throw InputError(where + "Poisson ratio must be in (-1, 0.5)");
     if (!(m.friction >= 0)) throw InputError(where + "friction must be >= 0");
     if (!(m.restitution > 0 && m.restitution <= 1)) throw InputError(where + "restitution must be in (0, 1]");
+    if (!(m.rolling_friction >= 0)) throw InputError(where + "rolling friction must be >= 0");
   }
   void check_type(std::size_t t) const {
     if (t >= num_types())
@@ -147,6 +176,8 @@ class MaterialTable {
         c.st_over_sn = 4.0 * c.g_eff / c.y_eff;
         c.sqrt_st_over_sn = std::sqrt(c.st_over_sn);
         c.friction = friction_[i * n + j];
+        c.rolling_friction = rolling_[i * n + j];
+        c.linear_kn_per_reff = (4.0 / 3.0) * c.y_eff * std::sqrt(linear_reference_overlap_);
         c.cohesion = coh_pp_[i * n + j];
         pp_[i * n + j] = c;
         c.cohesion = coh_pw_[i * n + j];
@@ -155,7 +186,8 @@ class MaterialTable {
   }
 
   std::vector<Material> types_;
-  std::vector<Real> restitution_, friction_, coh_pp_, coh_pw_;  // n*n, row-major
+  std::vector<Real> restitution_, friction_, rolling_, coh_pp_, coh_pw_, coh_scale_;  // n*n, row-major
+  Real linear_reference_overlap_ = 0.01;
   std::vector<PairCoeffs> pp_, pw_;
 };
 
