@@ -329,14 +329,7 @@ int run_sweep(const Options& o, int threads) {
   }
   log.info("sweep finished: " + std::to_string(all_ucs.size()) + " runs with a UCS; fit exponent " +
            fmt(fit.exponent) + "; results in " + dir.string());
-  if (!failed.empty()) {
-    // Not a success: a sweep whose runs failed must not look like one to a script.
-    std::string m = "sweep: " + std::to_string(failed.size()) + " run(s) failed:";
-    for (const std::string& f : failed) m += "\n  " + f;
-    log.warn(m);
-    return static_cast<int>(any_unstable ? ExitCode::instability : ExitCode::invalid_input);
-  }
-  return 0;
+  return finished_sweep_exit_code(failed, any_unstable);
 }
 
 }  // namespace softsand::app

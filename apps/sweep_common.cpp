@@ -84,6 +84,14 @@ std::string run_or_keep(Options o, int threads, bool resume, const std::string& 
   return run_one(o, threads);
 }
 
+int finished_sweep_exit_code(const std::vector<std::string>& failed, bool any_unstable) {
+  if (failed.empty()) return 0;
+  std::string m = "sweep: " + std::to_string(failed.size()) + " run(s) failed:";
+  for (const std::string& f : failed) m += "\n  " + f;
+  Log::get().warn(m);
+  return static_cast<int>(any_unstable ? ExitCode::instability : ExitCode::invalid_input);
+}
+
 void prepare_sweep_folder(const fs::path& dir, const Options& o) {
   if (!o.resume) {
     prepare_run_folder(dir, o.overwrite, {o.case_file});

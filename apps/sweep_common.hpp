@@ -44,6 +44,11 @@ std::string run_one(Options o, int threads);
 // only softsand's own files go).
 std::string run_or_keep(Options o, int threads, bool resume, const std::string& finished_status);
 
+// The exit code of a finished sweep: 0 when every run gave a result; otherwise the failed
+// runs are logged and the code is instability (3) when one became unstable, else invalid
+// input (2): a sweep whose runs failed must not look like a success to a script.
+int finished_sweep_exit_code(const std::vector<std::string>& failed, bool any_unstable);
+
 // Creates the sweep folder, or with `resume` checks that `dir` is an earlier sweep folder
 // of softsand (it holds the marker) and keeps everything in it.
 void prepare_sweep_folder(const std::filesystem::path& dir, const Options& o);

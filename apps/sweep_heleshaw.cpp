@@ -345,13 +345,7 @@ int run_heleshaw_sweep(const Options& o, int threads) {
   }
   log.info("sweep finished: " + std::to_string(results.size()) + " injections with a result; results in " +
            dir.string());
-  if (!failed.empty()) {
-    std::string msg = "sweep: " + std::to_string(failed.size()) + " run(s) failed:";
-    for (const std::string& f : failed) msg += "\n  " + f;
-    log.warn(msg);
-    return static_cast<int>(any_unstable ? ExitCode::instability : ExitCode::invalid_input);
-  }
-  return 0;
+  return finished_sweep_exit_code(failed, any_unstable);
 }
 
 }  // namespace softsand::app
