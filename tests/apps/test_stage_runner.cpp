@@ -7,6 +7,7 @@ TEST_SUITE_BEGIN("unit");
 #include "apps/dem_case.hpp"
 #include "apps/stage_runner.hpp"
 #include "apps/wall_shapes.hpp"
+#include "cli_test_util.hpp"
 #include "core/error.hpp"
 
 #include <filesystem>
@@ -56,19 +57,8 @@ struct EndAt : EndCriterion {
   Verdict after_step(const StepInfo& s) override { return s.n >= at ? Verdict::end(reason) : Verdict{}; }
 };
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("softsand_stage_runner_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+fs::path scratch(const std::string& name) { return softsand::test::scratch("softsand_stage_runner_", name); }
+using softsand::test::slurp;
 
 }  // namespace
 
