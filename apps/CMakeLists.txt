@@ -15,6 +15,7 @@ add_library(softsand_app STATIC
   scene_check.cpp
   scene_checkpoint.cpp
   stage_progress.cpp
+  loading_rise.cpp
   stage_runner.cpp
   wall_shapes.cpp
   fluid_case.cpp

@@ -230,6 +230,41 @@ double DemScene::group_load(const std::string& name) const {
   return sum;
 }
 
+double DemScene::group_position(const std::string& name) const {
+  const std::vector<Index> ids = wall_group(name);
+  if (ids.empty()) return 0.0;
+  const dem::Wall& first = sys_->wall(ids[0]);
+  if (first.shape == dem::WallShape::cylinder) return first.radius;
+  if (ids.size() == 1) {
+    int a = 0;
+    first.normal.cwiseAbs().maxCoeff(&a);
+    return first.origin[a];
+  }
+  Vec3 c = Vec3::Zero();
+  for (Index id : ids) c += sys_->wall(id).origin;
+  c /= static_cast<double>(ids.size());
+  double sum = 0;
+  for (Index id : ids) sum += std::fabs((sys_->wall(id).origin - c).dot(sys_->wall(id).normal));
+  return sum / static_cast<double>(ids.size());
+}
+
+double DemScene::sample_radius(const Vec3& axis) const {
+  const auto& P = sys_->particles();
+  if (P.empty()) return 0.0;
+  const Vec3 n = axis.normalized();
+  Vec3 c = Vec3::Zero();
+  double r_mean = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) c += P.x[i], r_mean += P.radius[i];
+  c /= static_cast<double>(P.size());
+  r_mean /= static_cast<double>(P.size());
+  double rho2 = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const Vec3 d = P.x[i] - c;
+    rho2 += (d - d.dot(n) * n).squaredNorm();
+  }
+  return std::sqrt(2 * rho2 / static_cast<double>(P.size())) + r_mean;
+}
+
 double DemScene::kinetic_energy() const { return dem::kinetic_energy(*sys_).total(); }
 
 DemScene::Quiescence DemScene::quiescence(double grain_threshold) const {
@@ -324,8 +359,8 @@ nlohmann::json DemScene::measure() const {
   m["contacts"] = z.contacts;
   m["sigma_pa"] = dem::mean_stress_trace(*sys_);
   m["kinetic_energy_j"] = kinetic_energy();
-  // Packing fraction in the region the grains occupy: the last cylinder cut, else the box
-  // between the walls (bounding box of the grains).
+  // Packing fraction in the region the grains occupy: the last cylinder cut, else the
+  // octagon of pistons, else the box between the walls (bounding box of the grains).
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
   const auto& P = sys_->particles();
   for (std::size_t i = 0; i < P.size(); ++i) {
@@ -341,11 +376,22 @@ nlohmann::json DemScene::measure() const {
     Vec3 pad = Vec3::Constant(rm);
     for (int a = 0; a < 3; ++a)
       if (hi[a] - lo[a] <= 2 * rm) pad[a] = 0;
-    // After a cylinder cut the bulk is that cylinder (a box would count its empty corners).
-    const dem::Region bulk =
-        cut_radius_ > rm ? dem::Region::cylinder(cut_centre_, cut_axis_, cut_radius_ - rm, lo[cut_axis_] + pad[cut_axis_],
-                                                 hi[cut_axis_] - pad[cut_axis_])
-                         : dem::Region::box(lo + pad, hi - pad);
+    // After a cylinder cut the bulk is that cylinder; before it, the octagon of pistons that
+    // holds the grains, where there is one (a box would count the empty corners of either).
+    const WallSpec* octagon = nullptr;
+    for (const WallSpec& w : case_.walls)
+      if (w.shape && w.shape->name == "octagon" && walls_by_name_.count(w.name)) octagon = &w;
+    const dem::Region bulk = [&] {
+      if (cut_radius_ > rm)
+        return dem::Region::cylinder(cut_centre_, cut_axis_, cut_radius_ - rm, lo[cut_axis_] + pad[cut_axis_],
+                                     hi[cut_axis_] - pad[cut_axis_]);
+      if (octagon && group_position(octagon->name) > 2 * rm) {
+        const int a = octagon->axis;
+        return dem::Region::octagonal_prism(octagon->point, a, group_position(octagon->name) - rm, lo[a] + pad[a],
+                                            hi[a] - pad[a]);
+      }
+      return dem::Region::box(lo + pad, hi - pad);
+    }();
     const double phi = dem::packing_fraction(*sys_, bulk);
     m["phi"] = phi;
     m["Phi_c"] = z.mean_all * phi;

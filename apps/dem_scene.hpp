@@ -58,6 +58,14 @@ class DemScene {
   // Measures of the scene now (the stages' recorders and end criteria use them).
   std::vector<Index> wall_group(const std::string& name) const;
   double group_load(const std::string& name) const;  // summed compressive load, N
+  // Where a wall group is, m: a single flat wall's coordinate along its normal's axis (a
+  // plate's height), a group of flat walls' mean distance from their centre (an octagon's
+  // inradius), a cylinder's radius.
+  double group_position(const std::string& name) const;
+  // The radius of the grains as a cylinder about `axis` through their centroid: sqrt(2 <rho^2>)
+  // of the centres plus the mean grain radius (exact for a uniformly filled cylinder; it grows
+  // with the sample's bulging).
+  double sample_radius(const Vec3& axis) const;
   double kinetic_energy() const;
   struct Quiescence {
     double energy_in_contact = 0;  // J, grains touching a grain or a wall

@@ -112,6 +112,7 @@ class PeakRecorder : public Recorder {
         broken_now_(std::move(broken_now)) {}
   void after_step(const StepInfo& s) override {
     const double stress = stress_();
+    peak_.rise.add(stress, gauge_.strain());
     if (stress > peak_.stress) {
       peak_.stress = stress, peak_.strain = gauge_.strain(), peak_.time = s.t;
       peak_.snapshot_pending = true;
@@ -124,6 +125,14 @@ class PeakRecorder : public Recorder {
     entry["ucs_pa"] = std::max(0.0, peak_.stress);
     entry["strain_at_peak"] = peak_.strain;
     entry["peak_time_s"] = peak_.time - t0_;
+    if (!peak_.rise_missing && !peak_.rise.empty()) {
+      // The stress the loading started from (the seating load, or what the cut left), and the
+      // secant modulus at half the peak (null when the loading started above half the peak).
+      entry["initial_stress_pa"] = peak_.rise.initial_stress();
+      const double e50 = secant_modulus_e50(peak_.rise, peak_.stress);
+      entry["e50_pa"] = e50 > 0 ? nlohmann::json(e50) : nlohmann::json(nullptr);
+      if (e50 > 0) entry["strain_at_half_peak"] = peak_.rise.strain_at(0.5 * peak_.stress);
+    }
     const double final_broken = broken_now_();
     if (final_broken >= 0) {
       entry["broken_bond_fraction_at_peak"] = peak_.broken_bond_fraction;
@@ -240,6 +249,10 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   }
   if (strain_id >= 0) cols.insert(cols.begin() + 1, {"strain", "axial_stress_pa", "top_force_n"});
   cols.push_back("dt_s");  // the step that led to the row (changes in time.mode adaptive)
+  // Where the walls are (a plate's height, the pistons' inradius) and, under a strain wall,
+  // the sample's height (the gap the strain is taken over) and radius (its bulging).
+  for (const std::string& g : groups) cols.push_back("wall_" + g + "_m");
+  if (strain_id >= 0) cols.insert(cols.end(), {"sample_height_m", "sample_radius_m"});
   // How the cement fails: the fraction of the bonds broken (strain stages of a cemented sample).
   const bool with_bonds = strain_id >= 0 && bonds_.size() > 0;
   if (with_bonds) cols.push_back("broken_bond_fraction");
@@ -255,6 +268,8 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
                     row.push_back(kinetic_energy());
                     for (const std::string& g : groups) row.push_back(group_load(g));
                     row.push_back(sys_->settings().dt);
+                    for (const std::string& g : groups) row.push_back(group_position(g));
+                    if (strain_id >= 0) row.insert(row.end(), {gauge.h0 * (1 - gauge.strain()), sample_radius(gauge.normal)});
                     if (with_bonds) row.push_back(broken_fraction());
                     return row;
                   });

@@ -16,6 +16,8 @@ void StageProgress::save(Checkpoint& ck) const {
   ck.put_scalar("stage/peak_time", peak.time);
   ck.put_scalar_int("stage/peak_snapshot_pending", peak.snapshot_pending ? 1 : 0);
   ck.put_scalar("stage/broken_bond_fraction_at_peak", peak.broken_bond_fraction);
+  ck.put("stage/rise_stress", peak.rise.stresses());
+  ck.put("stage/rise_strain", peak.rise.strains());
   ck.put_scalar("stage/dt_min", dt_min);
   ck.put_scalar("stage/dt_max", dt_max);
   std::vector<double> flat;
@@ -52,8 +54,15 @@ void StageProgress::load(const Checkpoint& ck) {
   h0 = ck.scalar("stage/reference_height");
   const auto& o = ck.reals("stage/strain_origin");
   strain_origin = Vec3(o.at(0), o.at(1), o.at(2));
-  peak = StressPeak{ck.scalar("stage/peak_stress"), ck.scalar("stage/strain_at_peak"), ck.scalar("stage/peak_time"),
-                    ck.scalar_int("stage/peak_snapshot_pending") == 1, ck.scalar("stage/broken_bond_fraction_at_peak")};
+  peak.stress = ck.scalar("stage/peak_stress");
+  peak.strain = ck.scalar("stage/strain_at_peak");
+  peak.time = ck.scalar("stage/peak_time");
+  peak.snapshot_pending = ck.scalar_int("stage/peak_snapshot_pending") == 1;
+  peak.broken_bond_fraction = ck.scalar("stage/broken_bond_fraction_at_peak");
+  if (ck.has("stage/rise_stress"))
+    peak.rise.assign(ck.reals("stage/rise_stress"), ck.reals("stage/rise_strain"));
+  else
+    peak.rise_missing = true;
   dt_min = ck.scalar("stage/dt_min");
   dt_max = ck.scalar("stage/dt_max");
   const auto& flat = ck.reals("stage/rows");

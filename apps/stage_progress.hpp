@@ -2,6 +2,7 @@
 // What a stage in progress has accumulated, kept by the scene (not in the loop's locals) so
 // that a checkpoint taken on a signal resumes the stage exactly where it stopped. Saved
 // under "stage/" with one named entry per field.
+#include "apps/loading_rise.hpp"
 #include "core/checkpoint.hpp"
 #include "core/types.hpp"
 
@@ -26,6 +27,10 @@ struct StressPeak {
   // first recorded row after the peak rose: not at every step of a rising curve.
   bool snapshot_pending = false;
   double broken_bond_fraction = -1;  // at that snapshot (-1: no bonds, or none taken)
+  // The rising curve from every step (initial stress, E50). Empty when resumed from a
+  // checkpoint written before it was kept: then neither is reported.
+  LoadingRise rise;
+  bool rise_missing = false;
 };
 
 struct StageProgress {

@@ -62,6 +62,14 @@ stages:
     walls:
       - {wall: top, fixed: true}
     until: {static: {kinetic_energy_per_grain: 1e-12 J}, max_time: 2 s}
+  - name: seat             # the top plate released to a seating load before the loading: the cut
+    walls:                 # sample stays squeezed at about half its strength between the fixed
+                           # plates, and an unconfined test starts from a small seating load.
+                           # 2 mN is 5 Pa here (0.5% of this sample's UCS; the sweep's weakest
+                           # samples hold only tens of Pa). Delete this stage for the paper's
+                           # protocol (loading straight from the fixed plate).
+      - {wall: top, servo: {force: 2 mN, max_speed: 0.01 m/s}}
+    until: {static: {kinetic_energy_per_grain: 1e-12 J}, max_time: 2 s}
   - name: compress         # (d) top plate at constant speed; force on it against strain
     strain_wall: top
     walls:

@@ -1,6 +1,7 @@
 // The paper's UCS protocol in miniature (400 grains, all stages), through the executable:
 // the pistons reach F_lat, grains outside the cut cylinder are gone, the stress-strain
 // curve has a peak, the strength is nil without cohesion and grows with it.
+#include "apps/loading_rise.hpp"
 #include "apps/sweep.hpp"
 #include "core/checkpoint.hpp"
 
@@ -142,6 +143,83 @@ TEST_CASE("ucs: miniature protocol over Ch = 0, 1e5, 3e5 Pa") {
   CHECK(pp.rows.front()[ib] == doctest::Approx(at_start).epsilon(0.05));
   CHECK(stopped["broken_bond_fraction_final"].get<double>() > at_start);
   CHECK(stopped["broken_bond_fraction_at_peak"].get<double>() >= at_start);
+
+  // The seating: a sample squeezed between the plates (as the cut leaves ucs_small, at half
+  // its peak) is released to a small seating load before the loading, so that its curve
+  // starts below 5% of its peak; E50 is half the peak over the strain where it was reached.
+  std::string seated;
+  {
+    std::ifstream in(std::string(SOFTSAND_SOURCE) + "/tests/cases/ucs_mini.yaml");
+    std::stringstream b;
+    b << in.rdbuf();
+    seated = b.str();
+  }
+  const std::size_t at = seated.find("  - name: compress");
+  REQUIRE(at != std::string::npos);
+  seated = seated.substr(0, at) +
+           "  - name: squeeze\n    walls:\n      - {wall: top, servo: {force: 0.03 N, max_speed: 0.01 m/s}}\n"
+           "    until: {static: {kinetic_energy_per_grain: 1e-11 J}, max_time: 2 s}\n"
+           "  - name: seat\n    walls:\n      - {wall: top, servo: {force: 0.7e-3 N, max_speed: 0.01 m/s}}\n"
+           "    until: {static: {kinetic_energy_per_grain: 1e-11 J}, max_time: 2 s}\n"
+           "  - name: compress\n    strain_wall: top\n    walls:\n      - {wall: top, velocity: [0, 0, -5 mm/s]}\n"
+           "    until: {strain: 0.08, post_peak: {drop: 0.4, after_strain: 0.01}}\n";
+  const fs::path seated_case = out / "ucs_mini_seated.yaml";
+  std::ofstream(seated_case) << seated;
+  {
+    std::string c = "'";
+    c.append(SOFTSAND_EXE).append("' run '").append(seated_case.string()).append("' --restart '").append(core.string());
+    c.append("' --set stages.0.walls.0.servo.force=0.4 --set stages.1.cohesion=3e5 --threads 2 --out '");
+    c.append((out / "seated").string()).append("' >/dev/null 2>&1");
+    REQUIRE(std::system(c.c_str()) == 0);
+  }
+  const Csv squeeze = read_csv(out / "seated" / "stage_squeeze.csv");
+  const double squeezed_n = squeeze.rows.back()[squeeze.col("load_top_n")];
+  const nlohmann::json seat = compress_stage(out / "seated");
+  const double ucs_seated = seat["ucs_pa"].get<double>(), area = seat["stress_area_m2"].get<double>();
+  MESSAGE("squeezed to " << squeezed_n / area << " Pa; seated loading starts at " << seat["initial_stress_pa"]
+                         << " Pa, UCS " << ucs_seated << " Pa, E50 " << seat["e50_pa"] << " Pa");
+  CHECK(squeezed_n / area > 0.3 * ucs_seated);  // without the seat the curve would start here
+  CHECK(seat["initial_stress_pa"].get<double>() < 0.05 * ucs_seated);
+  REQUIRE(seat["e50_pa"].is_number());
+  const double eps50 = seat["strain_at_half_peak"].get<double>();
+  CHECK(seat["e50_pa"].get<double>() == doctest::Approx(0.5 * ucs_seated / eps50));
+  CHECK(eps50 > 0);
+  CHECK(eps50 < seat["strain_at_peak"].get<double>());
+  // The rows say the same within their spacing: the first row at or above half the peak is
+  // not before the step where the stress first got there.
+  const Csv sc = read_csv(out / "seated" / "stress_strain.csv");
+  const std::size_t i_stress = sc.col("axial_stress_pa"), i_strain = sc.col("strain");
+  std::size_t k = 0;
+  while (k < sc.rows.size() && sc.rows[k][i_stress] < 0.5 * ucs_seated) ++k;
+  REQUIRE(k < sc.rows.size());
+  CHECK(eps50 <= sc.rows[k][i_strain] + 1e-12);
+  // The sample's height follows the plate; its radius is the cut's (5 mm) plus a grain or so.
+  CHECK(sc.rows.front()[sc.col("sample_height_m")] == doctest::Approx(seat["reference_height_m"].get<double>()).epsilon(0.01));
+  CHECK(sc.rows.front()[sc.col("sample_radius_m")] > 4.5e-3);
+  CHECK(sc.rows.front()[sc.col("sample_radius_m")] < 6.5e-3);
+}
+
+TEST_CASE("ucs: E50 and the initial stress from the rising curve of every step" * doctest::test_suite("unit")) {
+  using softsand::app::LoadingRise;
+  // Linear to 200 Pa at 2% (E = 1e4 Pa), with a dip on the way: E50 is the slope, read at the
+  // first crossing of half the peak.
+  LoadingRise r;
+  for (int i = 0; i <= 20000; ++i) {
+    const double e = 1e-6 * i;
+    const double dip = (e > 0.004 && e < 0.005) ? -30.0 : 0.0;
+    r.add(1e4 * e + dip + 1.0, e);
+  }
+  CHECK(r.initial_stress() == doctest::Approx(1.0));
+  CHECK(r.strain_at(101.0) == doctest::Approx(0.01).epsilon(2e-3));
+  CHECK(softsand::app::secant_modulus_e50(r, 201.0) == doctest::Approx(100.5 / 0.00995).epsilon(2e-3));
+  CHECK(r.strain_at(1e6) == -1);  // never reached
+  // The table is compact: about ln(200)/1e-3 points, not one per step.
+  CHECK(r.stresses().size() < 5000);
+  // A loading that starts above half its peak has no E50.
+  LoadingRise high;
+  high.add(600, 0);
+  high.add(1000, 0.01);
+  CHECK(softsand::app::secant_modulus_e50(high, 1000) == -1);
 }
 
 TEST_CASE("ucs: post-peak measures of a stress-strain curve") {
