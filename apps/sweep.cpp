@@ -27,24 +27,58 @@ namespace softsand::app {
 
 namespace fs = std::filesystem;
 
+double student_t95(int dof) {
+  // Tabulated two-sided 95% quantiles of Student's t (standard tables), then the normal limit.
+  static constexpr double t[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+                                 2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+                                 2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+  if (dof < 1) return 0;
+  if (dof <= 30) return t[dof - 1];
+  return dof <= 60 ? 2.000 : dof <= 120 ? 1.980 : 1.960;
+}
+
 PowerLaw fit_power_law(const std::vector<double>& x, const std::vector<double>& y) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int n = 0;
-  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
-    if (!(x[i] > 0) || !(y[i] > 0)) continue;
-    const double lx = std::log(x[i]), ly = std::log(y[i]);
-    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
-    ++n;
-  }
+  std::vector<double> lx, ly;
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i)
+    if (x[i] > 0 && y[i] > 0) lx.push_back(std::log(x[i])), ly.push_back(std::log(y[i]));
   PowerLaw p;
+  const int n = static_cast<int>(lx.size());
   p.points = n;
   if (n < 2) return p;
-  const double d = n * sxx - sx * sx;
-  if (d == 0) return p;
-  p.exponent = (n * sxy - sx * sy) / d;
-  p.prefactor = std::exp((sy - p.exponent * sx) / n);
+  double mx = 0, my = 0;
+  for (int i = 0; i < n; ++i) mx += lx[i], my += ly[i];
+  mx /= n, my /= n;
+  double sxx = 0, sxy = 0;
+  for (int i = 0; i < n; ++i) sxx += (lx[i] - mx) * (lx[i] - mx), sxy += (lx[i] - mx) * (ly[i] - my);
+  if (!(sxx > 0)) return p;
+  p.exponent = sxy / sxx;
+  const double a = my - p.exponent * mx;
+  p.prefactor = std::exp(a);
+  p.mean_log_x = mx, p.sxx = sxx;
+  if (n > 2) {
+    double ss = 0;
+    for (int i = 0; i < n; ++i) ss += std::pow(ly[i] - a - p.exponent * lx[i], 2);
+    p.residual_sd = std::sqrt(ss / (n - 2));
+    p.se_exponent = p.residual_sd / std::sqrt(sxx);
+    p.se_log_prefactor = p.residual_sd * std::sqrt(1.0 / n + mx * mx / sxx);
+    p.t95 = student_t95(n - 2);
+  }
   return p;
 }
+
+double PowerLaw::prefactor_lo() const { return prefactor * std::exp(-t95 * se_log_prefactor); }
+double PowerLaw::prefactor_hi() const { return prefactor * std::exp(t95 * se_log_prefactor); }
+
+namespace {
+double band_half_width(const PowerLaw& p, double x) {
+  if (!(x > 0) || p.points < 3) return 0;
+  const double d = std::log(x) - p.mean_log_x;
+  return p.t95 * p.residual_sd * std::sqrt(1.0 / p.points + d * d / p.sxx);
+}
+}  // namespace
+
+double PowerLaw::band_lo(double x) const { return prefactor * std::pow(x, exponent) * std::exp(-band_half_width(*this, x)); }
+double PowerLaw::band_hi(double x) const { return prefactor * std::pow(x, exponent) * std::exp(band_half_width(*this, x)); }
 
 PostPeak post_peak(const std::vector<double>& strain, const std::vector<double>& stress, double delta) {
   PostPeak r;
@@ -263,11 +297,16 @@ int run_sweep(const Options& o, int threads) {
   }
 
   const PowerLaw fit = fit_power_law(all_chphi, all_ucs);
-  // The paper's form: UCS = 0.01 (Ch Phi_c)^3 with both in MPa.
+  // The paper's form and units: UCS [MPa] = k (Ch Phi_c [MPa])^n, fitted in MPa so that k and its
+  // interval are read directly; and k with the paper's n = 3 held fixed.
+  std::vector<double> chphi_mpa, ucs_mpa;
+  for (std::size_t i = 0; i < all_ucs.size(); ++i) chphi_mpa.push_back(1e-6 * all_chphi[i]), ucs_mpa.push_back(1e-6 * all_ucs[i]);
+  const PowerLaw fit_mpa = fit_power_law(chphi_mpa, ucs_mpa);
+  constexpr double kPaperK = 0.01, kPaperN = 3.0;  // Gago et al.: UCS = 0.01 (Ch Phi_c)^3, MPa
   double a3 = 0;
   int n3 = 0;
-  for (std::size_t i = 0; i < all_ucs.size(); ++i)
-    if (all_ucs[i] > 0 && all_chphi[i] > 0) a3 += std::log((all_ucs[i] * 1e-6) / std::pow(all_chphi[i] * 1e-6, 3)), ++n3;
+  for (std::size_t i = 0; i < ucs_mpa.size(); ++i)
+    if (ucs_mpa[i] > 0 && chphi_mpa[i] > 0) a3 += std::log(ucs_mpa[i] / std::pow(chphi_mpa[i], kPaperN)), ++n3;
   nlohmann::json out;
   out["sweep"] = s.name;
   out["case"] = s.case_file;
@@ -276,12 +315,22 @@ int run_sweep(const Options& o, int threads) {
                       {"prefactor", fit.prefactor},
                       {"exponent", fit.exponent},
                       {"points", fit.points}};
-  if (n3 > 0) out["paper_form_prefactor_mpa"] = std::exp(a3 / n3);  // UCS[MPa] = k (Ch Phi_c [MPa])^3
+  if (fit_mpa.points >= 2) {
+    nlohmann::json f = {{"form", "UCS [MPa] = k (Ch Phi_c [MPa])^n"}, {"k", fit_mpa.prefactor}, {"n", fit_mpa.exponent},
+                        {"points", fit_mpa.points}};
+    if (fit_mpa.points >= 3) {
+      f["k_ci95"] = {fit_mpa.prefactor_lo(), fit_mpa.prefactor_hi()};
+      f["n_ci95"] = {fit_mpa.exponent_lo(), fit_mpa.exponent_hi()};
+      f["residual_sd_ln"] = fit_mpa.residual_sd;
+    }
+    out["paper_form"] = f;
+  }
+  if (n3 > 0) out["paper_form_prefactor_mpa"] = std::exp(a3 / n3);  // k with n = 3 held fixed
   out["paper"] = "UCS = 0.01 (Ch Phi_c)^3 in MPa (Gago et al., Fig. strength against Ch Phi_c)";
   write_json_atomic(dir / "sweep.json", out);
 
   PlotSpec p1{"UCS against cohesion", "cohesion energy density Ch (kPa)", "UCS (kPa)", false, false, {}};
-  PlotSpec p2{"UCS against Ch * Phi_c", "Ch * Phi_c (kPa)", "UCS (kPa)", true, true, {}};
+  PlotSpec p2{"UCS against Ch Phi_c, in the paper's units", "Ch Phi_c (MPa)", "UCS (MPa)", true, true, {}};
   for (std::size_t fi = 0; fi < s.forces.size(); ++fi) {
     PlotSeries a{"F_lat = " + fmt(s.forces[fi]) + " N", {}, {}, "linespoints"};
     PlotSeries b = a;
@@ -289,23 +338,30 @@ int run_sweep(const Options& o, int threads) {
     for (std::size_t k = 0; k < ch_by_force[fi].size(); ++k) {
       a.x.push_back(1e-3 * ch_by_force[fi][k]);
       a.y.push_back(1e-3 * ucs_by_force[fi][k]);
-      b.x.push_back(1e-3 * chphi_by_force[fi][k]);
-      b.y.push_back(1e-3 * ucs_by_force[fi][k]);
+      b.x.push_back(1e-6 * chphi_by_force[fi][k]);
+      b.y.push_back(1e-6 * ucs_by_force[fi][k]);
     }
     p1.series.push_back(a);
     p2.series.push_back(b);
   }
-  if (fit.points >= 2) {
-    PlotSeries line{"fit: UCS = " + fmt(fit.prefactor) + " (Ch Phi_c)^" + fmt(fit.exponent) + " (Pa)", {}, {}, "lines"};
+  if (fit_mpa.points >= 2) {
+    // Ours with its 95% band, and the paper's line, over the range of the points.
     double lo = 1e300, hi = 0;
-    for (std::size_t i = 0; i < all_chphi.size(); ++i)
-      if (all_chphi[i] > 0 && all_ucs[i] > 0) lo = std::min(lo, all_chphi[i]), hi = std::max(hi, all_chphi[i]);
+    for (std::size_t i = 0; i < chphi_mpa.size(); ++i)
+      if (chphi_mpa[i] > 0 && ucs_mpa[i] > 0) lo = std::min(lo, chphi_mpa[i]), hi = std::max(hi, chphi_mpa[i]);
+    PlotSeries line{"fit: UCS = " + fmt(fit_mpa.prefactor) + " (Ch Phi_c)^" + fmt(fit_mpa.exponent), {}, {}, "lines"};
+    PlotSeries band_lo{"95% band of the fit", {}, {}, "lines"}, band_hi{"", {}, {}, "lines"};
+    PlotSeries paper{"paper: UCS = 0.01 (Ch Phi_c)^3", {}, {}, "lines"};
     for (int k = 0; k <= 20; ++k) {
       const double x = lo * std::pow(hi / lo, k / 20.0);
-      line.x.push_back(1e-3 * x);
-      line.y.push_back(1e-3 * fit.prefactor * std::pow(x, fit.exponent));
+      line.x.push_back(x), line.y.push_back(fit_mpa.prefactor * std::pow(x, fit_mpa.exponent));
+      paper.x.push_back(x), paper.y.push_back(kPaperK * std::pow(x, kPaperN));
+      band_lo.x.push_back(x), band_lo.y.push_back(fit_mpa.band_lo(x));
+      band_hi.x.push_back(x), band_hi.y.push_back(fit_mpa.band_hi(x));
     }
     p2.series.push_back(line);
+    if (fit_mpa.points >= 3) p2.series.insert(p2.series.end(), {band_lo, band_hi});
+    p2.series.push_back(paper);
   }
   std::string why;
   // One overlay of the stress-strain curves of all cohesions per lateral force (log stress:

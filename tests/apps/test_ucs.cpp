@@ -262,3 +262,27 @@ TEST_CASE("ucs: miniature sample cements at F_lat = 2.67 N, Ch = 5e5 Pa without 
   const Csv cement = read_csv(out / "stage_cement.csv");
   CHECK(cement.rows.back()[cement.col("load_pistons_n")] == doctest::Approx(8 * 2.67).epsilon(0.02));
 }
+
+TEST_CASE("ucs: the power-law fit, its 95% intervals and band" * doctest::test_suite("unit")) {
+  using softsand::app::fit_power_law;
+  std::vector<double> x, y;
+  for (int i = 1; i <= 8; ++i) x.push_back(0.1 * i), y.push_back(0.01 * std::pow(0.1 * i, 3));
+  const softsand::app::PowerLaw exact = fit_power_law(x, y);
+  CHECK(exact.exponent == doctest::Approx(3));
+  CHECK(exact.prefactor == doctest::Approx(0.01));
+  CHECK(exact.exponent_hi() - exact.exponent_lo() == doctest::Approx(0).epsilon(1e-9));
+  // Scatter of +-10% in y: the interval widens, holds the true exponent, and the band holds the
+  // true line; slopes by hand: the residuals alternate, so their sd is known.
+  for (std::size_t i = 0; i < y.size(); ++i) y[i] *= std::exp(i % 2 ? 0.1 : -0.1);
+  const softsand::app::PowerLaw noisy = fit_power_law(x, y);
+  CHECK(noisy.points == 8);
+  CHECK(noisy.t95 == doctest::Approx(2.447));
+  CHECK(noisy.exponent_lo() < 3);
+  CHECK(noisy.exponent_hi() > 3);
+  CHECK(noisy.exponent_hi() - noisy.exponent_lo() > 0.1);
+  CHECK(noisy.prefactor_lo() < 0.01);
+  CHECK(noisy.prefactor_hi() > 0.01);
+  CHECK(noisy.band_lo(0.4) < 0.01 * std::pow(0.4, 3));
+  CHECK(noisy.band_hi(0.4) > 0.01 * std::pow(0.4, 3));
+  CHECK(softsand::app::student_t95(100) == doctest::Approx(1.98));
+}
