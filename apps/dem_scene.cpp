@@ -433,6 +433,8 @@ PolyData DemScene::particle_polydata() const {
     p.point_data.push_back(DataArray{"bond_damage", 1, d.damage_per_grain()});
     p.point_ints.push_back(IntArray{"bonds", {d.bonds_per_grain.begin(), d.bonds_per_grain.end()}});
   }
+  if (loading_bonds_.size() > 0)  // of the bonds intact when the loading began, the broken fraction
+    p.point_data.push_back(DataArray{"loading_damage", 1, dem::bond_damage(*sys_, loading_bonds_).damage_per_grain()});
   return p;
 }
 

@@ -109,6 +109,9 @@ class DemScene {
   // The cemented bonds: the contacts touching at the end of the last stage that set a
   // grain-grain cohesion above zero (dem/bonds.hpp); empty before any cementation.
   dem::BondSet bonds_;
+  // The bonds intact when the current strain stage began: their breaking is the loading's own
+  // damage (where it localises: dem/damage_band.hpp). Set when a strain stage begins.
+  dem::BondSet loading_bonds_;
 };
 
 }  // namespace softsand::app

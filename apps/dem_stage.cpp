@@ -6,6 +6,7 @@
 #include "apps/text_format.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "dem/damage_band.hpp"
 #include "dem/measure.hpp"
 
 #include <algorithm>
@@ -19,6 +20,9 @@ namespace {
 
 // Steps between progress lines and between tests of quiescence (which count contacts).
 constexpr Index kCheckEvery = 50;
+// A grain belongs to the damage band once it has lost this fraction of the bonds it had when
+// the loading began.
+constexpr double kBandDamage = 0.5;
 
 class DemStepper : public Stepper {
  public:
@@ -211,6 +215,7 @@ void DemScene::begin_stage(std::size_t k) {
     // Bonds already broken before the loading (unloading, the cut): the loading's own
     // damage is the difference.
     if (bonds_.size() > 0) pr.entry["broken_bond_fraction_at_start"] = dem::bond_damage(*sys_, bonds_).fraction();
+    loading_bonds_ = dem::intact_bonds(*sys_, bonds_);
   } else if (s.until.kind == StageEnd::strain) {
     throw InputError("stage '" + s.name + "': 'until: strain' needs strain_wall");
   }
@@ -324,6 +329,20 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   entry["measurements"] = measure();
   for (const Recorder* r : recorders) r->summarize(entry);  // the UCS of a strain stage
   entry["grains_lost_total"] = sys_->lost_particles().size();
+  // Where the loading's damage localised: grains that lost at least half of the bonds they
+  // had when the loading began.
+  if (strain_id >= 0 && loading_bonds_.size() > 0) {
+    const std::vector<double> d = dem::bond_damage(*sys_, loading_bonds_).damage_per_grain();
+    const auto& P = sys_->particles();
+    const std::vector<Vec3> x(P.x.begin(), P.x.begin() + static_cast<std::ptrdiff_t>(P.size()));
+    const dem::DamageBand band = dem::damage_band(x, d, gauge.normal, kBandDamage);
+    entry["damage_band"] = {{"damage_threshold", kBandDamage},
+                            {"damaged_grains", band.damaged_grains},
+                            {"planarity", band.planarity},
+                            {"inclination_deg", band.inclination_deg},
+                            {"thickness_m", band.thickness_m},
+                            {"normal", {band.normal.x(), band.normal.y(), band.normal.z()}}};
+  }
   // The end of a cementation: its contacts are the sample's bonds from here on.
   if (s.cohesion_pp && *s.cohesion_pp > 0) {
     bonds_ = dem::record_bonds(*sys_);

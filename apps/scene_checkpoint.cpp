@@ -86,6 +86,7 @@ void DemScene::save(Checkpoint& ck) const {
   ck.put_scalar_int("scene/vtk_count", vtk_count_);
   ck.put_scalar_int("scene/fluid_vtk_count", fluid_vtk_count_);
   dem::put_bonds(ck, "scene/", bonds_);
+  dem::put_bonds(ck, "scene/loading_", loading_bonds_);
   ck.put_scalar_int("fluid/active", fluid_ ? 1 : 0);
   if (fluid_) fluid_->save(ck);  // populations, solid fractions, hydrodynamic forces, pressures, the DEM state
   progress_.save(ck);            // a stage in progress (checkpoint on SIGINT)
@@ -145,6 +146,8 @@ void DemScene::load(const Checkpoint& ck) {
   fluid_.reset();
   fluid_vtk_count_ = static_cast<int>(ck.scalar_int("scene/fluid_vtk_count"));
   bonds_ = dem::get_bonds(ck, "scene/");
+  // (absent from checkpoints written before the loading's own damage was kept)
+  loading_bonds_ = ck.has("scene/loading_bonds") ? dem::get_bonds(ck, "scene/loading_") : dem::BondSet{};
   if (ck.scalar_int("fluid/active") == 1) {
     if (!case_.fluid) throw InputError("the checkpoint has a fluid but the case has no fluid section");
     ensure_fluid();  // the same lattice and boundaries (walls are where they were saved)

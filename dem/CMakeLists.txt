@@ -2,6 +2,7 @@
 add_library(softsand_dem STATIC
   bench_dem.cpp
   bonds.cpp
+  damage_band.cpp
   contact_law.cpp
   dem_system.cpp
   state_io.cpp

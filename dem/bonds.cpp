@@ -5,6 +5,7 @@
 #include "dem/dem_system.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <string>
 #include <unordered_map>
 
@@ -63,6 +64,14 @@ BondDamage bond_damage(const DemSystem& s, const BondSet& bonds) {
     }
   }
   return d;
+}
+
+BondSet intact_bonds(const DemSystem& s, const BondSet& bonds) {
+  const BondSet touching = record_bonds(s);  // sorted, and only pairs of existing grains
+  BondSet out;
+  std::set_intersection(bonds.pairs.begin(), bonds.pairs.end(), touching.pairs.begin(), touching.pairs.end(),
+                        std::back_inserter(out.pairs));
+  return out;
 }
 
 std::vector<double> BondDamage::damage_per_grain() const {

@@ -46,6 +46,10 @@ struct BondDamage {
 
 BondDamage bond_damage(const DemSystem& s, const BondSet& bonds);
 
+// The bonds of `bonds` intact now (both grains present and touching): at the start of a
+// loading, the set whose breaking is the loading's own damage.
+BondSet intact_bonds(const DemSystem& s, const BondSet& bonds);
+
 // Checkpoint fields `<prefix>bonds` (2 ids per bond) for restarts.
 void put_bonds(Checkpoint& ck, const std::string& prefix, const BondSet& b);
 BondSet get_bonds(const Checkpoint& ck, const std::string& prefix);

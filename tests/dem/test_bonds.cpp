@@ -2,13 +2,17 @@
 // broken bond, a pack at zero strain none, grains cut away take their bonds out of the
 // count, and the bond set survives a checkpoint.
 #include "dem/bonds.hpp"
+#include "dem/damage_band.hpp"
 #include "core/checkpoint.hpp"
 #include "dem_test_util.hpp"
 
 #include <doctest/doctest.h>
 TEST_SUITE_BEGIN("unit");
 
+#include <cmath>
 #include <filesystem>
+#include <numbers>
+#include <random>
 #include <string>
 #include <unistd.h>
 
@@ -101,6 +105,55 @@ TEST_CASE("bonds: the bond set round-trips through a checkpoint, and a damaged o
   odd.put("ucs/bonds", std::vector<std::int64_t>{1, 2, 3});
   CHECK_THROWS_AS(get_bonds(odd, "ucs/"), InputError);
   std::filesystem::remove(f);
+}
+
+namespace {
+// Grain centres filling a cylinder of radius 11 mm and height 40 mm (ucs_small's core).
+std::vector<Vec3> cylinder_cloud(std::size_t n) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Vec3> x;
+  while (x.size() < n) {
+    const Vec3 p(11e-3 * u(rng), 11e-3 * u(rng), 20e-3 + 20e-3 * u(rng));
+    if (std::hypot(p.x(), p.y()) <= 11e-3) x.push_back(p);
+  }
+  return x;
+}
+}  // namespace
+
+TEST_CASE("damage band: a tilted slab, a vertical split and diffuse damage are told apart") {
+  const std::vector<Vec3> x = cylinder_cloud(6000);
+  const Vec3 axis = Vec3::UnitZ(), centre(0, 0, 20e-3);
+  auto slab = [&](double inclination_deg, double width) {
+    const double a = inclination_deg * std::numbers::pi / 180;
+    const Vec3 n(std::sin(a), 0, std::cos(a));  // the plane's normal, at `a` from the axis
+    std::vector<double> d(x.size(), 0.1);       // light damage everywhere, below the threshold
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (std::fabs(n.dot(x[i] - centre)) < 0.5 * width) d[i] = 0.8;
+    return d;
+  };
+  const DamageBand shear = damage_band(x, slab(60, 4e-3), axis, 0.5);
+  CHECK(shear.inclination_deg == doctest::Approx(60).epsilon(0.05));
+  CHECK(shear.planarity > 0.6);
+  CHECK(shear.thickness_m == doctest::Approx(4e-3).epsilon(0.15));
+  const DamageBand split = damage_band(x, slab(90, 4e-3), axis, 0.5);
+  CHECK(split.inclination_deg == doctest::Approx(90).epsilon(0.05));
+  CHECK(split.planarity > 0.6);
+  const DamageBand flat = damage_band(x, slab(0, 4e-3), axis, 0.5);
+  CHECK(flat.inclination_deg < 4);
+  // Damage spread like the sample (every grain, or a random half) has no thin direction.
+  const DamageBand everywhere = damage_band(x, std::vector<double>(x.size(), 0.6), axis, 0.5);
+  CHECK(everywhere.damaged_grains == static_cast<Index>(x.size()));
+  CHECK(everywhere.planarity < 0.05);
+  std::vector<double> half(x.size(), 0.0);
+  for (std::size_t i = 0; i < x.size(); i += 2) half[i] = 1.0;
+  CHECK(damage_band(x, half, axis, 0.5).planarity < 0.15);
+  // Too few damaged grains: nothing is claimed.
+  std::vector<double> three(x.size(), 0.0);
+  three[0] = three[1] = three[2] = 1.0;
+  const DamageBand none = damage_band(x, three, axis, 0.5);
+  CHECK(none.damaged_grains == 3);
+  CHECK(none.planarity == 0);
 }
 
 TEST_SUITE_END();
