@@ -7,6 +7,8 @@ add_custom_target(softsand_version
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
   COMMENT "git commit for --version")
 
+add_subdirectory(studies)
+
 add_library(softsand_app STATIC
   cli.cpp
   dem_case.cpp
@@ -35,7 +37,7 @@ add_library(softsand_app STATIC
 )
 add_dependencies(softsand_app softsand_version)
 target_compile_definitions(softsand_app PRIVATE SOFTSAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(softsand_app PUBLIC softsand_coupling softsand_dem softsand_lbm softsand_core
+target_link_libraries(softsand_app PUBLIC softsand_studies softsand_coupling softsand_dem softsand_lbm softsand_core
   PRIVATE softsand_flags yaml-cpp)
 
 add_executable(softsand main.cpp)

@@ -1,9 +1,9 @@
 #include "apps/bench.hpp"
 
 #include "core/error.hpp"
-#include "coupling/bench_coupled.hpp"
-#include "dem/bench_dem.hpp"
-#include "lbm/bench_lbm.hpp"
+#include "apps/studies/bench_coupled.hpp"
+#include "apps/studies/bench_dem.hpp"
+#include "apps/studies/bench_lbm.hpp"
 
 #include <array>
 #include <cstdio>

@@ -4,17 +4,17 @@
 
 #include "apps/plot.hpp"
 #include "apps/text_format.hpp"
-#include "coupling/ten_cate_reference.hpp"
+#include "apps/studies/ten_cate_reference.hpp"
 #include "core/error.hpp"
 #include "core/fileio.hpp"
 #include "core/json_output.hpp"
 #include "dem/contact_model.hpp"
-#include "dem/collision_recorder.hpp"
+#include "apps/studies/collision_recorder.hpp"
 #include "dem/dem_system.hpp"
 #include "dem/time_step.hpp"
 #include "lbm/fields.hpp"
 #include "lbm/solver.hpp"
-#include "lbm/taylor_green.hpp"
+#include "apps/studies/taylor_green.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -4,7 +4,7 @@
 // turns the results into rows. See verify.hpp.
 #include "apps/verify.hpp"
 
-#include "coupling/verify_coupled.hpp"
+#include "apps/studies/verify_coupled.hpp"
 #include "lbm/collision_table.hpp"
 
 #include <chrono>

@@ -4,8 +4,6 @@ add_library(softsand_coupling STATIC
   particle_map.cpp
   subcycling.cpp
   coupled_system.cpp
-  verify_coupled.cpp
-  bench_coupled.cpp
   fracture_area.cpp
   fracture_pattern.cpp
 )

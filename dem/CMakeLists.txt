@@ -1,6 +1,5 @@
 # The discrete element method: particles, contacts, walls, integrator, measurements.
 add_library(softsand_dem STATIC
-  bench_dem.cpp
   bonds.cpp
   contact_law.cpp
   dem_system.cpp

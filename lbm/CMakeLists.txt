@@ -6,8 +6,6 @@ add_library(softsand_lbm STATIC
   units.cpp
   stability.cpp
   fields.cpp
-  taylor_green.cpp
   flux.cpp
-  bench_lbm.cpp
 )
 target_link_libraries(softsand_lbm PUBLIC softsand_core PRIVATE softsand_flags)

@@ -6,11 +6,11 @@ softsand_add_test_exe(test_coupling
   test_particle_map.cpp
   test_verify.cpp
 )
-target_link_libraries(test_coupling PRIVATE softsand_coupling)
+target_link_libraries(test_coupling PRIVATE softsand_coupling softsand_studies)
 
 # Not a test: the verify-level studies by hand until `softsand verify` exists.
 add_executable(verify_coupled_run verify_coupled_run.cpp)
-target_link_libraries(verify_coupled_run PRIVATE softsand_coupling softsand_flags)
+target_link_libraries(verify_coupled_run PRIVATE softsand_studies softsand_flags)
 
 # The paper's fracture-area measurement (coupling/fracture_area.hpp); reads its PNG back.
 softsand_add_test_exe(test_fracture_area test_fracture_area.cpp test_fracture_pattern.cpp)

@@ -11,7 +11,7 @@ TEST_SUITE_BEGIN("unit");
 #include <numbers>
 #include <tbb/global_control.h>
 
-#include "coupling/verify_coupled.hpp"
+#include "apps/studies/verify_coupled.hpp"
 #include "coupling_test_util.hpp"
 #include "lbm/solver.hpp"
 

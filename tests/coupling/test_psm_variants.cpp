@@ -14,7 +14,7 @@ TEST_SUITE_BEGIN("unit");
 
 #include "coupling/psm_solid_collision.hpp"
 #include "coupling/solid_fraction.hpp"
-#include "coupling/verify_coupled.hpp"
+#include "apps/studies/verify_coupled.hpp"
 #include "coupling_test_util.hpp"
 #include "lbm/cell.hpp"
 

@@ -5,7 +5,7 @@ TEST_SUITE_BEGIN("unit");
 
 #include <cstdio>
 
-#include "coupling/verify_coupled.hpp"
+#include "apps/studies/verify_coupled.hpp"
 
 using namespace softsand::coupling;
 

@@ -9,8 +9,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "coupling/bench_coupled.hpp"
-#include "coupling/verify_coupled.hpp"
+#include "apps/studies/bench_coupled.hpp"
+#include "apps/studies/verify_coupled.hpp"
 
 using namespace softsand;
 using namespace softsand::coupling;

@@ -8,8 +8,8 @@ softsand_add_test_exe(test_dem
   test_time_step.cpp
   test_bonds.cpp
 )
-target_link_libraries(test_dem PRIVATE softsand_dem)
+target_link_libraries(test_dem PRIVATE softsand_dem softsand_studies)
 
 # Manual benchmark driver (not registered with ctest).
 add_executable(bench_dem_manual bench_dem_main.cpp)
-target_link_libraries(bench_dem_manual PRIVATE softsand_dem softsand_flags)
+target_link_libraries(bench_dem_manual PRIVATE softsand_studies softsand_flags)

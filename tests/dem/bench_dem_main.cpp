@@ -2,7 +2,7 @@
 //   bench_dem_manual [particles] [data_file] [growth_steps] [growth_friction] [warmup] [timed] [threads]
 // threads: the thread counts to time, e.g. "1" or "12" (one digit each; default "12").
 // A short run (e.g. warmup 0, timed 300, threads 1) is what callgrind profiles.
-#include "dem/bench_dem.hpp"
+#include "apps/studies/bench_dem.hpp"
 
 #include <cstdio>
 #include <cstdlib>

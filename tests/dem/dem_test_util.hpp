@@ -1,6 +1,6 @@
 #pragma once
 // Shared helpers of the DEM tests: the LIGGGHTS reference numbers and small scenes.
-#include "dem/collision_recorder.hpp"
+#include "apps/studies/collision_recorder.hpp"
 #include "dem/dem_system.hpp"
 #include "dem/insertion.hpp"
 #include "core/rng.hpp"

@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "lbm/bench_lbm.hpp"
+#include "apps/studies/bench_lbm.hpp"
 
 int main(int argc, char** argv) {
   const int threads = argc > 1 ? std::atoi(argv[1]) : 1;

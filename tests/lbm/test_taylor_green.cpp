@@ -13,7 +13,7 @@ TEST_SUITE_BEGIN("unit");
 #include "core/error.hpp"
 #include "lbm/fields.hpp"
 #include "lbm/solver.hpp"
-#include "lbm/taylor_green.hpp"
+#include "apps/studies/taylor_green.hpp"
 
 using namespace softsand;
 using namespace softsand::lbm;

@@ -1,4 +1,4 @@
-#include "coupling/bench_coupled.hpp"
+#include "apps/studies/bench_coupled.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -9,7 +9,7 @@
 #include <tbb/info.h>
 
 #include "coupling/coupled_system.hpp"
-#include "coupling/packing.hpp"
+#include "apps/studies/packing.hpp"
 #include "lbm/solver.hpp"
 
 namespace softsand::coupling {

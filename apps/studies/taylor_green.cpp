@@ -1,4 +1,4 @@
-#include "lbm/taylor_green.hpp"
+#include "apps/studies/taylor_green.hpp"
 
 #include "lbm/fields.hpp"
 #include "lbm/solver.hpp"

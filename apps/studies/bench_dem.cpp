@@ -1,4 +1,4 @@
-#include "dem/bench_dem.hpp"
+#include "apps/studies/bench_dem.hpp"
 
 #include "core/error.hpp"
 #include "dem/insertion.hpp"

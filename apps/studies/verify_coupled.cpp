@@ -1,4 +1,4 @@
-#include "coupling/verify_coupled.hpp"
+#include "apps/studies/verify_coupled.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -234,7 +234,7 @@ StiffCaseReport stiff_case(const StiffCaseInput& in) {
 
 }  // namespace softsand::coupling
 
-#include "coupling/packing.hpp"
+#include "apps/studies/packing.hpp"
 
 namespace softsand::coupling {
 
@@ -309,7 +309,7 @@ PermeabilityResult packing_permeability(const PermeabilityInput& in) {
 
 }  // namespace softsand::coupling
 
-#include "coupling/ten_cate_reference.hpp"
+#include "apps/studies/ten_cate_reference.hpp"
 
 namespace softsand::coupling {
 

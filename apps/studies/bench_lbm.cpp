@@ -1,4 +1,4 @@
-#include "lbm/bench_lbm.hpp"
+#include "apps/studies/bench_lbm.hpp"
 
 #include <sys/mman.h>
 #include <tbb/global_control.h>
