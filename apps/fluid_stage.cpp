@@ -1,5 +1,6 @@
 #include "apps/fluid_stage.hpp"
 
+#include "apps/case_words.hpp"
 #include "core/error.hpp"
 #include "lbm/flux.hpp"
 
@@ -89,13 +90,13 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
   t << "fluid: rho " << spec.density << " kg/m^3, mu " << spec.viscosity << " Pa s (nu " << units.nu()
     << " m^2/s), lattice " << size.nx << " x " << size.ny << " x " << size.nz << " = " << double(size.cells())
     << " cells, dx " << spec.dx << " m\n";
-  t << plan.stability.text();
+  t << plan.stability.text(collision_key_words);
   t << plan.subcycling.text;
   t << "fluid memory: " << double(plan.memory_bytes) / 1048576.0 << " MiB during the steps (lattice "
     << double(lbm::memory_estimate(size)) / 1048576.0 << " MiB, coupling tables " << tables / 1048576.0
     << " MiB), peak " << double(plan.peak_memory_bytes) / 1048576.0 << " MiB while a checkpoint is written\n";
   plan.text = t.str();
-  lbm::enforce(plan.stability, spec.stability);
+  lbm::enforce(plan.stability, spec.stability, collision_key_words);
   return plan;
 }
 

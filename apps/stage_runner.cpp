@@ -1,5 +1,6 @@
 #include "apps/stage_runner.hpp"
 
+#include "apps/case_words.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/signals.hpp"
@@ -20,9 +21,13 @@ std::string run_stage_loop(const std::string& stage, Index& n, bool resuming, St
   while (reason.empty()) {
     stepper.before_step();
     for (Recorder* r : recorders) r->before_step(n + 1);
-    stepper.step();
-    ++n;
-    stepper.after_step(n);
+    try {
+      stepper.step();
+      ++n;
+      stepper.after_step(n);
+    } catch (const InstabilityError&) {
+      rethrow_in_case_words();  // the libraries' watchdogs name no case key
+    }
     const StepInfo info{n, stepper.time(), stepper.step_size()};
     for (Recorder* r : recorders) r->after_step(info);
     for (EndCriterion* e : ends) {

@@ -401,10 +401,10 @@ void DemSystem::rebuild() {
   for (std::size_t i = 0; i < n; ++i) {
     Vec3& x = store_.x[i];
     if (!x.allFinite())
-      throw InstabilityError("dem: step " + std::to_string(step_) + ": particle " + std::to_string(store_.id[i]) +
-                             " has a non-finite position. Likely cause: the time step is too large for the "
-                             "contact stiffness and damping. Remedy: reduce dt (see the stability limit of "
-                             "`softsand check`).");
+      throw WatchdogError("dem: step " + std::to_string(step_) + ": particle " + std::to_string(store_.id[i]) +
+                          " has a non-finite position. Likely cause: the time step is too large for the "
+                          "contact stiffness and damping. Remedy: reduce dt below the stability limit "
+                          "(recommend_time_step() gives it).");
     for (int a = 0; a < 3; ++a) {
       if (domain_.periodic[a]) {
         if (x[a] < domain_.lo[a] || x[a] >= domain_.hi[a]) {
@@ -777,8 +777,8 @@ void DemSystem::watchdog() {
         << settings_.watchdog_every << " steps; now " << km.ke << " J, fastest particle " << 100 * km.ratio
         << "% of its radius per step). Likely cause: the time step dt = " << dt
         << " s is above the stability limit of the damped multi-contact system. Remedy: reduce dt "
-           "(recommend_time_step() / `softsand check`).";
-      throw InstabilityError(m.str());
+           "(recommend_time_step() gives the limit).";
+      throw WatchdogError(m.str());
     }
   }
   for (std::size_t blk = 0; blk < nb; ++blk) {
@@ -799,9 +799,9 @@ void DemSystem::watchdog() {
     m << ". Likely cause: the time step dt = " << dt
       << " s is too large for the contact stiffness and damping of a dense pack (the explicit stability limit "
          "falls with coordination number and damping), or walls/servos compress too fast. Remedy: reduce dt "
-         "(recommend_time_step() / `softsand check` give the limit), lower wall speeds or the servo gain, or check "
+         "(recommend_time_step() gives the limit), lower wall speeds or the servo gain, or check "
          "Young's modulus and restitution.";
-    throw InstabilityError(m.str());
+    throw WatchdogError(m.str());
   }
 }
 

@@ -13,7 +13,8 @@
 // cohesion (all Ch = 0) or without walls runs none of their code.
 //
 // Errors: InputError for bad input (particle outside the domain, radius <= 0, ...),
-// InstabilityError from the watchdog (non-finite values, runaway overlap or motion).
+// WatchdogError (an InstabilityError) from the watchdog (non-finite values, runaway overlap
+// or motion).
 #include "core/types.hpp"
 #include "dem/contact_law.hpp"
 #include "dem/domain.hpp"
@@ -22,6 +23,8 @@
 #include "dem/region.hpp"
 #include "dem/wall.hpp"
 
+#include "core/error.hpp"
+
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -29,6 +32,13 @@
 #include <vector>
 
 namespace softsand::dem {
+
+// What the watchdog throws (a non-finite or runaway particle): an InstabilityError whose
+// remedy is a time step below the limit of recommend_time_step().
+class WatchdogError : public InstabilityError {
+ public:
+  using InstabilityError::InstabilityError;
+};
 
 struct DemSettings {
   ContactLaw contact;              // the slots of the contact law (dem/contact_law.hpp); fixed for a system

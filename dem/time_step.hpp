@@ -54,7 +54,7 @@ struct TimeStepReport {
   // damping ratios of the normal and tangential-rotational branches, the normal law.
   Real coordination = 0, overlap_ratio = 0, zeta_normal = 0, zeta_tangential = 0;
   std::string normal_law;
-  std::string text;           // human-readable breakdown (for `softsand check`)
+  std::string text;           // human-readable breakdown (for a program's report of the setup)
 };
 
 // From the material table and the radius range (every particle type is considered).

@@ -90,16 +90,20 @@ WatchdogReport Solver::scan() const {
   if (params_.tau - 0.5 < 0.01 && !collision_info(params_.kind).damps_ghost_modes) {
     m << "tau = " << params_.tau << " is close to 1/2 (lattice viscosity " << nu << ") and the "
       << to_string(params_.kind)
-      << " operator does not damp its ghost modes there; use collision: " << ghost_damping_collision().name
-      << ", a larger tau (larger dt at fixed dx, or coarser dx), or a lower driving pressure";
+      << " operator does not damp its ghost modes there; use the " << ghost_damping_collision().name
+      << " operator, a larger tau (larger dt at fixed dx, or coarser dx), or a lower driving pressure";
+    rep.suggested_collision = ghost_damping_collision().kind;
   } else if (finite && rep.speed > 0.3) {
     m << "the flow reached Mach " << rep.speed / std::sqrt(cs2)
       << " (> 0.5 is not representable); reduce the time step dt (velocity in lattice units"
          " scales with dt/dx) or the driving pressure/force";
   } else {
     m << "under-resolved flow (tau = " << params_.tau << ", lattice viscosity " << nu
-      << "): the cell Reynolds number is too high; refine dx, increase tau, or use collision: "
-      << ghost_damping_collision().name;
+      << "): the cell Reynolds number is too high; refine dx, increase tau";
+    if (!collision_info(params_.kind).damps_ghost_modes) {
+      m << ", or use the " << ghost_damping_collision().name << " operator";
+      rep.suggested_collision = ghost_damping_collision().kind;
+    }
   }
   rep.message = m.str();
   return rep;
@@ -107,7 +111,7 @@ WatchdogReport Solver::scan() const {
 
 void Solver::check() const {
   const WatchdogReport rep = scan();
-  if (!rep.ok) throw InstabilityError(rep.message);
+  if (!rep.ok) throw WatchdogError(rep);
 }
 
 }  // namespace softsand::lbm

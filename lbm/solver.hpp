@@ -6,9 +6,11 @@
 // saturated cells) calls lbm::step(lattice, its_op, its_force) from stream_collide.hpp
 // directly on the same Lattice.
 #include <array>
+#include <optional>
 #include <string>
 #include <variant>
 
+#include "core/error.hpp"
 #include "lbm/collision_table.hpp"
 #include "lbm/lattice.hpp"
 
@@ -27,6 +29,19 @@ struct WatchdogReport {
   int i = -1, j = -1, k = -1;
   double rho = 1, speed = 0;
   std::string message;  // empty when ok
+  // An operator that would avoid this blow-up, when changing the operator is the remedy
+  // (the message names it too); a program adds how its input selects it.
+  std::optional<CollisionKind> suggested_collision;
+};
+
+// What the watchdog throws: an InstabilityError that keeps its report.
+class WatchdogError : public InstabilityError {
+ public:
+  explicit WatchdogError(WatchdogReport report) : InstabilityError(report.message), report_(std::move(report)) {}
+  const WatchdogReport& report() const { return report_; }
+
+ private:
+  WatchdogReport report_;
 };
 
 class Solver {
@@ -36,11 +51,11 @@ class Solver {
          WatchdogParams watchdog = {});
 
   // Runs `steps` steps, scanning every watchdog.interval steps and after the last one;
-  // throws InstabilityError (cell, step, likely cause) on a bad scan.
+  // throws WatchdogError (cell, step, likely cause) on a bad scan.
   void run(Index steps);
   void step();                    // one step, no scan
   WatchdogReport scan() const;    // the watchdog scan of the current state
-  void check() const;             // scan() and throw InstabilityError if not ok
+  void check() const;             // scan() and throw WatchdogError if not ok
 
   Index steps_done() const { return steps_; }
   void set_steps_done(Index s) { steps_ = s; }  // after restoring a checkpoint

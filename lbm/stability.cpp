@@ -12,13 +12,25 @@ double max_cell_reynolds(CollisionKind kind, double tau) {
   return collision_info(kind).max_cell_reynolds;
 }
 
+std::string operator_words(const std::vector<CollisionKind>& kinds) {
+  std::string s = "the ";
+  for (std::size_t i = 0; i < kinds.size(); ++i) s += std::string(i ? " or " : "") + to_string(kinds[i]);
+  return s + " operator";
+}
+
+std::string StabilityIssue::advice_text(OperatorWords words) const {
+  std::string s = advice;
+  if (!operators.empty()) s += (s.empty() ? "use " : ", or use ") + words(operators);
+  return s + advice_tail;
+}
+
 bool StabilityReport::has(Severity s) const {
   for (const auto& i : issues)
     if (i.severity == s) return true;
   return false;
 }
 
-std::string StabilityReport::text() const {
+std::string StabilityReport::text(OperatorWords words) const {
   std::ostringstream s;
   s << "LBM stability (" << to_string(collision) << "): dx = " << dx << " m, dt = " << dt
     << " s, tau = " << tau << ", lattice viscosity = " << nu_lattice << "\n"
@@ -28,7 +40,7 @@ std::string StabilityReport::text() const {
   if (issues.empty()) s << "  ok\n";
   for (const auto& i : issues) {
     s << "  " << (i.severity == Severity::warning ? "warning" : i.severity == Severity::error ? "error" : "fatal")
-      << ": " << i.problem << "\n    advice: " << i.advice << "\n";
+      << ": " << i.problem << "\n    advice: " << i.advice_text(words) << "\n";
   }
   return s.str();
 }
@@ -48,8 +60,9 @@ StabilityReport assess_stability(const LbmUnits& u, const StabilityInput& in) {
   r.mach = r.velocity_lattice / std::sqrt(cs2);
   r.cell_reynolds = r.velocity * u.dx() / u.nu();
 
-  auto add = [&](Severity sev, std::string p, std::string a) {
-    r.issues.push_back({sev, std::move(p), std::move(a)});
+  auto add = [&](Severity sev, std::string p, std::string a, std::vector<CollisionKind> ops = {},
+                 std::string tail = "") {
+    r.issues.push_back({sev, std::move(p), std::move(a), std::move(ops), std::move(tail)});
   };
   std::ostringstream p;
   if (!(r.tau > 0.5)) {
@@ -91,17 +104,18 @@ StabilityReport assess_stability(const LbmUnits& u, const StabilityInput& in) {
     std::ostringstream a;
     a << "refine dx to about " << re_max * u.nu() / r.velocity << " m (Re_cell = u dx / nu does"
       << " not depend on dt)";
-    if (!collision_info(in.collision).damps_ghost_modes) a << ", or use collision: " << ghost_damping_collision().name;
-    if (in.max_velocity <= 0) a << ", or give the expected speed if it is below the Bernoulli bound";
-    add(Severity::error, p.str(), a.str());
+    std::vector<CollisionKind> ops;
+    if (!collision_info(in.collision).damps_ghost_modes) ops.push_back(ghost_damping_collision().kind);
+    add(Severity::error, p.str(), a.str(), ops,
+        in.max_velocity <= 0 ? ", or give the expected speed if it is below the Bernoulli bound" : "");
   }
   if (const double weak = collision_info(in.collision).weak_ghost_damping_below; r.tau < weak) {
     p.str("");
     p << "tau = " << r.tau << " < " << weak << " with " << to_string(in.collision) << ": weakly damped ghost modes";
-    std::string others;
+    std::vector<CollisionKind> others;
     for (const CollisionInfo& c : collision_table)
-      if (c.weak_ghost_damping_below <= r.tau) others += std::string(others.empty() ? "" : " or ") + c.name;
-    add(Severity::warning, p.str(), "use collision: " + others);
+      if (c.weak_ghost_damping_below <= r.tau) others.push_back(c.kind);
+    add(Severity::warning, p.str(), "", others);
   }
   if (in.pressure_boundaries && r.tau < 0.55) {
     // tests/lbm "Hele-Shaw cell at tau = 0.51": only the regularized bulk with
@@ -116,25 +130,25 @@ StabilityReport assess_stability(const LbmUnits& u, const StabilityInput& in) {
       p.str("");
       p << "tau = " << r.tau << " < 0.55 with pressure boundaries and " << to_string(in.collision)
         << ": unstable in the low-tau Hele-Shaw test";
-      add(Severity::error, p.str(), std::string("use collision: ") + ghost_damping_collision().name);
+      add(Severity::error, p.str(), "", {ghost_damping_collision().kind});
     }
   }
   if (r.tau > 2.0) {
     p.str("");
     p << "tau = " << r.tau << " > 2: bounce-back walls slip by a tau-dependent amount"
       << (collision_info(in.collision).walls_in_place ? " (" + std::string(to_string(in.collision)) + " keeps them in place)" : "");
-    std::string keeps;
+    std::vector<CollisionKind> keeps;
     for (const CollisionInfo& c : collision_table)
-      if (c.walls_in_place) keeps += std::string(keeps.empty() ? "" : " or ") + c.name;
-    add(Severity::warning, p.str(), "reduce dt, or use collision: " + keeps + " (Lambda = 3/16)");
+      if (c.walls_in_place) keeps.push_back(c.kind);
+    add(Severity::warning, p.str(), "reduce dt", keeps, " (Lambda = 3/16)");
   }
   return r;
 }
 
-void enforce(const StabilityReport& report, StabilityPolicy policy) {
+void enforce(const StabilityReport& report, StabilityPolicy policy, OperatorWords words) {
   if (report.has(Severity::fatal) ||
       (policy == StabilityPolicy::refuse && report.has(Severity::error)))
-    throw InputError("the LBM setup is refused:\n" + report.text());
+    throw InputError("the LBM setup is refused:\n" + report.text(words));
 }
 
 }  // namespace softsand::lbm

@@ -26,10 +26,20 @@ enum class Severity {
   fatal,    // impossible (tau <= 1/2): always refused
 };
 
+// How a report names the operators it suggests. The library's words name the operators
+// ("the regularized operator"); a program passes its own (how its input selects them).
+using OperatorWords = std::string (*)(const std::vector<CollisionKind>& kinds);
+std::string operator_words(const std::vector<CollisionKind>& kinds);
+
 struct StabilityIssue {
   Severity severity;
   std::string problem;  // what is wrong, with the numbers
-  std::string advice;   // what to change
+  std::string advice;   // what to change, before the suggested operators
+  std::vector<CollisionKind> operators;  // operators that avoid the issue (may be none)
+  std::string advice_tail;               // what else to change, after them
+
+  // advice, then "or use <the operators>", then advice_tail.
+  std::string advice_text(OperatorWords words = operator_words) const;
 };
 
 struct StabilityReport {
@@ -44,7 +54,7 @@ struct StabilityReport {
   std::vector<StabilityIssue> issues;
 
   bool has(Severity s) const;
-  std::string text() const;     // a few lines for humans
+  std::string text(OperatorWords words = operator_words) const;  // a few lines for humans
 };
 
 StabilityReport assess_stability(const LbmUnits& units, const StabilityInput& in);
@@ -52,7 +62,7 @@ StabilityReport assess_stability(const LbmUnits& units, const StabilityInput& in
 enum class StabilityPolicy { refuse, warn };
 // Throws InputError with text() when the report has a fatal issue, or an error issue under
 // StabilityPolicy::refuse.
-void enforce(const StabilityReport& report, StabilityPolicy policy);
+void enforce(const StabilityReport& report, StabilityPolicy policy, OperatorWords words = operator_words);
 
 // Largest cell Reynolds number (u dx / nu) at which each operator stayed bounded in the
 // stiff test of tests/lbm (tau = 0.5 + 1e-4, 3-D Taylor-Green flow); used by the report.

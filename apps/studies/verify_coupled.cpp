@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "apps/case_words.hpp"
 #include "core/error.hpp"
 #include "coupling/coupled_system.hpp"
 
@@ -223,7 +224,7 @@ StiffCaseReport stiff_case(const StiffCaseInput& in) {
   t << "  verdict: " << (r.refused ? "REFUSED" : "accepted") << " with " << lbm::to_string(in.collision) << "\n";
   for (const auto& issue : st.issues)
     t << "  " << (issue.severity == lbm::Severity::warning ? "warning" : "error") << ": " << issue.problem
-      << "; " << issue.advice << "\n";
+      << "; " << issue.advice_text(app::collision_key_words) << "\n";
   t << "  needed for stability (Re_cell <= " << re_max << "): dx <= " << r.dx_for_stability << " m ("
     << in.diameter / r.dx_for_stability << " cells per diameter), or viscosity >= " << r.viscosity_for_stability
     << " Pa s at this dx; accuracy (Re_cell ~ 10) needs dx <= " << 10 * nu / r.velocity << " m or mu >= "

@@ -8,5 +8,5 @@ target_compile_definitions(test_apps PRIVATE SOFTSAND_EXE="$<TARGET_FILE:softsan
   SOFTSAND_SOURCE="${PROJECT_SOURCE_DIR}")
 
 # Unit tests of the stage runner and the loader's tables: no run of the executable.
-softsand_add_test_exe(test_stage_runner test_stage_runner.cpp)
+softsand_add_test_exe(test_stage_runner test_stage_runner.cpp test_case_words.cpp)
 target_link_libraries(test_stage_runner PRIVATE softsand_app)

@@ -7,6 +7,7 @@
 TEST_SUITE_BEGIN("unit");
 
 #include <cmath>
+#include <optional>
 #include <cstdio>
 #include <string>
 
@@ -57,6 +58,7 @@ struct StiffOutcome {
   double energy_ratio = 0; // E(end)/E(0) when bounded
   double max_speed = 0;    // max |u| at the end when bounded
   std::string message;
+  std::optional<CollisionKind> suggested;  // the watchdog's structured hint
 };
 
 // 3-D Taylor-Green vortex, 24^3 periodic, tau = 0.5 + 1e-4 (nu = 3.3e-5), cell Reynolds
@@ -83,6 +85,11 @@ StiffOutcome stiff_run(CollisionKind kind, double u0, int steps) {
     for (std::size_t c = 0; c < m.ux.size(); ++c)
       out.max_speed = std::max(
           out.max_speed, std::sqrt(m.ux[c] * m.ux[c] + m.uy[c] * m.uy[c] + m.uz[c] * m.uz[c]));
+  } catch (const WatchdogError& e) {
+    out.caught = true;
+    out.step = s.steps_done();
+    out.message = e.what();
+    out.suggested = e.report().suggested_collision;
   } catch (const InstabilityError& e) {
     out.caught = true;
     out.step = s.steps_done();
@@ -104,7 +111,8 @@ TEST_CASE("stiff: tau = 0.5 + 1e-4, Re_cell = 1500: only the regularized operato
     CHECK(o.caught);
     CHECK(o.message.find("cell (") != std::string::npos);
     CHECK(o.message.find("step") != std::string::npos);
-    CHECK(o.message.find("collision: regularized") != std::string::npos);
+    CHECK(o.message.find("the regularized operator") != std::string::npos);
+    CHECK(o.suggested == CollisionKind::regularized);
   }
   const StiffOutcome r = stiff_run(CollisionKind::regularized, u0, 2000);
   CHECK_FALSE(r.caught);
