@@ -4,6 +4,7 @@
 #include "core/error.hpp"
 #include "lbm/lattice.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <unistd.h>
 
@@ -25,14 +26,16 @@ std::string mib(double bytes) { return fmt("%.4g MiB", bytes / 1048576.0); }
 // and `run` share (check's stability report refused -1e300 Pa that run accepted).
 const Range kGaugeRange = Range::closed(-1e9, 1e9);
 
+// The case's words for lbm::Face, in its order.
 const std::vector<std::string> face_names = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
 
 FluidBoundarySpec read_boundary(ConfigNode b, const std::vector<std::string>& wall_names) {
   FluidBoundarySpec s;
   s.name = b.text("name", "name of the boundary (stages set its pressure by this name)");
-  s.kind = b.which_of({"no_slip", "pressure"}, "fluid boundary condition");
-  ConfigNode k = b.child(s.kind, "boundary condition parameters");
-  if (s.kind == "pressure") {
+  const std::string kind = b.which_of({"no_slip", "pressure"}, "fluid boundary condition");
+  s.kind = kind == "pressure" ? lbm::BoundaryKind::pressure : lbm::BoundaryKind::no_slip;
+  ConfigNode k = b.child(kind, "boundary condition parameters");
+  if (s.kind == lbm::BoundaryKind::pressure) {
     s.pressure = k.quantity("value", dim::pressure, 0.0, kGaugeRange, "gauge pressure held at the boundary");
     s.extrapolate_velocity =
         k.boolean("extrapolate_velocity", false,
@@ -42,7 +45,8 @@ FluidBoundarySpec read_boundary(ConfigNode b, const std::vector<std::string>& wa
     k.boolean("at_rest", true, "half-way bounce-back at rest");
   }
   k.finish();
-  s.faces = b.choice_list("faces", face_names, "faces of the lattice box that carry this boundary");
+  for (const std::string& f : b.choice_list("faces", face_names, "faces of the lattice box that carry this boundary"))
+    s.faces.push_back(lbm::Face(std::find(face_names.begin(), face_names.end(), f) - face_names.begin()));
   s.inside = read_optional_region(b, "inside", "cells whose centre lies inside this region");
   s.outside = read_optional_region(b, "outside", "cells whose centre lies outside this region");
   s.behind_walls = b.choice_list("behind_walls", wall_names,
@@ -198,7 +202,7 @@ FluidStageSpec read_fluid_stage(ConfigNode& stage, const std::optional<FluidSpec
   std::vector<std::string> names;
   if (fluid)
     for (const auto& b : fluid->boundaries)
-      if (b.kind == "pressure") names.push_back(b.name);
+      if (b.kind == lbm::BoundaryKind::pressure) names.push_back(b.name);
   for (ConfigNode p : stage.optional_list("pressures", "pressure boundaries set at the start of a fluid stage")) {
     PressureControl c;
     c.boundary = p.choice("boundary", names, "name of a pressure boundary of the fluid section");

@@ -9,6 +9,7 @@
 #include "coupling/psm_solid_collision.hpp"
 #include "coupling/solid_fraction.hpp"
 #include "lbm/collision_table.hpp"
+#include "lbm/lattice.hpp"
 #include "lbm/stability.hpp"
 #include "core/config.hpp"
 #include "core/types.hpp"
@@ -24,10 +25,10 @@ namespace softsand::app {
 // (or outside) a region. Later boundaries override earlier ones on shared cells.
 struct FluidBoundarySpec {
   std::string name;
-  std::string kind;             // no_slip, pressure
+  lbm::BoundaryKind kind = lbm::BoundaryKind::no_slip;  // no_slip or pressure, parsed once at input
   double pressure = 0;          // Pa, gauge (pressure boundaries)
   bool extrapolate_velocity = false;
-  std::vector<std::string> faces;    // x_min ... z_max
+  std::vector<lbm::Face> faces;      // x_min ... z_max
   std::optional<RegionSpec> inside;  // cells with centre inside
   std::optional<RegionSpec> outside; // cells with centre outside
   std::vector<std::string> behind_walls;  // cells behind any of these plane/rectangle

@@ -2,6 +2,7 @@
 
 #include "apps/case_words.hpp"
 #include "core/error.hpp"
+#include "coupling/wall_cells.hpp"
 #include "lbm/flux.hpp"
 
 #include <algorithm>
@@ -13,13 +14,6 @@
 namespace softsand::app {
 
 namespace {
-
-lbm::Face face(const std::string& s) {
-  static const std::map<std::string, lbm::Face> m = {{"x_min", lbm::Face::x_min}, {"x_max", lbm::Face::x_max},
-                                                     {"y_min", lbm::Face::y_min}, {"y_max", lbm::Face::y_max},
-                                                     {"z_min", lbm::Face::z_min}, {"z_max", lbm::Face::z_max}};
-  return m.at(s);
-}
 
 int substeps_for(const FluidSpec& spec, double dt_lbm, double dem_dt) {
   if (spec.dem_substeps > 0) return spec.dem_substeps;
@@ -36,7 +30,7 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
   std::vector<double> p = stage_pressures;
   bool extrapolated = false, open = false;
   for (const FluidBoundarySpec& b : spec.boundaries)
-    if (b.kind == "pressure") {
+    if (b.kind == lbm::BoundaryKind::pressure) {
       p.push_back(b.pressure);
       open = true;
       extrapolated = extrapolated || b.extrapolate_velocity;
@@ -121,16 +115,16 @@ FluidStage::FluidStage(const FluidSpec& spec, const FluidPlan& plan, dem::DemSys
   for (const FluidBoundarySpec& b : spec.boundaries) {
     lbm::BoundaryCondition bc;
     bc.name = b.name;
-    bc.kind = b.kind == "pressure" ? lbm::BoundaryKind::pressure : lbm::BoundaryKind::no_slip;
+    bc.kind = b.kind;
     bc.rho = plan.units.pressure_to_density(b.pressure);
     bc.extrapolate_velocity = b.extrapolate_velocity;
     const lbm::Flag id = lat.add_boundary(bc);
     ids_[b.name] = id;
-    if (b.kind == "pressure") {
+    if (b.kind == lbm::BoundaryKind::pressure) {
       pressure_names_.push_back(b.name);
       pressure_[b.name] = b.pressure;
     }
-    for (const std::string& f : b.faces) lat.set_face(face(f), id);
+    for (const lbm::Face f : b.faces) lat.set_face(f, id);
     if (b.inside) {
       const dem::Region r = b.inside->build();
       lat.mark(id, [&](int i, int j, int k) { return r.contains(centre(i, j, k)); });
@@ -142,18 +136,12 @@ FluidStage::FluidStage(const FluidSpec& spec, const FluidPlan& plan, dem::DemSys
     std::vector<const dem::Wall*> planes;
     for (const std::string& name : b.behind_walls)
       for (const dem::Wall* w : walls(name)) {
-        if (w->shape == dem::WallShape::cylinder)
+        if (!coupling::has_back_side(*w))
           throw InputError("fluid boundary '" + b.name + "': behind_walls needs plane, rectangle or octagon walls; '" +
                            name + "' is a cylinder (use an inside/outside region)");
         planes.push_back(w);
       }
-    if (!planes.empty())
-      lat.mark(id, [&](int i, int j, int k) {
-        const Vec3 c = centre(i, j, k);
-        for (const dem::Wall* w : planes)
-          if ((c - w->origin).dot(w->normal) < 0) return true;
-        return false;
-      });
+    coupling::mark_behind_walls(lat, id, spec.lo, dx, planes);
   }
   sys_->geometry_changed();
   lat.set_equilibrium(1.0, {0, 0, 0});

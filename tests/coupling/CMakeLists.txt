@@ -5,6 +5,7 @@ softsand_add_test_exe(test_coupling
   test_psm_variants.cpp
   test_particle_map.cpp
   test_verify.cpp
+  test_wall_cells.cpp
 )
 target_link_libraries(test_coupling PRIVATE softsand_coupling softsand_studies)
 
