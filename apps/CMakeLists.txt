@@ -31,6 +31,9 @@ add_library(softsand_app STATIC
   sweep_common.cpp
   sweep_heleshaw.cpp
   verify.cpp
+  verify_scenes.cpp
+  verify_statistics.cpp
+  verify_writers.cpp
   verify_stability.cpp
   verify_coupled_studies.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp

@@ -1,10 +1,11 @@
 // `softsand verify`: the coupled LBM-DEM studies (drag on a simple cubic array, Kozeny-Carman
 // permeability, ten Cate settling, the stiff 0.1 cP case), as verify benchmarks. The scenes
-// themselves are coupling/verify_coupled.hpp; this file only chooses the resolutions and
+// themselves are apps/studies/verify_coupled.hpp; this file only chooses the resolutions and
 // turns the results into rows. See verify.hpp.
 #include "apps/verify.hpp"
 
 #include "apps/studies/verify_coupled.hpp"
+#include "apps/text_format.hpp"
 #include "lbm/collision_table.hpp"
 
 #include <chrono>
@@ -14,16 +15,6 @@
 
 namespace softsand::app::verify {
 
-namespace {
-
-std::string fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
-}  // namespace
-
 std::vector<Benchmark> coupled_drag(bool quick) {
   const std::vector<double> cs = quick ? std::vector<double>{0.125, 0.216, 0.343}
                                        : std::vector<double>{0.064, 0.125, 0.216, 0.343};
@@ -31,7 +22,7 @@ std::vector<Benchmark> coupled_drag(bool quick) {
   std::vector<Benchmark> out;
   for (double c : cs) {
     Benchmark b;
-    b.name = "coupled_drag_c" + fixed(c, 3);
+    b.name = "coupled_drag_c" + fmt("%.3f", c);
     b.parameter = "resolution";
     {
       std::ostringstream r;

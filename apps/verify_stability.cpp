@@ -18,6 +18,7 @@
 // run more than 10% off its reference (and nothing worse) is flagged `inaccurate` only.
 #include "apps/verify.hpp"
 
+#include "apps/text_format.hpp"
 #include "core/error.hpp"
 #include "dem/dem_system.hpp"
 #include "dem/measure.hpp"
@@ -45,11 +46,8 @@ constexpr double kRho = 2650.0;
 constexpr double kNu = 0.15;
 constexpr double kWrong = 0.10;  // 10%: accuracy and energy-gain thresholds
 
-std::string g(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
+// Numbers in the case names and causes: printf's %g.
+std::string g(double v) { return fmt("%g", v); }
 
 dem::MaterialTable material(double young, double e, double ch) {
   dem::Material m;
