@@ -7,10 +7,12 @@ TEST_SUITE_BEGIN("unit");
 
 #include <tbb/global_control.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <vector>
 
 #include "core/error.hpp"
 #include "lbm/fields.hpp"
@@ -60,6 +62,73 @@ std::vector<double> run_scene(CollisionKind kind, int threads, int steps) {
 }
 
 }  // namespace
+
+namespace {
+
+// An independent reference for the in-place kernels: plain two-array pull streaming and
+// BGK collision on a periodic box, written from the textbook update, not from lbm/'s code.
+// f[q][c] holds the post-collision populations f*_q of interior cell c = i + N (j + N k).
+std::vector<std::vector<double>> reference_bgk_steps(std::vector<std::vector<double>> f, int N, double tau,
+                                                     int steps) {
+  const auto cell = [N](int i, int j, int k) {
+    const auto wrap = [N](int a) { return (a % N + N) % N; };
+    return std::size_t(wrap(i) + N * (wrap(j) + N * wrap(k)));
+  };
+  std::vector<std::vector<double>> in(Q, std::vector<double>(f[0].size()));
+  for (int s = 0; s < steps; ++s) {
+    for (int q = 0; q < Q; ++q)  // stream: f_q(x) = f*_q(x - c_q)
+      for (int k = 0; k < N; ++k)
+        for (int j = 0; j < N; ++j)
+          for (int i = 0; i < N; ++i) in[q][cell(i, j, k)] = f[q][cell(i - cx[q], j - cy[q], k - cz[q])];
+    for (std::size_t c = 0; c < in[0].size(); ++c) {  // collide: f* = f - (f - f_eq) / tau
+      double rho = 0, jx = 0, jy = 0, jz = 0;
+      for (int q = 0; q < Q; ++q) rho += in[q][c], jx += cx[q] * in[q][c], jy += cy[q] * in[q][c], jz += cz[q] * in[q][c];
+      const double ux = jx / rho, uy = jy / rho, uz = jz / rho, uu = ux * ux + uy * uy + uz * uz;
+      for (int q = 0; q < Q; ++q) {
+        const double cu = cx[q] * ux + cy[q] * uy + cz[q] * uz;
+        const double feq = w[q] * rho * (1 + 3 * cu + 4.5 * cu * cu - 1.5 * uu);
+        f[q][c] = in[q][c] - (in[q][c] - feq) / tau;
+      }
+    }
+  }
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("the in-place kernel matches a plain two-array stream-then-collide (BGK, periodic)") {
+  const int N = 11;  // odd and not a multiple of 8: rows with padding, wrap-around on every face
+  const double tau = 0.8;
+  Lattice lat({N, N, N});
+  lat.set_equilibrium([&](int i, int, int k) { return 1.0 + 0.01 * std::sin(2 * M_PI * (i + 2 * k) / N); },
+                      [&](int i, int j, int k) {
+                        return std::array<double, 3>{0.03 * std::sin(2 * M_PI * j / N), -0.02 * std::cos(2 * M_PI * k / N),
+                                                     0.025 * std::sin(2 * M_PI * (i + j) / N)};
+                      });
+  std::vector<std::vector<double>> f(Q, std::vector<double>(std::size_t(N) * N * N));
+  auto read = [&](std::vector<std::vector<double>>& out) {
+    for (int k = 0; k < N; ++k)
+      for (int j = 0; j < N; ++j)
+        for (int i = 0; i < N; ++i)
+          for (int q = 0; q < Q; ++q)
+            out[q][std::size_t(i + N * (j + N * k))] = lat.population(q, lat.index(i, j, k));
+  };
+  read(f);
+  const int steps = 13;  // odd: ends in the other parity of the AA pattern than it started
+  const auto ref = reference_bgk_steps(f, N, tau, steps);
+  Solver s(lat, {CollisionKind::bgk, tau});
+  for (int n = 0; n < steps; ++n) s.step();
+  read(f);
+  double diff = 0, moved = 0;
+  for (int q = 0; q < Q; ++q)
+    for (std::size_t c = 0; c < f[q].size(); ++c) {
+      diff = std::max(diff, std::abs(f[q][c] - ref[q][c]));
+      moved = std::max(moved, std::abs(ref[q][c] - f[q][(c + 1) % f[q].size()]));
+    }
+  INFO("largest difference ", diff);
+  CHECK(diff <= 1e-14);   // round-off of a different summation order only
+  CHECK(moved > 1e-4);    // the comparison is sensitive: neighbouring cells differ by far more
+}
 
 TEST_CASE("results are bitwise identical on 1 and 2 threads") {
   for (auto kind : {CollisionKind::bgk, CollisionKind::trt, CollisionKind::regularized}) {
