@@ -1,4 +1,4 @@
-# Resolved LBM-DEM coupling with partially saturated cells (issue: coupling).
+# Resolved LBM-DEM coupling with partially saturated cells.
 add_library(softsand_coupling STATIC
   solid_fraction.cpp
   particle_map.cpp

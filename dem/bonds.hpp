@@ -1,6 +1,6 @@
 #pragma once
-// The cemented bonds of a sample and how many of them the loading has broken (issue 17:
-// "how the samples fail"). A bond is a particle-particle contact present when cementation
+// The cemented bonds of a sample and how many of them the loading has broken (how the
+// samples fail). A bond is a particle-particle contact present when cementation
 // ends; it is broken while its two grains no longer touch (overlap <= 0). The simplified
 // JKR cohesion of LIGGGHTS acts only between touching grains and keeps no memory, so a bond
 // that closes again carries its cohesion again, and counts as intact again here: the measure

@@ -83,9 +83,9 @@ double fit_radius_offset(DragCase c, double tolerance = 1e-3);
 
 namespace softsand::coupling {
 
-// The stiff, extreme case of issue 7: the paper's fluid (water density, 0.1 cP) at 6 cells
-// per mean grain diameter with a Hele-Shaw injection pressure of a few kPa, in acoustic
-// scaling: dt is chosen so that the Bernoulli speed sqrt(2 dp / rho) sits at a target Mach
+// The stiff, extreme case of the paper's fluid-driven fracture: its fluid (water density,
+// 0.1 cP) at 6 cells per mean grain diameter with a Hele-Shaw injection pressure of a few
+// kPa, in acoustic scaling: dt is chosen so that the Bernoulli speed sqrt(2 dp / rho) sits at a target Mach
 // number, which puts tau within ~1e-4 of 1/2. The verdict comes from the LBM stability
 // report (lbm/stability.hpp) plus the PSM's own limit: the Noble-Torczynski B(eps, tau)
 // goes to 0 in every partially covered cell as tau -> 1/2 (B(0.5) = tau - 1/2 for
@@ -93,7 +93,7 @@ namespace softsand::coupling {
 struct StiffCaseInput {
   double density = 1000;            // kg/m^3
   double viscosity = 1e-4;          // Pa s (0.1 cP, as the paper states)
-  double diameter = 1.15e-3;        // m, mean grain diameter (issue 7's reading of the paper)
+  double diameter = 1.15e-3;        // m, mean grain diameter (as read from the paper's grain size distribution)
   double cells_per_diameter = 6;
   double pressure = 3000;           // Pa, inlet gauge pressure
   double mach = 0.1;                // target Mach number of the Bernoulli speed

@@ -9,7 +9,8 @@ softsand_add_test_exe(test_coupling
 )
 target_link_libraries(test_coupling PRIVATE softsand_coupling softsand_studies)
 
-# Not a test: the verify-level studies by hand until `softsand verify` exists.
+# Not a test: the PSM studies by hand with choices `softsand verify` does not offer (the
+# variants, the radius-offset fit, one drag run for callgrind; docs/verify/psm_variants.md).
 add_executable(verify_coupled_run verify_coupled_run.cpp)
 target_link_libraries(verify_coupled_run PRIVATE softsand_studies softsand_flags)
 

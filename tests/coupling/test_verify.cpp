@@ -19,7 +19,7 @@ TEST_CASE("stiff case: the paper's 0.1 cP fluid at 6 cells per diameter and 3 kP
   CHECK(r.b_half < 1e-4);
   CHECK(r.text.find("cell Reynolds") != std::string::npos);
   CHECK(r.dx_for_stability < r.dx);
-  // The documented change of fluid (issue 7): a viscosity that passes at this dx.
+  // The documented change of fluid (docs/heleshaw/results.md, "The fluid"): a viscosity that passes at this dx.
   StiffCaseInput in;
   in.viscosity = 1.2 * r.viscosity_for_stability;
   const StiffCaseReport ok = stiff_case(in);

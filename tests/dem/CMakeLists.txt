@@ -10,6 +10,7 @@ softsand_add_test_exe(test_dem
 )
 target_link_libraries(test_dem PRIVATE softsand_dem softsand_studies)
 
-# Manual benchmark driver (not registered with ctest).
+# Manual benchmark driver (not registered with ctest): `softsand bench dem` with the particle
+# count, data file, step counts and thread count chosen (dem/README.md's profile recipe).
 add_executable(bench_dem_manual bench_dem_main.cpp)
 target_link_libraries(bench_dem_manual PRIVATE softsand_studies softsand_flags)

@@ -9,7 +9,3 @@ softsand_add_test_exe(test_lbm
   test_collision_table.cpp
 )
 target_link_libraries(test_lbm PRIVATE softsand_lbm softsand_studies)
-
-# Not a test: runs the LBM benchmark by hand until `softsand bench lbm` exists.
-add_executable(bench_lbm_run bench_lbm_run.cpp)
-target_link_libraries(bench_lbm_run PRIVATE softsand_studies softsand_flags)
