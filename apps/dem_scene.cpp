@@ -265,6 +265,30 @@ double DemScene::sample_radius(const Vec3& axis) const {
   return std::sqrt(2 * rho2 / static_cast<double>(P.size())) + r_mean;
 }
 
+std::vector<double> DemScene::damage_section(const Vec3& axis) const {
+  const auto& P = sys_->particles();
+  std::vector<double> out;
+  if (P.empty()) return out;
+  const Vec3 up = -axis.normalized();
+  int least = 0;
+  up.cwiseAbs().minCoeff(&least);
+  const Vec3 across = (Vec3::Unit(least) - Vec3::Unit(least).dot(up) * up).normalized();
+  const Vec3 depth = up.cross(across);
+  Vec3 c = Vec3::Zero();
+  double r_mean = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) c += P.x[i], r_mean += P.radius[i];
+  c /= static_cast<double>(P.size());
+  r_mean /= static_cast<double>(P.size());
+  const std::vector<double> d = loading_bonds_.size() > 0 ? dem::bond_damage(*sys_, loading_bonds_).damage_per_grain()
+                                                          : std::vector<double>(P.size(), 0.0);
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const Vec3 r = P.x[i] - c;
+    if (std::fabs(r.dot(depth)) > 2 * r_mean) continue;
+    out.insert(out.end(), {r.dot(across), P.x[i].dot(up), P.radius[i], d[i]});
+  }
+  return out;
+}
+
 double DemScene::kinetic_energy() const { return dem::kinetic_energy(*sys_).total(); }
 
 DemScene::Quiescence DemScene::quiescence(double grain_threshold) const {

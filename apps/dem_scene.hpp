@@ -66,6 +66,10 @@ class DemScene {
   // of the centres plus the mean grain radius (exact for a uniformly filled cylinder; it grows
   // with the sample's bulging).
   double sample_radius(const Vec3& axis) const;
+  // The grains within a mean diameter of the vertical plane through the sample's centroid that
+  // contains `axis` (and the first world axis not along it): 4 values per grain, the
+  // coordinate across the sample and along -axis (height), the radius, and the loading damage.
+  std::vector<double> damage_section(const Vec3& axis) const;
   double kinetic_energy() const;
   struct Quiescence {
     double energy_in_contact = 0;  // J, grains touching a grain or a wall

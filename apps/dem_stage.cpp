@@ -3,6 +3,7 @@
 // entry of a stage.
 #include "apps/dem_scene.hpp"
 
+#include "apps/plot.hpp"
 #include "apps/text_format.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -176,6 +177,35 @@ class PostPeakDrop : public EndCriterion {
   UntilSpec::PostPeak rule_;
 };
 
+// The loading's damage in a vertical section at the peak and at the end (damage_<stage>_peak.png,
+// damage_<stage>_end.png; mm, height above the origin).
+void write_damage_pictures(const std::filesystem::path& dir, const std::string& stage, const StressPeak& peak,
+                           const std::vector<double>& end_section, const dem::DamageBand& band,
+                           const nlohmann::json& entry) {
+  auto picture = [&](const std::vector<double>& sec, const std::string& when, const std::string& note) {
+    DiscMapSpec m;
+    m.title = "stage " + stage + ", " + when + note;
+    m.xlabel = "across the sample (mm)";
+    m.ylabel = "height (mm)";
+    m.value_label = "bonds broken since the loading began (fraction of the grain's)";
+    for (std::size_t i = 0; i + 3 < sec.size(); i += 4) {
+      m.x.push_back(1e3 * sec[i]), m.y.push_back(1e3 * sec[i + 1]);
+      m.radius.push_back(1e3 * sec[i + 2]), m.value.push_back(sec[i + 3]);
+    }
+    std::string why;
+    if (!write_png_discs(dir / ("damage_" + stage + "_" + when + ".png"), m, &why)) Log::get().warn(why);
+  };
+  if (!peak.section.empty())
+    picture(peak.section, "peak", " (" + fmt("%.4g", entry.value("ucs_pa", 0.0)) + " Pa at " +
+                                      fmt("%.3g", 100 * entry.value("strain_at_peak", 0.0)) + "% strain)");
+  const std::string band_note = band.planarity > 0
+                                    ? "\nband: planarity " + fmt("%.2f", band.planarity) + ", inclination " +
+                                          fmt("%.0f", band.inclination_deg) + " deg, " +
+                                          std::to_string(band.damaged_grains) + " grains"
+                                    : "";
+  picture(end_section, "end", " (" + fmt("%.3g", 100 * entry.value("final_strain", 0.0)) + "% strain)" + band_note);
+}
+
 }  // namespace
 
 void DemScene::begin_stage(std::size_t k) {
@@ -282,6 +312,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
       record_every, axial_stress, gauge, pr.peak, t0,
       [&] {
         if (!ctx.dry) write_vtp(ctx.dir / "particles_peak.vtp", particle_polydata());
+        if (loading_bonds_.size() > 0) pr.peak.section = damage_section(gauge.normal);
         return broken_fraction();
       },
       broken_fraction);
@@ -336,6 +367,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
     const auto& P = sys_->particles();
     const std::vector<Vec3> x(P.x.begin(), P.x.begin() + static_cast<std::ptrdiff_t>(P.size()));
     const dem::DamageBand band = dem::damage_band(x, d, gauge.normal, kBandDamage);
+    if (!ctx.dry) write_damage_pictures(ctx.dir, s.name, pr.peak, damage_section(gauge.normal), band, entry);
     entry["damage_band"] = {{"damage_threshold", kBandDamage},
                             {"damaged_grains", band.damaged_grains},
                             {"planarity", band.planarity},

@@ -2,6 +2,7 @@
 
 #include "core/fileio.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -75,6 +76,34 @@ bool write_png_plot(const fs::path& png, const PlotSpec& spec, std::string* why)
               spec.series[k].style + " lw 2 title " + gq(spec.series[k].title);
   }
   script += "\n";
+  const bool ok = run_gnuplot(script, tmp_png, png, why);
+  std::error_code ec;
+  fs::remove(data, ec);
+  return ok;
+}
+
+bool write_png_discs(const fs::path& png, const DiscMapSpec& spec, std::string* why) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    if (why) *why = "gnuplot is not installed (apt-get install gnuplot-nox); no PNG written";
+    return false;
+  }
+  const fs::path data = temporary_name(png.parent_path() / (png.stem().string() + ".dat"));
+  const fs::path tmp_png = temporary_name(png);
+  {
+    std::ofstream out(data);
+    const std::size_t n = std::min({spec.x.size(), spec.y.size(), spec.radius.size(), spec.value.size()});
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::isfinite(spec.x[i]) && std::isfinite(spec.y[i]) && std::isfinite(spec.value[i]))
+        out << spec.x[i] << " " << spec.y[i] << " " << spec.radius[i] << " " << spec.value[i] << "\n";
+    if (n == 0) out << "0 0 0 0\n";  // an empty section still draws its frame
+  }
+  std::string script = "set terminal pngcairo size 640,900 noenhanced font 'Sans,11'\n";
+  script += "set output " + gq(tmp_png.string()) + "\n";
+  script += "set title " + gq(spec.title) + "\nset xlabel " + gq(spec.xlabel) + "\nset ylabel " + gq(spec.ylabel) + "\n";
+  script += "set size ratio -1\nset cblabel " + gq(spec.value_label) + "\n";
+  script += "set cbrange [" + std::to_string(spec.value_min) + ":" + std::to_string(spec.value_max) + "]\n";
+  script += "set palette defined (0 '#d9d9d9', 0.25 '#fdd49e', 0.5 '#fc8d59', 1 '#7f0000')\nunset key\n";
+  script += "plot " + gq(data.string()) + " using 1:2:3:4 with circles lc palette fs solid 0.9 noborder\n";
   const bool ok = run_gnuplot(script, tmp_png, png, why);
   std::error_code ec;
   fs::remove(data, ec);

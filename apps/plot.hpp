@@ -42,4 +42,13 @@ struct MontageSpec {
 };
 bool write_png_montage(const std::filesystem::path& png, const MontageSpec& spec, std::string* why);
 
+// Discs coloured by a value on a fixed colour range (a section through a sample: grains as
+// circles of their radius, coloured by their damage), equal axis scales.
+struct DiscMapSpec {
+  std::string title, xlabel, ylabel, value_label;
+  std::vector<double> x, y, radius, value;
+  double value_min = 0, value_max = 1;
+};
+bool write_png_discs(const std::filesystem::path& png, const DiscMapSpec& spec, std::string* why);
+
 }  // namespace softsand::app

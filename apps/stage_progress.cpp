@@ -18,6 +18,7 @@ void StageProgress::save(Checkpoint& ck) const {
   ck.put_scalar("stage/broken_bond_fraction_at_peak", peak.broken_bond_fraction);
   ck.put("stage/rise_stress", peak.rise.stresses());
   ck.put("stage/rise_strain", peak.rise.strains());
+  ck.put("stage/peak_section", peak.section);
   ck.put_scalar("stage/dt_min", dt_min);
   ck.put_scalar("stage/dt_max", dt_max);
   std::vector<double> flat;
@@ -63,6 +64,7 @@ void StageProgress::load(const Checkpoint& ck) {
     peak.rise.assign(ck.reals("stage/rise_stress"), ck.reals("stage/rise_strain"));
   else
     peak.rise_missing = true;
+  if (ck.has("stage/peak_section")) peak.section = ck.reals("stage/peak_section");
   dt_min = ck.scalar("stage/dt_min");
   dt_max = ck.scalar("stage/dt_max");
   const auto& flat = ck.reals("stage/rows");

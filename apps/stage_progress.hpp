@@ -31,6 +31,9 @@ struct StressPeak {
   // checkpoint written before it was kept: then neither is reported.
   LoadingRise rise;
   bool rise_missing = false;
+  // A section through the sample at that snapshot, for its damage picture: per grain in the
+  // section its horizontal and vertical coordinates, radius and loading damage (4 values).
+  std::vector<double> section;
 };
 
 struct StageProgress {
