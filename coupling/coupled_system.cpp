@@ -193,7 +193,10 @@ std::vector<double> CoupledSystem::pressure() const {
 }
 
 void CoupledSystem::save(Checkpoint& cp) const {
-  cp.put("coupling.populations", lat_->save_populations());
+  // Written slab by slab from the lattice while the checkpoint is saved: never a whole copy.
+  const lbm::Lattice* lat = lat_.get();
+  cp.put_source("coupling.populations", lat->population_values(),
+                [lat](std::size_t begin, std::span<double> out) { lat->save_populations(begin, out); });
   cp.put("coupling.solid_fraction", map_.cell_solid_fraction());
   cp.put_scalar_int("coupling.steps", steps_);
   cp.put_scalar_int("coupling.lbm_steps", solver_->steps_done());
@@ -207,7 +210,11 @@ void CoupledSystem::save(Checkpoint& cp) const {
 }
 
 void CoupledSystem::restore(const Checkpoint& cp) {
-  lat_->load_populations(cp.reals("coupling.populations"));
+  if (cp.real_size("coupling.populations") != lat_->population_values())
+    throw InputError("lattice checkpoint has " + std::to_string(cp.real_size("coupling.populations")) +
+                     " populations, expected " + std::to_string(lat_->population_values()));
+  cp.read_reals("coupling.populations",
+                [&](std::size_t begin, std::span<const double> v) { lat_->load_populations(begin, v); });
   steps_ = cp.scalar_int("coupling.steps");
   solver_->set_steps_done(cp.scalar_int("coupling.lbm_steps"));
   dem_->set_state(get_dem_state(cp, "dem."));

@@ -412,32 +412,55 @@ void Lattice::set_equilibrium(double rho, std::array<double, 3> u) {
 }
 
 std::vector<double> Lattice::save_populations() const {
-  std::vector<double> out;
-  out.reserve(std::size_t(Q * size_.cells()));
-  const ConstSlots post = post_collision();
-  for (int q = 0; q < Q; ++q)
-    for (int k = 0; k < size_.nz; ++k)
-      for (int j = 0; j < size_.ny; ++j)
-        for (int i = 0; i < size_.nx; ++i) {
-          const Index n = index(i, j, k);
-          out.push_back(flags_[std::size_t(n)] == fluid_flag ? post(q, n) : w[q]);
-        }
+  std::vector<double> out(population_values());
+  save_populations(0, out);
   return out;
 }
 
 void Lattice::load_populations(const std::vector<double>& flat) {
-  if (flat.size() != std::size_t(Q * size_.cells()))
-    throw InputError("lattice checkpoint has " + std::to_string(flat.size()) +
-                     " populations, expected " + std::to_string(Q * size_.cells()));
-  std::size_t at = 0;
+  if (flat.size() != population_values())
+    throw InputError("lattice checkpoint has " + std::to_string(flat.size()) + " populations, expected " +
+                     std::to_string(population_values()));
+  load_populations(0, flat);
+}
+
+// The flat layout: q, then k, j, i (x fastest); visit(at, q, n, len) for each piece of a row
+// of interior cells n.. n + len - 1 that holds the values [at, at + len).
+namespace {
+template <class Visit>
+void for_flat_range(const Lattice& lat, std::size_t begin, std::size_t count, const Visit& visit) {
+  const auto& s = lat.size();
+  const std::size_t nx = std::size_t(s.nx), row_values = nx, cells = std::size_t(s.cells());
+  std::size_t at = begin;
+  const std::size_t end = begin + count;
+  while (at < end) {
+    const std::size_t q = at / cells, rest = at % cells;
+    const std::size_t row = rest / row_values, i = rest % row_values;
+    const int j = int(row % std::size_t(s.ny)), k = int(row / std::size_t(s.ny));
+    const std::size_t len = std::min(nx - i, end - at);
+    visit(at - begin, int(q), lat.index(int(i), j, k), len);
+    at += len;
+  }
+}
+}  // namespace
+
+void Lattice::save_populations(std::size_t begin, std::span<double> out) const {
+  if (begin + out.size() > population_values()) throw InputError("lattice: population slab out of range");
+  const ConstSlots post = post_collision();
+  for_flat_range(*this, begin, out.size(), [&](std::size_t o, int q, Index n, std::size_t len) {
+    for (std::size_t l = 0; l < len; ++l) {
+      const Index m = n + Index(l);
+      out[o + l] = flags_[std::size_t(m)] == fluid_flag ? post(q, m) : w[q];
+    }
+  });
+}
+
+void Lattice::load_populations(std::size_t begin, std::span<const double> in) {
+  if (begin + in.size() > population_values()) throw InputError("lattice: population slab out of range");
   shifted_ = false;  // restored in the local state's layout: the same bits either way
-  for (int q = 0; q < Q; ++q)
-    for (int k = 0; k < size_.nz; ++k)
-      for (int j = 0; j < size_.ny; ++j) {
-        std::copy(flat.begin() + std::ptrdiff_t(at), flat.begin() + std::ptrdiff_t(at + size_.nx),
-                  a_[std::size_t(opposite(q))] + index(0, j, k));
-        at += std::size_t(size_.nx);
-      }
+  for_flat_range(*this, begin, in.size(), [&](std::size_t o, int q, Index n, std::size_t len) {
+    std::copy(in.begin() + std::ptrdiff_t(o), in.begin() + std::ptrdiff_t(o + len), a_[std::size_t(opposite(q))] + n);
+  });
 }
 
 }  // namespace softsand::lbm

@@ -46,6 +46,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -229,6 +230,12 @@ class Lattice {
   // bitwise identically (both kernels do the same arithmetic).
   std::vector<double> save_populations() const;
   void load_populations(const std::vector<double>& flat);  // InputError on wrong size
+  // The same in slabs (checkpoints write and read them without a whole copy): values
+  // [begin, begin + out.size()) of the flat array of population_values() values. A load
+  // in slabs must cover the whole array (every slab once, any order) before the next step.
+  std::size_t population_values() const { return std::size_t(Q) * std::size_t(size_.cells()); }
+  void save_populations(std::size_t begin, std::span<double> out) const;
+  void load_populations(std::size_t begin, std::span<const double> in);
 
   // --- lists for the kernels
   const std::vector<Run>& runs() const { return runs_; }

@@ -10,8 +10,12 @@ TEST_SUITE_BEGIN("unit");
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <span>
+#include <unistd.h>
 #include <limits>
 
+#include "core/checkpoint.hpp"
 #include "core/error.hpp"
 #include "lbm/fields.hpp"
 #include "lbm/solver.hpp"
@@ -152,6 +156,55 @@ TEST_CASE("a restored checkpoint continues bitwise identically") {
   CHECK(std::memcmp(direct.data(), restarted.data(), direct.size() * sizeof(double)) == 0);
   CHECK(s2.steps_done() == 46);
   CHECK_THROWS_AS(lat2.load_populations(std::vector<double>(10)), InputError);
+}
+
+TEST_CASE("a checkpoint writes and reads the populations in slabs, with the bits of the whole array") {
+  // Large enough to be deferred on loading (more than Checkpoint::deferred_values), and
+  // slabs that cross from one direction's array into the next.
+  const LatticeSize size{64, 60, 60};
+  Lattice lat(size);
+  lat.set_equilibrium([](int i, int j, int k) { return 1.0 + 1e-3 * std::sin(0.3 * i + 0.2 * j - 0.1 * k); },
+                      [](int i, int j, int k) {
+                        return std::array<double, 3>{0.01 * std::cos(0.1 * j), 0.02 * std::sin(0.2 * k), 1e-3 * i};
+                      });
+  Solver s(lat, {CollisionKind::trt, 0.7});
+  s.run(3);  // a shifted state: the slots are not the plain layout
+  REQUIRE(lat.population_values() > Checkpoint::deferred_values);
+  REQUIRE(lat.population_values() % Checkpoint::slab_values != 0);
+  const auto whole = lat.save_populations();
+
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("softsand_test_slabs_" + std::to_string(::getpid()) + ".h5");
+  Checkpoint cp;
+  cp.put_source("lattice/populations", lat.population_values(),
+                [&](std::size_t begin, std::span<double> out) { lat.save_populations(begin, out); });
+  cp.put_scalar("small", 2.5);
+  cp.save(file);
+  CHECK(cp.reals("lattice/populations") == whole);  // a source read whole: the same values
+
+  const Checkpoint back = Checkpoint::load(file);
+  CHECK(back.real_size("lattice/populations") == whole.size());
+  Lattice lat2(size);
+  back.read_reals("lattice/populations",
+                  [&](std::size_t begin, std::span<const double> v) { lat2.load_populations(begin, v); });
+  const auto restored = lat2.save_populations();
+  REQUIRE(restored.size() == whole.size());
+  CHECK(std::memcmp(restored.data(), whole.data(), whole.size() * sizeof(double)) == 0);
+  CHECK(back.scalar("small") == 2.5);
+  CHECK(back == cp);  // the deferred array read whole, compared with the source's values
+
+  // A deferred array is read from the file when asked for: a file changed since is refused.
+  const Checkpoint again = Checkpoint::load(file);
+  {
+    std::FILE* f = std::fopen(file.c_str(), "wb");
+    REQUIRE(f);
+    std::fputs("not an HDF5 file any more", f);
+    std::fclose(f);
+  }
+  CHECK_THROWS_AS(again.reals("lattice/populations"), InputError);
+  std::filesystem::remove(file);
+  std::vector<double> ten(10);
+  CHECK_THROWS_AS(lat2.save_populations(whole.size() - 5, ten), InputError);  // past the end
 }
 
 TEST_CASE("Couette flow between a fixed and a moving wall is linear (exact)") {
