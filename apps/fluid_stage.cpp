@@ -1,5 +1,6 @@
 #include "apps/fluid_stage.hpp"
 
+#include "core/checkpoint.hpp"
 #include "core/error.hpp"
 #include "lbm/flux.hpp"
 
@@ -71,18 +72,17 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
   //  * the process itself: code and libraries, 26 MiB (`softsand check`'s own peak).
   const double cells = double(size.cells());
   const double entries_per_grain = std::numbers::pi / 6 * std::pow(plan.subcycling.cells_per_diameter + 1.0, 3);
-  const double bytes_per_entry = double(coupling::ParticleMap::bytes_per_entry) +
-                                 0.25 * double(coupling::ParticleMap::bytes_per_shared_entry);
+  const double bytes_per_entry = double(coupling::ParticleMap::bytes_per_entry);
   constexpr double bytes_per_grain = 400;  // mapped position, velocities set, forces and torques
   constexpr double process_bytes = 26.0 * 1048576.0;
   const double tables = double(lbm::padded_cells(size)) * double(coupling::ParticleMap::bytes_per_padded_cell) +
                         double(grains) * (entries_per_grain * bytes_per_entry + bytes_per_grain);
   plan.memory_bytes =
       std::size_t(double(lbm::memory_estimate(size)) + tables + 4 * sizeof(double) * cells + process_bytes);
-  // A checkpoint holds the populations and the solid fraction three times while it is written:
-  // the Checkpoint's arrays, HDF5's in-memory file and the file image (core/checkpoint.cpp);
-  // heleshaw_small: 702 MiB measured at the peak, 681 MiB from this.
-  plan.peak_memory_bytes = plan.memory_bytes + std::size_t(3.0 * cells * (lbm::Q + 1) * sizeof(double));
+  // A checkpoint writes the populations from the lattice in slabs (core/checkpoint.cpp); it
+  // adds the solid fraction (summed over the padded box, then copied out) and two slabs.
+  plan.peak_memory_bytes = plan.memory_bytes + std::size_t((double(lbm::padded_cells(size)) + cells) * sizeof(double) +
+                                                           2.0 * double(Checkpoint::slab_values) * sizeof(double));
 
   std::ostringstream t;
   t.precision(4);

@@ -43,11 +43,11 @@ ParticleMap::ParticleMap(const lbm::Lattice& lattice, MapOptions options) : lat_
   for (int a = 0; a < 3; ++a) grid_.periodic[a] = lattice.periodic(a);
   padded_ = lattice.padded_cells();
   const std::size_t P = std::size_t(padded_);
+  if (padded_ > std::numeric_limits<std::int32_t>::max())
+    throw InputError("coupling: the lattice has more cells than the coupling's 32-bit tables index");
   count_.assign(P, 0);
   first_.assign(P, 0);
-  owner_.assign(P, no_entry);
-  s_b_.assign(P, -1.0);
-  for (auto* v : {&s_usx_, &s_usy_, &s_usz_, &s_fx_, &s_fy_, &s_fz_}) v->assign(P, 0.0);
+  clear_tables();
 }
 
 void ParticleMap::map_particle(const Vec3& x, double radius, std::vector<Entry>& out) const {
@@ -128,16 +128,13 @@ void ParticleMap::restore(const dem::ParticleStore& p, const std::vector<Vec3>& 
 
 void ParticleMap::clear_tables() {
   for (const std::vector<Entry>& es : entries_)
-    for (const Entry& e : es) {
-      const std::size_t c = std::size_t(e.cell);
-      count_[c] = 0;
-      owner_[c] = no_entry;
-      s_b_[c] = -1.0;
-      s_usx_[c] = s_usy_[c] = s_usz_[c] = 0.0;
-    }
-  block_.clear();
+    for (const Entry& e : es) count_[std::size_t(e.cell)] = 0;
+  // The sentinels of the dense kernel: no entry, two or more entries (psm_collision.hpp).
+  block_.assign(2, no_entry);
   free_blocks_.clear();
-  for (auto* v : {&s_b_, &s_usx_, &s_usy_, &s_usz_, &s_fx_, &s_fy_, &s_fz_}) v->resize(std::size_t(padded_));
+  for (auto* v : {&s_b_, &s_usx_, &s_usy_, &s_usz_, &s_fx_, &s_fy_, &s_fz_}) v->assign(2, 0.0);
+  s_b_[std::size_t(psm_no_entry_slot)] = -1.0;
+  s_b_[std::size_t(psm_shared_slot)] = -2.0;
   entry_count_ = shared_count_ = 0;
 }
 
@@ -154,24 +151,23 @@ void ParticleMap::build_tables(double tau) {
     for (const Entry& e : es)
       if (count_[std::size_t(e.cell)]++ == 0) cells.push_back(e.cell);
   }
-  std::int32_t next = 0;
-  for (const Index c : cells)
-    if (count_[std::size_t(c)] > 1) {
-      first_[std::size_t(c)] = next;
-      next += count_[std::size_t(c)];
-    }
-  block_.assign(std::size_t(next), no_entry);
-  shared_count_ = std::size_t(next);
+  std::int32_t next = std::int32_t(block_.size());  // after the sentinels
+  shared_count_ = 0;
+  for (const Index c : cells) {
+    const std::int32_t m = count_[std::size_t(c)];
+    first_[std::size_t(c)] = next;
+    next += m;
+    if (m > 1) shared_count_ += std::size_t(m);
+  }
+  block_.resize(std::size_t(next), no_entry);
   resize_slots(std::size_t(next), false);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t k = 0; k < entries_[i].size(); ++k) {
       const std::size_t c = std::size_t(entries_[i][k].cell);
-      const EntryRef r{std::int32_t(i), std::int32_t(k)};
-      if (count_[c] == 1) owner_[c] = r;
-      else block_[std::size_t(first_[c]++)] = r;  // the cursor; set back below
+      block_[std::size_t(first_[c]++)] = {std::int32_t(i), std::int32_t(k)};  // the cursor; set back below
     }
   for (const Index c : cells) {
-    if (count_[std::size_t(c)] > 1) first_[std::size_t(c)] -= count_[std::size_t(c)];
+    first_[std::size_t(c)] -= count_[std::size_t(c)];
     set_cell(c);
   }
 }
@@ -205,8 +201,7 @@ void ParticleMap::update_cells(const std::vector<std::int32_t>& moved, std::vect
     const std::size_t ci = std::size_t(c);
     kept.clear();
     const std::int32_t m_old = count_[ci];
-    if (m_old == 1 && !is_moved[std::size_t(owner_[ci].particle)]) kept.push_back(owner_[ci]);
-    if (m_old > 1) {
+    if (m_old > 0) {
       for (std::int32_t e = 0; e < m_old; ++e) {
         const EntryRef r = block_[std::size_t(first_[ci] + e)];
         if (!is_moved[std::size_t(r.particle)]) kept.push_back(r);
@@ -224,8 +219,7 @@ void ParticleMap::update_cells(const std::vector<std::int32_t>& moved, std::vect
     while (u < kept.size()) refs.push_back(kept[u++]);
     const std::int32_t m = std::int32_t(refs.size());
     count_[ci] = m;
-    owner_[ci] = m == 1 ? refs[0] : no_entry;
-    if (m > 1) {
+    if (m > 0) {
       first_[ci] = allocate_block(m);
       std::copy(refs.begin(), refs.end(), block_.begin() + first_[ci]);
     }
@@ -236,19 +230,15 @@ void ParticleMap::update_cells(const std::vector<std::int32_t>& moved, std::vect
 void ParticleMap::set_cell(Index c) {
   const std::size_t ci = std::size_t(c);
   const std::int32_t m = count_[ci];
-  if (m != 1) {  // no entry, or the exact per-entry code; the dense u_s unused
-    s_b_[ci] = m == 0 ? -1.0 : -2.0;
-    s_usx_[ci] = s_usy_[ci] = s_usz_[ci] = 0.0;
-  }
-  if (m == 0) return;
-  const auto ref = [&](std::int32_t e) { return m == 1 ? owner_[ci] : block_[std::size_t(first_[ci] + e)]; };
+  if (m == 0) return;  // the dense kernel reads the no-entry sentinel
+  const auto ref = [&](std::int32_t e) { return block_[std::size_t(first_[ci] + e)]; };
   double sum = 0;  // in particle order
   for (std::int32_t e = 0; e < m; ++e) sum += entry(ref(e)).eps;
   const double b = psm_weight(std::min(1.0, sum), tau_, opt_.weighting);
   for (std::int32_t e = 0; e < m; ++e) {
     const EntryRef r = ref(e);
     Entry& en = entry(r);
-    const Index slot = m == 1 ? c : padded_ + first_[ci] + e;
+    const Index slot = first_[ci] + e;
     if (en.slot != slot) {
       en.slot = slot;
       velocity_stale_[std::size_t(r.particle)] = 1;
@@ -258,31 +248,33 @@ void ParticleMap::set_cell(Index c) {
 }
 
 std::int32_t ParticleMap::allocate_block(std::int32_t size) {
-  shared_count_ += std::size_t(size);
+  if (size > 1) shared_count_ += std::size_t(size);
   if (std::size_t(size) < free_blocks_.size() && !free_blocks_[std::size_t(size)].empty()) {
     const std::int32_t first = free_blocks_[std::size_t(size)].back();
     free_blocks_[std::size_t(size)].pop_back();
     return first;
   }
+  if (block_.size() + std::size_t(size) > std::size_t(std::numeric_limits<std::int32_t>::max()))
+    throw InputError("coupling: more (cell, grain) entries than the coupling's 32-bit tables index");
   const std::int32_t first = std::int32_t(block_.size());
   block_.resize(block_.size() + std::size_t(size), no_entry);
   resize_slots(block_.size(), true);
   return first;
 }
 
-void ParticleMap::resize_slots(std::size_t shared, bool growing) {
-  // The dense part (padded cells) is most of these arrays: a vector's own growth would
-  // double it; reserve exactly, or with room for the shared region to double when it grows
-  // one block at a time.
-  const std::size_t P = std::size_t(padded_), need = P + shared;
+void ParticleMap::resize_slots(std::size_t slots, bool growing) {
+  // Reserve exactly, or with a quarter to spare when the slots grow one block at a time (a
+  // vector's own doubling would waste up to half of arrays this large).
   for (auto* v : {&s_b_, &s_usx_, &s_usy_, &s_usz_, &s_fx_, &s_fy_, &s_fz_}) {
-    if (need > v->capacity()) v->reserve(growing ? P + 2 * shared : need);
-    v->resize(need, 0.0);
+    if (slots > v->capacity()) v->reserve(growing ? slots + slots / 4 : slots);
+    v->resize(slots, 0.0);
   }
+  if (slots > block_.capacity()) block_.reserve(growing ? slots + slots / 4 : slots);
 }
 
 void ParticleMap::release_block(std::int32_t first, std::int32_t size) {
-  shared_count_ -= std::size_t(size);
+  if (size > 1) shared_count_ -= std::size_t(size);
+  for (std::int32_t e = 0; e < size; ++e) block_[std::size_t(first + e)] = no_entry;
   if (free_blocks_.size() <= std::size_t(size)) free_blocks_.resize(std::size_t(size) + 1);
   free_blocks_[std::size_t(size)].push_back(first);
 }
@@ -351,13 +343,13 @@ void ParticleMap::sum_forces(double force_scale, std::vector<Vec3>& force, std::
 }
 
 PsmTables ParticleMap::tables() {
-  const std::ptrdiff_t P = std::ptrdiff_t(padded_);
-  return {first_.data(),    count_.data(),    s_b_.data() + P,  s_usx_.data() + P, s_usy_.data() + P,
-          s_usz_.data() + P, s_fx_.data() + P, s_fy_.data() + P, s_fz_.data() + P};
+  return {first_.data(), count_.data(), s_b_.data(),  s_usx_.data(), s_usy_.data(),
+          s_usz_.data(), s_fx_.data(),  s_fy_.data(), s_fz_.data()};
 }
 
 PsmDenseTables ParticleMap::dense_tables() {
-  return {s_b_.data(), s_usx_.data(), s_usy_.data(), s_usz_.data(), s_fx_.data(), s_fy_.data(), s_fz_.data()};
+  return {count_.data(), first_.data(), s_b_.data(), s_usx_.data(), s_usy_.data(),
+          s_usz_.data(), s_fx_.data(),  s_fy_.data(), s_fz_.data()};
 }
 
 std::vector<double> ParticleMap::cell_solid_fraction() const {
@@ -390,14 +382,11 @@ std::vector<ParticleMap::CellView> ParticleMap::kernel_view() const {
   for (Index c = 0; c < padded_; ++c) {
     const std::size_t ci = std::size_t(c);
     const std::int32_t m = count_[ci];
-    if (m == 0) {
-      if (s_b_[ci] != -1.0) out.push_back({c, {}, {s_b_[ci]}, {}, {}, {}});  // a stale slot: never equal
-      continue;
-    }
+    if (m == 0) continue;  // the dense kernel reads the sentinel
     CellView v{c, {}, {}, {}, {}, {}};
-    if (m > 1) v.b.push_back(s_b_[ci]);  // -2: the exact code
+    if (m > 1) v.b.push_back(s_b_[std::size_t(psm_shared_slot)]);  // -2: the exact code
     for (std::int32_t e = 0; e < m; ++e) {
-      const EntryRef r = m == 1 ? owner_[ci] : block_[std::size_t(first_[ci] + e)];
+      const EntryRef r = block_[std::size_t(first_[ci] + e)];
       const std::size_t slot = std::size_t(entry(r).slot);
       v.particles.push_back(r.particle);
       v.b.push_back(s_b_[slot]);

@@ -15,12 +15,11 @@
 // the same values, is done when most particles were remapped, the particles changed or tau
 // changed). Values depend only on the entries, never on where they are stored, so the
 // incremental tables, a full rebuild and a restart give the kernel the same bits.
-// The kernel's data (B, u_s, force) live in one slot per entry: for a cell with exactly one
-// entry the slot is the padded cell index itself (the dense per-cell arrays of PsmDense,
-// B < 0 in cells without entries), for cells with two or more entries it is
-// padded_cells + the first index of the cell's block (the per-entry tables of Psm, B = -2
-// in the dense slot). Blocks freed by an update are reused by size (deterministic: the
-// update runs serially in cell order).
+// The kernel's data (B, u_s, force) live in one slot per entry, compact (not one per
+// lattice cell): each covered cell owns the block of slots [first, first + count) of its
+// entries, in particle order (slots 0 and 1 are the dense kernel's sentinels, psm_collision.hpp).
+// Blocks freed by an update are reused by size (deterministic: the update runs serially in
+// cell order). Per padded cell only the count and the first slot are kept.
 // Cells that are not fluid in the lattice (walls, inlets, plates) get no entry: the fluid
 // there is not simulated. Overlapping (cemented) grains: eps = min(1, sum_s eps_s) and each
 // particle keeps the share B_s = B(eps, tau) eps_s / sum_s eps_s for its force; the sum is
@@ -53,13 +52,11 @@ struct MapOptions {
 
 class ParticleMap {
  public:
-  // Bytes per padded lattice cell of the per-cell tables (B, u_s, force: 7 doubles; count,
-  // first; the owner of a single-entry cell), for `softsand check`'s memory figure.
-  static constexpr std::size_t bytes_per_padded_cell = 7 * sizeof(double) + 4 * sizeof(std::int32_t);
-  // Bytes per (cell, particle) entry: the particle-major entry, plus (for the entries of
-  // cells with two or more) a back reference and the 7 per-entry kernel doubles.
-  static constexpr std::size_t bytes_per_entry = 6 * sizeof(double);
-  static constexpr std::size_t bytes_per_shared_entry = 2 * sizeof(std::int32_t) + 7 * sizeof(double);
+  // Bytes per padded lattice cell (count, first slot), and per (cell, particle) entry (the
+  // particle-major entry, its slot's 7 kernel doubles and back reference), for `softsand
+  // check`'s memory figure.
+  static constexpr std::size_t bytes_per_padded_cell = 2 * sizeof(std::int32_t);
+  static constexpr std::size_t bytes_per_entry = 6 * sizeof(double) + 7 * sizeof(double) + 2 * sizeof(std::int32_t);
 
   ParticleMap(const lbm::Lattice& lattice, MapOptions options);
 
@@ -140,13 +137,12 @@ class ParticleMap {
   std::size_t entry_count_ = 0, shared_count_ = 0;
   // cell-major, per padded cell
   std::vector<std::int32_t> count_;  // entries (0: none)
-  std::vector<std::int32_t> first_;  // two or more: the block [first, first + count)
-  std::vector<EntryRef> owner_;      // exactly one: that entry
-  // blocks of the cells with two or more entries: back references, and the free blocks
-  // by size
+  std::vector<std::int32_t> first_;  // one or more: the block of slots [first, first + count)
+  // per slot: the entry it belongs to (back reference; no_entry for the sentinels and free
+  // slots), and the free blocks by size
   std::vector<EntryRef> block_;
   std::vector<std::vector<std::int32_t>> free_blocks_;
-  // kernel slots: [0, padded) dense per cell, [padded, padded + block_.size()) per entry
+  // kernel slots, [0, block_.size())
   Index padded_ = 0;
   std::vector<double> s_b_, s_usx_, s_usy_, s_usz_, s_fx_, s_fy_, s_fz_;
   // inputs of the last set_solid_velocities (a particle whose v, omega and dt are the same

@@ -26,12 +26,12 @@
 //
 // Two kernels, one result (ParticleMap builds the tables of both):
 //  * PsmDense<Op>, the stream-collide kernel for every cell, branch-free so that it
-//    vectorises over the x-runs like the pure kernel: dense per-cell arrays B, u_s
-//    (padded cell index) of the cells with exactly one entry; B < 0 marks a cell without
-//    entries (the base operator's result is selected unchanged). The solid momentum
-//    exchange goes to dense per-cell force arrays.
+//    vectorises over the x-runs like the pure kernel: B, u_s of the cells with exactly one
+//    entry, gathered per block of 8 cells from their slots (PsmLanes); B < 0 marks a cell
+//    without entries (the base operator's result is selected unchanged). The solid
+//    momentum exchange goes to the lanes, and from there to the entries' force slots.
 //  * Psm<Op>, the exact per-entry code for the cells with two or more entries
-//    (overlapping or touching grains; B < -1.5 in the dense table):
+//    (overlapping or touching grains; B < -1.5 in the lanes):
 //    psm_stream_collide_run() recomputes those cells of each 8-cell block with it while
 //    their populations are in cache, before the block is stored (in place: the inputs
 //    of a block are overwritten only by its store). For cells with one entry
@@ -58,9 +58,10 @@
 
 namespace softsand::coupling {
 
-// What the kernel reads and writes, per cell-major entry (all arrays owned by ParticleMap).
+// What the kernel reads and writes, per slot (one per cell-major entry; all arrays owned by
+// ParticleMap).
 struct PsmTables {
-  const std::int32_t* first = nullptr;  // per padded cell: its first cell-major entry
+  const std::int32_t* first = nullptr;  // per padded cell: the slot of its first entry
   const std::int32_t* count = nullptr;  // per padded cell: its number of entries
   const double* b = nullptr;            // B_s
   const double* usx = nullptr;          // solid velocity at the cell centre (lattice units)
@@ -71,16 +72,30 @@ struct PsmTables {
   double* fz = nullptr;
 };
 
-// Per padded cell (see PsmDense).
+// What the dense kernel reads: per padded cell its number of entries and first slot (the
+// slot of a single-entry cell), and the slot arrays of PsmTables. Slots 0 and 1 are
+// sentinels: B = -1 (no entry) and B = -2 (two or more entries: the exact per-entry code,
+// Psm<Op>), u_s = 0; they are never written.
 struct PsmDenseTables {
-  const double* b = nullptr;  // B of the cell's only entry; -1: no entry; -2: two or more
-                              // entries (the exact per-entry code, Psm<Op>)
+  const std::int32_t* count = nullptr;
+  const std::int32_t* first = nullptr;
+  const double* b = nullptr;
   const double* usx = nullptr;
   const double* usy = nullptr;
   const double* usz = nullptr;
-  double* fx = nullptr;  // force on the particle from this cell and step (garbage for
-  double* fy = nullptr;  // cells without exactly one entry: never read)
+  double* fx = nullptr;  // force on the particle from this cell and step
+  double* fy = nullptr;
   double* fz = nullptr;
+};
+inline constexpr std::int32_t psm_no_entry_slot = 0, psm_shared_slot = 1;
+
+// The dense kernel's inputs and outputs for one block of 8 consecutive cells, gathered from
+// the slots before the block and scattered after it, so that the block's loop reads and
+// writes contiguous lanes (it vectorises) although the slots are compact (one per entry,
+// not one per lattice cell).
+struct PsmLanes {
+  static constexpr int width = 8;
+  double b[width], usx[width], usy[width], usz[width], fx[width], fy[width], fz[width];
 };
 
 // Branch-free PSM for cells with at most one entry: the same operations as Psm<Op> with
@@ -104,6 +119,9 @@ struct PsmDense {
   Op base;
   PsmDenseTables t;
   Solid solid{};
+  // The block being computed (psm_stream_collide_run): cell n is lane n - lane0.
+  PsmLanes* lanes = nullptr;
+  Index lane0 = 0;
 
   // a if c else b, on the bits: a ternary becomes a branch in GCC's IR, and with trapping
   // math the arithmetic sunk into it is not if-converted back (the loop would not vectorise).
@@ -112,15 +130,21 @@ struct PsmDense {
     return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & m) | (std::bit_cast<std::uint64_t>(b) & ~m));
   }
 
+  // The slot the dense kernel reads for padded cell n.
+  [[gnu::always_inline]] std::int32_t slot(Index n) const {
+    const std::int32_t m = t.count[n];
+    return m == 1 ? t.first[n] : (m == 0 ? psm_no_entry_slot : psm_shared_slot);
+  }
+
   template <bool Forced>
   [[gnu::always_inline]] void collide(lbm::Cell& c) const {
     using namespace softsand::lbm;
-    const Index n = c.n;
-    const double bs = t.b[n];
+    const Index l = c.n - lane0;
+    const double bs = lanes->b[l];
     double f0[Q], feq[Q], feqs[Q];
     static_for<Q>([&](auto I) { f0[I] = c.f[I]; });
     equilibrium(c.rho, c.ux, c.uy, c.uz, feq);
-    equilibrium(c.rho, t.usx[n], t.usy[n], t.usz[n], feqs);
+    equilibrium(c.rho, lanes->usx[l], lanes->usy[l], lanes->usz[l], feqs);
     base.template collide<Forced>(c);  // c.f = Op(f)
     const double wf = 1.0 - bs;
     const bool fluid_part = bs < 1.0, none = bs < 0.0;
@@ -134,9 +158,9 @@ struct PsmDense {
       add_momentum<i>(om, px, py, pz);
       c.f[i] = select(none, c.f[i], fs);
     });
-    t.fx[n] = -px;
-    t.fy[n] = -py;
-    t.fz[n] = -pz;
+    lanes->fx[l] = -px;
+    lanes->fy[l] = -py;
+    lanes->fz[l] = -pz;
   }
 };
 
@@ -150,7 +174,7 @@ struct Psm {
   [[gnu::always_inline]] void collide(lbm::Cell& c) const {
     using namespace softsand::lbm;
     const std::int32_t b = t.first[c.n], e = b + t.count[c.n];
-    if (b == e) {
+    if (t.count[c.n] == 0) {
       base.template collide<Forced>(c);
       return;
     }
@@ -202,46 +226,77 @@ template <class Op, class Solid, class Force>
 }
 
 // lbm::stream_collide_run for the PSM, in place: blocks of 8 cells go through the dense
-// kernel into a local block (the loop vectorises), the cells with two or more entries
-// (B < -1.5 in the dense table) are computed again with the exact per-entry code (their
-// input slots are still untouched: the block is stored only after), then the block is
-// stored. [[gnu::flatten]]: the PSM kernel makes the loop body too large for GCC's
+// kernel into a local block (the loop vectorises; its B, u_s gathered from the slots into
+// lanes first, its forces scattered to the slots of single-entry cells after), the cells
+// with two or more entries (B < -1.5) are computed again with the exact per-entry code
+// (their input slots are still untouched: the block is stored only after), then the block
+// is stored. [[gnu::flatten]]: the PSM kernel makes the loop body too large for GCC's
 // inlining limits, and the base operators' static_for bodies would become calls (no
 // vectorisation).
 template <class Op, class Solid, class Force>
 [[gnu::flatten]] void psm_stream_collide_run(const lbm::StepSlots& slots, Index begin, Index end,
-                                             const PsmDense<Op, Solid>& op, const Psm<Op, Solid>& exact,
+                                             const PsmDense<Op, Solid>& dense, const Psm<Op, Solid>& exact,
                                              const Force& force) {
   using namespace softsand::lbm;
   const StepSlots k = slots;  // a local copy: the pointers stay in registers
-  const double* b = op.t.b;
+  PsmLanes lanes;
+  PsmDense<Op, Solid> op = dense;
+  op.lanes = &lanes;
+  const PsmDenseTables& t = dense.t;
+  const auto gather = [&](Index n, int len) {
+    for (int l = 0; l < len; ++l) {
+      const std::int32_t s = dense.slot(n + l);
+      lanes.b[l] = t.b[s];
+      lanes.usx[l] = t.usx[s];
+      lanes.usy[l] = t.usy[s];
+      lanes.usz[l] = t.usz[s];
+    }
+  };
+  const auto scatter = [&](Index n, int len) {
+    for (int l = 0; l < len; ++l) {
+      if (t.count[n + l] != 1) continue;
+      const std::int32_t s = t.first[n + l];
+      t.fx[s] = lanes.fx[l];
+      t.fy[s] = lanes.fy[l];
+      t.fz[s] = lanes.fz[l];
+    }
+  };
   Index n = begin;
-  for (; n + 8 <= end; n += 8) {
-    double out[Q][8];
+  for (; n + PsmLanes::width <= end; n += PsmLanes::width) {
+    gather(n, PsmLanes::width);
+    op.lane0 = n;
+    double out[Q][PsmLanes::width];
 #pragma GCC ivdep
-    for (int l = 0; l < 8; ++l) {
+    for (int l = 0; l < PsmLanes::width; ++l) {
       Cell c;
       update_cell(k, n + l, op, force, c);
       static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
     }
-    for (int l = 0; l < 8; ++l) {
-      if (!(b[n + l] < -1.5)) continue;
+    scatter(n, PsmLanes::width);
+    for (int l = 0; l < PsmLanes::width; ++l) {
+      if (!(lanes.b[l] < -1.5)) continue;
       Cell c;
       psm_exact_cell(k, n + l, exact, force, c);
       static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
     }
     static_for<Q>([&](auto I) {
       double* d = k.out[I] + n;
-      for (int l = 0; l < 8; ++l) d[l] = out[I][l];
+      for (int l = 0; l < PsmLanes::width; ++l) d[l] = out[I][l];
     });
   }
-  for (; n < end; ++n) {
-    Cell c;
-    if (b[n] < -1.5)
-      psm_exact_cell(k, n, exact, force, c);
-    else
-      update_cell(k, n, op, force, c);
-    store_cell(k, n, c.f);
+  if (n < end) {
+    const int len = int(end - n);
+    gather(n, len);
+    op.lane0 = n;
+    for (int l = 0; l < len; ++l) {
+      Cell c;
+      if (lanes.b[l] < -1.5)
+        psm_exact_cell(k, n + l, exact, force, c);
+      else
+        update_cell(k, n + l, op, force, c);
+      store_cell(k, n + l, c.f);
+    }
+    scatter(n, len);
   }
 }
 
