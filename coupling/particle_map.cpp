@@ -142,8 +142,7 @@ void ParticleMap::build_tables(double tau) {
   tau_ = tau;
   const std::size_t n = entries_.size();
   velocity_stale_.assign(n, 1);
-  // Counting sort over the covered cells only; cells in the order the particle-major
-  // entries first reach them, the references of a cell in particle order.
+  // Counting sort over the covered cells only, the references of a cell in particle order.
   std::vector<Index> cells;
   entry_count_ = 0;
   for (const std::vector<Entry>& es : entries_) {
@@ -151,6 +150,9 @@ void ParticleMap::build_tables(double tau) {
     for (const Entry& e : es)
       if (count_[std::size_t(e.cell)]++ == 0) cells.push_back(e.cell);
   }
+  // Blocks in cell order: the dense kernel gathers the slots of consecutive cells, which
+  // then lie close together (in the order the entries reach them they would be scattered).
+  std::sort(cells.begin(), cells.end());
   std::int32_t next = std::int32_t(block_.size());  // after the sentinels
   shared_count_ = 0;
   for (const Index c : cells) {
