@@ -414,7 +414,8 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   // The fluid's real largest speed and cell Reynolds number (the stability report before
   // the run can only use the Bernoulli bound, far above a porous flow's speeds).
   double u_max = 0;
-  for (const auto& u : cs.velocity()) u_max = std::max(u_max, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+  for (int k = 0; k < cs.lattice().size().nz; ++k)  // a layer at a time: not 3 doubles a lattice cell at once
+    for (const auto& u : cs.velocity(k, k + 1)) u_max = std::max(u_max, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
   entry["max_fluid_speed_m_s"] = u_max;
   entry["max_mach"] = cs.units().velocity_to_lattice(u_max) / std::sqrt(lbm::cs2);
   entry["max_cell_reynolds"] = u_max * cs.units().dx() / cs.units().nu();

@@ -68,7 +68,7 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
   //    about the cells of a sphere one cell larger than the grain (heleshaw_small: 211 a
   //    grain at 6.1 cells per diameter, against 190 from this), a quarter of them in cells
   //    shared by two grains (16% there; cemented packs overlap);
-  //  * the velocity and pressure fields a summary and the VTK slices take (4 doubles a cell);
+  //  * (the VTK slices and the summary's largest speed take the fields a layer at a time);
   //  * the process itself: code and libraries, 26 MiB (`softsand check`'s own peak).
   const double cells = double(size.cells());
   const double entries_per_grain = std::numbers::pi / 6 * std::pow(plan.subcycling.cells_per_diameter + 1.0, 3);
@@ -78,11 +78,11 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
   const double tables = double(lbm::padded_cells(size)) * double(coupling::ParticleMap::bytes_per_padded_cell) +
                         double(grains) * (entries_per_grain * bytes_per_entry + bytes_per_grain);
   plan.memory_bytes =
-      std::size_t(double(lbm::memory_estimate(size)) + tables + 4 * sizeof(double) * cells + process_bytes);
+      std::size_t(double(lbm::memory_estimate(size)) + tables + process_bytes);
   // A checkpoint writes the populations from the lattice in slabs (core/checkpoint.cpp); it
-  // adds the solid fraction (summed over the padded box, then copied out) and two slabs.
-  plan.peak_memory_bytes = plan.memory_bytes + std::size_t((double(lbm::padded_cells(size)) + cells) * sizeof(double) +
-                                                           2.0 * double(Checkpoint::slab_values) * sizeof(double));
+  // adds the solid fraction (a double a cell) and two slabs.
+  plan.peak_memory_bytes =
+      plan.memory_bytes + std::size_t(cells * sizeof(double) + 2.0 * double(Checkpoint::slab_values) * sizeof(double));
 
   std::ostringstream t;
   t.precision(4);
@@ -212,14 +212,11 @@ double FluidStage::storage_rate(double mass_before) const {
 
 FluidStage::Slice FluidStage::slice(int k) const {
   const auto& s = sys_->lattice().size();
-  const std::size_t per = std::size_t(s.nx) * std::size_t(s.ny), at = per * std::size_t(k);
-  const auto p = sys_->pressure();
-  const auto v = sys_->velocity();
-  const auto e = sys_->solid_fraction();
+  // Layer k only: the whole fields would hold 5 doubles a lattice cell for one layer's image.
   Slice out;
-  out.pressure.assign(p.begin() + std::ptrdiff_t(at), p.begin() + std::ptrdiff_t(at + per));
-  out.velocity.assign(v.begin() + std::ptrdiff_t(at), v.begin() + std::ptrdiff_t(at + per));
-  out.solid.assign(e.begin() + std::ptrdiff_t(at), e.begin() + std::ptrdiff_t(at + per));
+  out.pressure = sys_->pressure(k, k + 1);
+  out.velocity = sys_->velocity(k, k + 1);
+  out.solid = sys_->solid_fraction(k, k + 1);
   // Boundary cells carry no fluid state: their pressure is the boundary's (inlet, outlet)
   // and their velocity zero, so that the image shows what the fluid sees.
   const lbm::Lattice& lat = sys_->lattice();

@@ -1,5 +1,6 @@
 #include "coupling/coupled_system.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <sstream>
 #include <utility>
@@ -157,13 +158,14 @@ Vec3 CoupledSystem::fluid_reaction() const {
   return Vec3(g[0], g[1], g[2]) * scale;
 }
 
-std::vector<std::array<double, 3>> CoupledSystem::velocity() const {
+std::vector<std::array<double, 3>> CoupledSystem::velocity(int k0, int k1) const {
   const auto& s = lat_->size();
-  std::vector<std::array<double, 3>> out(std::size_t(s.cells()));
+  const std::size_t layers = std::size_t(std::max(0, k1 - k0));
+  std::vector<std::array<double, 3>> out(layers * std::size_t(s.ny) * std::size_t(s.nx));
   const double vs = units_.lattice_speed();
   const lbm::ConstSlots post = std::as_const(*lat_).post_collision();
-  parallel_for(std::size_t(s.nz) * std::size_t(s.ny), [&](std::size_t kj) {
-    const int k = int(kj / std::size_t(s.ny)), j = int(kj % std::size_t(s.ny));
+  parallel_for(layers * std::size_t(s.ny), [&](std::size_t kj) {
+    const int k = k0 + int(kj / std::size_t(s.ny)), j = int(kj % std::size_t(s.ny));
     for (int i = 0; i < s.nx; ++i) {
       const Index n = lat_->index(i, j, k);
       double c[lbm::Q];
@@ -176,12 +178,12 @@ std::vector<std::array<double, 3>> CoupledSystem::velocity() const {
   return out;
 }
 
-std::vector<double> CoupledSystem::pressure() const {
+std::vector<double> CoupledSystem::pressure(int k0, int k1) const {
   const auto& s = lat_->size();
   std::vector<double> out;
-  out.reserve(std::size_t(s.cells()));
+  out.reserve(std::size_t(std::max(0, k1 - k0)) * std::size_t(s.ny) * std::size_t(s.nx));
   const lbm::ConstSlots post = std::as_const(*lat_).post_collision();
-  for (int k = 0; k < s.nz; ++k)
+  for (int k = k0; k < k1; ++k)
     for (int j = 0; j < s.ny; ++j)
       for (int i = 0; i < s.nx; ++i) {
         const Index n = lat_->index(i, j, k);

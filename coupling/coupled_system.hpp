@@ -107,8 +107,13 @@ class CoupledSystem {
   // Fields over interior cells (x fastest): density, velocity (SI, m/s), gauge pressure
   // (Pa) and solid fraction.
   std::vector<double> solid_fraction() const { return map_.cell_solid_fraction(); }
-  std::vector<std::array<double, 3>> velocity() const;
-  std::vector<double> pressure() const;
+  std::vector<std::array<double, 3>> velocity() const { return velocity(0, lat_->size().nz); }
+  std::vector<double> pressure() const { return pressure(0, lat_->size().nz); }
+  // The same over the layers [k0, k1) only (a slice for output costs the slice, not the
+  // lattice), the same bits as those layers of the whole fields.
+  std::vector<double> solid_fraction(int k0, int k1) const { return map_.cell_solid_fraction(k0, k1); }
+  std::vector<std::array<double, 3>> velocity(int k0, int k1) const;
+  std::vector<double> pressure(int k0, int k1) const;
 
   // Checkpoint: the complete coupled state as flat named arrays under "coupling.*" and
   // "dem.*". A system built the same way and restored continues bitwise identically.

@@ -354,16 +354,21 @@ PsmDenseTables ParticleMap::dense_tables() {
           s_usz_.data(), s_fx_.data(),  s_fy_.data(), s_fz_.data()};
 }
 
-std::vector<double> ParticleMap::cell_solid_fraction() const {
+std::vector<double> ParticleMap::cell_solid_fraction(int k0, int k1) const {
   const auto& s = lat_.size();
-  std::vector<double> pad(std::size_t(lat_.padded_cells()), 0.0);
+  k0 = std::max(k0, 0);
+  k1 = std::min(k1, s.nz);
+  const std::size_t layer = std::size_t(s.nx) * std::size_t(s.ny);
+  std::vector<double> out(std::size_t(std::max(0, k1 - k0)) * layer, 0.0);
+  if (out.empty()) return out;
+  const Index lo = lat_.index(0, 0, k0), hi = lat_.index(s.nx - 1, s.ny - 1, k1 - 1);
   for (const std::vector<Entry>& es : entries_)  // particle order, as B's sums
-    for (const Entry& e : es) pad[std::size_t(e.cell)] += e.eps;
-  std::vector<double> out;
-  out.reserve(std::size_t(s.cells()));
-  for (int k = 0; k < s.nz; ++k)
-    for (int j = 0; j < s.ny; ++j)
-      for (int i = 0; i < s.nx; ++i) out.push_back(std::min(1.0, pad[std::size_t(lat_.index(i, j, k))]));
+    for (const Entry& e : es) {
+      if (e.cell < lo || e.cell > hi) continue;
+      const auto c = lat_.coords(e.cell);
+      out[std::size_t(c[2] - k0) * layer + std::size_t(c[1]) * std::size_t(s.nx) + std::size_t(c[0])] += e.eps;
+    }
+  for (double& v : out) v = std::min(1.0, v);
   return out;
 }
 

@@ -79,7 +79,9 @@ class ParticleMap {
   // Entries of cells with two or more entries (their per-entry kernel slots).
   std::size_t shared_entries() const { return shared_count_; }
   // Capped solid fraction of every interior cell, layout x fastest then y then z.
-  std::vector<double> cell_solid_fraction() const;
+  std::vector<double> cell_solid_fraction() const { return cell_solid_fraction(0, lat_.size().nz); }
+  // The same over the layers [k0, k1) only (the same bits as those layers of the whole).
+  std::vector<double> cell_solid_fraction(int k0, int k1) const;
   // Positions (SI) at which particles were last mapped (checkpoint), and their restore:
   // the entries are recomputed from them, so a restart reproduces the tables bitwise.
   const std::vector<Vec3>& mapped_positions() const { return x_mapped_; }
