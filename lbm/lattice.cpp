@@ -32,14 +32,20 @@ std::string format_bytes(std::size_t b) {
   return s.str();
 }
 
+// z planes held by the array of direction q: the interior planes, and the ghost plane its
+// populations stream into (c_z = -1: the bottom one, +1: the top one; see Lattice).
+int array_z_lo(int q) { return cz[q] < 0 ? 0 : 1; }
+int array_planes(int q, int nz) { return nz + (cz[q] != 0 ? 1 : 0); }
+
 }  // namespace
 
 std::size_t memory_estimate(LatticeSize size) {
   const double px = std::ceil((size.nx + 2.0) / kAlign) * kAlign, py = size.ny + 2.0,
                pz = size.nz + 2.0;
   const double padded = px * py * pz;
-  const double stride = std::ceil(padded / kAlign) * kAlign;
-  const double populations = double(Q) * stride * sizeof(double);
+  double planes = 1;  // the spare plane in front (Lattice::Lattice)
+  for (int q = 0; q < Q; ++q) planes += array_planes(q, size.nz);
+  const double populations = planes * px * py * sizeof(double);
   const double flags = padded * sizeof(Flag);
   const double runs = double(size.ny) * size.nz * sizeof(Run);
   // Boundary links: up to 5 per face cell on the box faces (interior solids add more;
@@ -94,14 +100,26 @@ Lattice::Lattice(LatticeSize size, LatticeOptions options) : size_(size) {
   py_ = size.ny + 2;
   pz_ = size.nz + 2;
   padded_ = Index(px_) * py_ * pz_;
-  stride_ = round_up(padded_, kAlign);
+  plane_ = Index(px_) * py_;  // a multiple of 8: every array starts on a line
   for (int i = 0; i < Q; ++i)
     offset_[i] = cx[i] + Index(px_) * (cy[i] + Index(py_) * cz[i]);
   // 2 MiB alignment and MADV_HUGEPAGE: the kernel streams 38 arrays at once, and with
   // 4 KiB pages the TLB misses of that many streams cost measurable bandwidth.
   constexpr std::size_t huge = std::size_t(2) << 20;
+  // Array q holds only the z planes it is ever read or written at (array_z_lo, array_planes):
+  // the ghost plane a population streams into across a z face, and no z ghost plane for the
+  // 9 directions with c_z = 0 (nothing streams across z there): in a thin box (a Hele-Shaw
+  // cell of 8 layers) the 2 ghost planes of 10 would otherwise be 15% of the lattice.
+  // A spare plane in front keeps every a_[q] (which points to the array's padded index 0)
+  // inside the allocation.
+  Index total = plane_;
+  for (int q = 0; q < Q; ++q) {
+    z_lo_[std::size_t(q)] = array_z_lo(q);
+    z_hi_[std::size_t(q)] = array_z_lo(q) + array_planes(q, size.nz) - 1;
+    total += Index(array_planes(q, size.nz)) * plane_;
+  }
   const std::size_t bytes =
-      (std::size_t(Q * stride_ + kAlign) * sizeof(double) + huge - 1) / huge * huge;
+      (std::size_t(total + kAlign) * sizeof(double) + huge - 1) / huge * huge;
   storage_.reset(static_cast<double*>(std::aligned_alloc(huge, bytes)));
   if (!storage_) throw InputError("lattice allocation of " + format_bytes(need) + " failed (out of memory)");
   madvise(storage_.get(), bytes, MADV_HUGEPAGE);  // advice only: failure is harmless
@@ -111,7 +129,11 @@ Lattice::Lattice(LatticeSize size, LatticeOptions options) : size_(size) {
     throw InputError("lattice allocation of " + format_bytes(need) + " failed (out of memory)");
   }
   double* base = storage_.get() + (kAlign - 1);
-  for (int i = 0; i < Q; ++i) a_[std::size_t(i)] = base + i * stride_;
+  Index at = plane_;
+  for (int q = 0; q < Q; ++q) {
+    a_[std::size_t(q)] = base + at - Index(z_lo_[std::size_t(q)]) * plane_;
+    at += Index(z_hi_[std::size_t(q)] - z_lo_[std::size_t(q)] + 1) * plane_;
+  }
   bcs_.push_back({"fluid", BoundaryKind::no_slip, 1.0, {0, 0, 0}, false});
   bcs_.push_back({"solid", BoundaryKind::no_slip, 1.0, {0, 0, 0}, false});
   set_equilibrium(1.0, {0, 0, 0});
@@ -265,9 +287,15 @@ void Lattice::fill_periodic_ghosts() {
       if (cv[a][i] < 0) minus[nm++] = i;
     }
     const Index lo_src = n[a] * stride[a], hi_dst = (n[a] + 1) * stride[a];
+    // The slot post(q, y) at y (coordinate u along b, v along c) also has to lie in a z plane
+    // its array holds (the ghost planes of the z faces are held only where read, see the
+    // constructor); on the x and y faces the z ghost planes are otherwise skipped.
     const auto inside = [&](int q, int u, int v) {
       const int ub = u + cv[b][q], vc = v + cv[c][q];
-      return ub >= 0 && ub < p[b] && vc >= 0 && vc < p[c];
+      if (!(ub >= 0 && ub < p[b] && vc >= 0 && vc < p[c])) return false;
+      if (a == 2) return true;  // z faces: the directions with c_z != 0, on their own planes
+      const int z = a == 0 ? v : u;
+      return shifted_ ? holds_plane(q, z + cz[q]) : holds_plane(opposite(q), z);
     };
     parallel_for(
         std::size_t(p[c]),
@@ -399,7 +427,8 @@ void Lattice::set_equilibrium(const std::function<double(int, int, int)>& rho,
         double feq[Q];
         equilibrium(rho(ic, jc, kc), v[0], v[1], v[2], feq);
         const Index n = index(i, j, k);
-        for (int q = 0; q < Q; ++q) a_[std::size_t(opposite(q))][n] = feq[q];
+        for (int q = 0; q < Q; ++q)
+          if (holds_plane(opposite(q), k + 1)) a_[std::size_t(opposite(q))][n] = feq[q];
       }
   shifted_ = false;  // written in the local state's layout
 }
@@ -407,7 +436,10 @@ void Lattice::set_equilibrium(const std::function<double(int, int, int)>& rho,
 void Lattice::set_equilibrium(double rho, std::array<double, 3> u) {
   double feq[Q];
   equilibrium(rho, u[0], u[1], u[2], feq);
-  for (int q = 0; q < Q; ++q) std::fill(a_[std::size_t(opposite(q))], a_[std::size_t(opposite(q))] + stride_, feq[q]);
+  for (int q = 0; q < Q; ++q) {
+    const std::size_t a = std::size_t(opposite(q));
+    std::fill(a_[a] + Index(z_lo_[a]) * plane_, a_[a] + Index(z_hi_[a] + 1) * plane_, feq[q]);
+  }
   shifted_ = false;
 }
 

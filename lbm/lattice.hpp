@@ -221,7 +221,8 @@ class Lattice {
   void advance() { shifted_ = !shifted_; }
   // true: the next step is the local one (the state is "shifted").
   bool shifted() const { return shifted_; }
-  // Bytes of population storage per padded cell (Q doubles: one set).
+  // Bytes of population storage per padded cell (Q doubles: one set; the z ghost planes are
+  // held only by the directions that stream into them, see the constructor).
   static constexpr std::size_t bytes_per_cell_storage = Q * sizeof(double);
 
   // Checkpoint: interior cells only, layout [i][k][j][x] (x fastest), Q * cells values,
@@ -260,9 +261,13 @@ class Lattice {
   struct FreeDeleter {
     void operator()(double* p) const;
   };
-  std::unique_ptr<double[], FreeDeleter> storage_;  // Q * stride_ doubles, 2 MiB aligned
-  Index stride_;                        // doubles per direction array (64-byte multiple)
-  std::array<double*, Q> a_{};          // A_q
+  std::unique_ptr<double[], FreeDeleter> storage_;  // the Q arrays, 2 MiB aligned
+  Index plane_;                         // cells of a z plane of the padded box
+  std::array<int, Q> z_lo_{}, z_hi_{};  // z planes (padded) held by A_q (see the constructor)
+  std::array<double*, Q> a_{};          // A_q, at padded index 0 (valid for z_lo_..z_hi_ only)
+  bool holds_plane(int array, int z) const {
+    return z >= z_lo_[std::size_t(array)] && z <= z_hi_[std::size_t(array)];
+  }
   bool shifted_ = false;                // parity of the stored state (see the top)
   std::vector<Flag> flags_;
   std::vector<BoundaryCondition> bcs_;  // index = id; [0] is a placeholder for fluid
