@@ -61,17 +61,18 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
   plan.subcycling = coupling::plan_subcycling(in);
 
   const lbm::LatticeSize size{spec.cells[0], spec.cells[1], spec.cells[2]};
-  // Memory during the coupled steps (heleshaw_small, 2 threads: 306 MiB estimated against a
-  // measured peak of 328 MiB before its checkpoint):
+  // Memory during the coupled steps (heleshaw_paper, 2 threads: 573 MiB estimated with a
+  // checkpoint against a measured peak RSS of 633 MiB in a 102-step restart):
   //  * the lattice (populations, flags, link lists);
-  //  * the coupling's per-cell tables over the padded box, and its (cell, grain) entries:
-  //    about the cells of a sphere one cell larger than the grain (heleshaw_small: 211 a
-  //    grain at 6.1 cells per diameter, against 190 from this), a quarter of them in cells
-  //    shared by two grains (16% there; cemented packs overlap);
+  //  * the coupling's count and first slot per padded cell, and its (cell, grain) entries
+  //    with their kernel slots: about the cells of a sphere one cell larger than the grain,
+  //    times 1.11 (both Hele-Shaw cases, 6.1 cells per diameter: 211 a grain measured
+  //    against 190 from the sphere);
   //  * (the VTK slices and the summary's largest speed take the fields a layer at a time);
   //  * the process itself: code and libraries, 26 MiB (`softsand check`'s own peak).
   const double cells = double(size.cells());
-  const double entries_per_grain = std::numbers::pi / 6 * std::pow(plan.subcycling.cells_per_diameter + 1.0, 3);
+  const double entries_per_grain =
+      1.11 * std::numbers::pi / 6 * std::pow(plan.subcycling.cells_per_diameter + 1.0, 3);
   const double bytes_per_entry = double(coupling::ParticleMap::bytes_per_entry);
   constexpr double bytes_per_grain = 400;  // mapped position, velocities set, forces and torques
   constexpr double process_bytes = 26.0 * 1048576.0;
