@@ -1,6 +1,7 @@
 #include "apps/fluid_stage.hpp"
 
 #include "apps/case_words.hpp"
+#include "core/checkpoint.hpp"
 #include "core/error.hpp"
 #include "coupling/wall_cells.hpp"
 #include "lbm/flux.hpp"
@@ -55,29 +56,29 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
   plan.subcycling = coupling::plan_subcycling(in);
 
   const lbm::LatticeSize size{spec.cells[0], spec.cells[1], spec.cells[2]};
-  // Memory during the coupled steps (heleshaw_small, 2 threads: 306 MiB estimated against a
-  // measured peak of 328 MiB before its checkpoint):
+  // Memory during the coupled steps (heleshaw_paper, 2 threads: 573 MiB estimated with a
+  // checkpoint against a measured peak RSS of 633 MiB in a 102-step restart):
   //  * the lattice (populations, flags, link lists);
-  //  * the coupling's per-cell tables over the padded box, and its (cell, grain) entries:
-  //    about the cells of a sphere one cell larger than the grain (heleshaw_small: 211 a
-  //    grain at 6.1 cells per diameter, against 190 from this), a quarter of them in cells
-  //    shared by two grains (16% there; cemented packs overlap);
-  //  * the velocity and pressure fields a summary and the VTK slices take (4 doubles a cell);
+  //  * the coupling's count and first slot per padded cell, and its (cell, grain) entries
+  //    with their kernel slots: about the cells of a sphere one cell larger than the grain,
+  //    times 1.11 (both Hele-Shaw cases, 6.1 cells per diameter: 211 a grain measured
+  //    against 190 from the sphere);
+  //  * (the VTK slices and the summary's largest speed take the fields a layer at a time);
   //  * the process itself: code and libraries, 26 MiB (`softsand check`'s own peak).
   const double cells = double(size.cells());
-  const double entries_per_grain = std::numbers::pi / 6 * std::pow(plan.subcycling.cells_per_diameter + 1.0, 3);
-  const double bytes_per_entry = double(coupling::ParticleMap::bytes_per_entry) +
-                                 0.25 * double(coupling::ParticleMap::bytes_per_shared_entry);
+  const double entries_per_grain =
+      1.11 * std::numbers::pi / 6 * std::pow(plan.subcycling.cells_per_diameter + 1.0, 3);
+  const double bytes_per_entry = double(coupling::ParticleMap::bytes_per_entry);
   constexpr double bytes_per_grain = 400;  // mapped position, velocities set, forces and torques
   constexpr double process_bytes = 26.0 * 1048576.0;
   const double tables = double(lbm::padded_cells(size)) * double(coupling::ParticleMap::bytes_per_padded_cell) +
                         double(grains) * (entries_per_grain * bytes_per_entry + bytes_per_grain);
   plan.memory_bytes =
-      std::size_t(double(lbm::memory_estimate(size)) + tables + 4 * sizeof(double) * cells + process_bytes);
-  // A checkpoint holds the populations and the solid fraction three times while it is written:
-  // the Checkpoint's arrays, HDF5's in-memory file and the file image (core/checkpoint.cpp);
-  // heleshaw_small: 702 MiB measured at the peak, 681 MiB from this.
-  plan.peak_memory_bytes = plan.memory_bytes + std::size_t(3.0 * cells * (lbm::Q + 1) * sizeof(double));
+      std::size_t(double(lbm::memory_estimate(size)) + tables + process_bytes);
+  // A checkpoint writes the populations from the lattice in slabs (core/checkpoint.cpp); it
+  // adds the solid fraction (a double a cell) and two slabs.
+  plan.peak_memory_bytes =
+      plan.memory_bytes + std::size_t(cells * sizeof(double) + 2.0 * double(Checkpoint::slab_values) * sizeof(double));
 
   std::ostringstream t;
   t.precision(4);
@@ -201,14 +202,11 @@ double FluidStage::storage_rate(double mass_before) const {
 
 FluidStage::Slice FluidStage::slice(int k) const {
   const auto& s = sys_->lattice().size();
-  const std::size_t per = std::size_t(s.nx) * std::size_t(s.ny), at = per * std::size_t(k);
-  const auto p = sys_->pressure();
-  const auto v = sys_->velocity();
-  const auto e = sys_->solid_fraction();
+  // Layer k only: the whole fields would hold 5 doubles a lattice cell for one layer's image.
   Slice out;
-  out.pressure.assign(p.begin() + std::ptrdiff_t(at), p.begin() + std::ptrdiff_t(at + per));
-  out.velocity.assign(v.begin() + std::ptrdiff_t(at), v.begin() + std::ptrdiff_t(at + per));
-  out.solid.assign(e.begin() + std::ptrdiff_t(at), e.begin() + std::ptrdiff_t(at + per));
+  out.pressure = sys_->pressure(k, k + 1);
+  out.velocity = sys_->velocity(k, k + 1);
+  out.solid = sys_->solid_fraction(k, k + 1);
   // Boundary cells carry no fluid state: their pressure is the boundary's (inlet, outlet)
   // and their velocity zero, so that the image shows what the fluid sees.
   const lbm::Lattice& lat = sys_->lattice();
