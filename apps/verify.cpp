@@ -684,17 +684,18 @@ int run_verify(const Options& o, int threads) {
   fs::create_directories(dir, ec);
   if (ec) throw IoError("verify: cannot create " + dir.string() + ": " + ec.message());
 
-  const std::vector<std::string> names = {"hertz_impact",         "cohesive_pair",    "poiseuille_bgk",
+  std::vector<std::string> names = {"hertz_impact",         "cohesive_pair",    "poiseuille_bgk",
                                           "poiseuille_trt",       "taylor_green",     "coupled_drag",
                                           "coupled_permeability", "coupled_settling", "coupled_stiff",
                                           "stability_dem",        "stability_lbm"};
+  for (const auto& n : verify::coupled_pack_names()) names.push_back(n);
   const std::string only = o.positional.empty() ? std::string() : o.positional[0];
   auto selected = [&](const std::string& n) { return only.empty() || n.rfind(only, 0) == 0; };
   if (!only.empty() && std::none_of(names.begin(), names.end(), selected)) {
     std::string list;
     for (const auto& n : names) list += " " + n;
     throw InputError("verify: unknown benchmark '" + only + "'; known (a prefix selects several):" + list +
-                     " (stability: both stability studies, poiseuille: both operators, coupled: the four coupled "
+                     " (stability: both stability studies, poiseuille: both operators, coupled: the coupled "
                      "studies)");
   }
   std::printf("softsand verify%s: %d threads, output in %s\n", o.quick ? " --quick" : "", threads, dir.string().c_str());
@@ -733,6 +734,10 @@ int run_verify(const Options& o, int threads) {
   }
   if (selected("coupled_permeability")) {
     coupled.push_back(verify::coupled_permeability(o.quick));
+    output_benchmark(dir, coupled.back(), doc, md);
+  }
+  for (auto& b : verify::coupled_pack(o.quick, selected)) {
+    coupled.push_back(std::move(b));
     output_benchmark(dir, coupled.back(), doc, md);
   }
   if (selected("coupled_settling"))

@@ -22,6 +22,10 @@
 //                   the signed value alongside. Pass: the finest run within max_error.
 //   coupled_permeability  a fixed jittered-FCC pack at porosity 0.4 against Kozeny-Carman
 //                   over 8, 12, 16 cells per diameter (quick: 8); error = |k/k_KC - 1|.
+//   coupled_pack_<variant>  a random DEM pack of the paper's sand (72 grains, porosity 0.4)
+//                   for the PSM variants sc1 (default), sc3, sc3_lambda12, beps: permeability
+//                   at 6, 8, 12 cells per mean diameter against the same pack at 24, with
+//                   Kozeny-Carman and the seepage force balance (quick: sc1 at 6 against 12).
 //   coupled_settling  ten Cate et al. (2002) settling sphere, terminal speed against the
 //                   measured one: fluid E2 over 6, 8, 12 cells per diameter, E1, E3 and E4
 //                   at 8 (quick: E2 at 6); pass: |error| of the finest run below 10%.
@@ -41,6 +45,7 @@
 // wall time, log axes), stability.csv, verify.json, summary.md (the tables in Markdown).
 // Return value: 0 if every benchmark meets its expected order and no silent failure was
 // found, 1 otherwise (the tables are written in both cases).
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -120,6 +125,11 @@ std::vector<Benchmark> coupled_drag(bool quick);
 // Permeability against Kozeny-Carman; h = cells per diameter; extra: ratio (k/k_KC),
 // porosity, spheres, period_cells, converged.
 Benchmark coupled_permeability(bool quick);
+// Permeability of a random DEM pack of the paper's sand at porosity 0.4 for each PSM variant
+// (benchmarks coupled_pack_<variant>; those `selected` accepts): 24, 12, 8, 6 cells per mean
+// diameter, error against the 24-cell run (quick: the default variant at 12 and 6 cells).
+std::vector<std::string> coupled_pack_names();
+std::vector<Benchmark> coupled_pack(bool quick, const std::function<bool(const std::string&)>& selected);
 
 struct SettlingRun {
   double cells_per_diameter = 0;

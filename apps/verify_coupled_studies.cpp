@@ -4,6 +4,7 @@
 // turns the results into rows. See verify.hpp.
 #include "apps/verify.hpp"
 
+#include "coupling/packing.hpp"
 #include "coupling/verify_coupled.hpp"
 #include "lbm/collision_table.hpp"
 
@@ -102,6 +103,127 @@ Benchmark coupled_permeability(bool quick) {
     b.runs.push_back(rr);
   }
   return b;
+}
+
+namespace {
+// The PSM variants of the pack study: benchmark name, description, case fields.
+struct PackVariant {
+  const char* name;
+  const char* label;
+  coupling::Weighting weighting;
+  coupling::SolidCollision solid;
+  double trt_lambda;
+  double reference_cells;  // the finest resolution, the reference of the others
+};
+constexpr PackVariant pack_variants[] = {
+    {"coupled_pack_sc1", "Noble-Torczynski + SC1 (default)", coupling::Weighting::noble_torczynski,
+     coupling::SolidCollision::nonequilibrium_bounce_back, 3.0 / 16, 24},
+    {"coupled_pack_sc3", "Noble-Torczynski + SC3", coupling::Weighting::noble_torczynski,
+     coupling::SolidCollision::solid_equilibrium_bounce_back, 3.0 / 16, 24},
+    {"coupled_pack_sc3_lambda12", "Noble-Torczynski + SC3, TRT Lambda = 1/12", coupling::Weighting::noble_torczynski,
+     coupling::SolidCollision::solid_equilibrium_bounce_back, 1.0 / 12, 24},
+    // B = eps keeps a slow drift at 12 cells (not steady after 6000 steps, k still falling by
+    // ~1e-4 per 100 steps): a 24-cell reference would take over 20 min here, so its reference
+    // is its 12-cell run, stopped at max_steps (reported as not converged).
+    {"coupled_pack_beps", "B = eps + SC1", coupling::Weighting::solid_fraction,
+     coupling::SolidCollision::nonequilibrium_bounce_back, 3.0 / 16, 12},
+};
+}  // namespace
+
+std::vector<std::string> coupled_pack_names() {
+  std::vector<std::string> out;
+  for (const PackVariant& v : pack_variants) out.push_back(v.name);
+  return out;
+}
+
+std::vector<Benchmark> coupled_pack(bool quick, const std::function<bool(const std::string&)>& selected) {
+  std::vector<Benchmark> out;
+  // quick: the default variant only (a 12- and a 6-cell run take ~25 s on 2 loaded cores)
+  auto runs = [&](const PackVariant& v) { return selected(v.name) && (!quick || &v == &pack_variants[0]); };
+  bool any = false;
+  for (const PackVariant& v : pack_variants) any = any || runs(v);
+  if (!any) return out;
+  // The paper's sand (truncated normal, [0.9, 1.8] mm, mean 1.363 mm, sd 0.3 mm) at porosity
+  // 0.4. 72 grains: the smallest pack whose period (4.2 mean diameters) holds the three
+  // largest diameters the DEM's periodic grid needs; the 24-cell reference is 101^3 cells.
+  coupling::RandomPackSpec ps;
+  ps.grains = 72;
+  const auto t_pack = std::chrono::steady_clock::now();
+  const coupling::RandomPack pack = coupling::random_dense_pack(ps);
+  const double pack_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_pack).count();
+  for (const PackVariant& v : pack_variants) {
+    if (!runs(v)) continue;
+    // Finest first: it is the reference of the others, and the last (coarsest) run carries
+    // the pass criterion.
+    std::vector<double> ds = quick ? std::vector<double>{12, 6} : std::vector<double>{24, 12, 8, 6};
+    while (ds.front() > v.reference_cells) ds.erase(ds.begin());
+    Benchmark b;
+    b.name = v.name;
+    b.parameter = "resolution";
+    {
+      std::ostringstream r;
+      r.precision(4);
+      r << "Permeability of a random pack of " << pack.centre.size()
+        << " grains of the paper's sand (truncated normal d in [0.9, 1.8] mm, mean 1.363 mm, sd 0.3 mm; sample mean "
+        << pack.mean_diameter_m * 1e3 << " mm) at porosity " << pack.porosity
+        << ", densified by the DEM (random sequential addition at solid fraction 0.3, frictionless radius growth "
+           "in a periodic box, "
+        << pack.dem_steps << " DEM steps, largest overlap " << pack.max_overlap << " of a diameter, " << pack_s
+        << " s), fixed, in a periodic cube of " << pack.box
+        << " mean diameters, body-force Stokes flow, PSM " << v.label
+        << ", TRT tau = 1; resolution = cells per mean diameter (the period rounded to whole cells, the whole pack "
+           "scaled to it); error = |k/k_ref - 1| (k in units of the mean diameter squared, k_over_d2) against the "
+           "same variant on the same pack at "
+        << ds.front()
+        << " cells (the first row; a reference that does not converge is the state after 6000 steps, its own "
+           "error null); steady state: drag change < 1e-5 over 200 steps and the remaining change of the "
+           "flux, extrapolated from its geometric decay, < 1e-4; a run whose grains' summed drag does not balance the "
+           "applied body force g sum (1 - B) dx^3 to 1e-4 counts as failed; ratio_kc = k/k_KC (Kozeny-Carman with "
+           "the Sauter mean diameter), drag_over_pressure = drag / (g n V)";
+      b.reference = r.str();
+    }
+    b.note = "error against the same variant at the finest resolution; pass: the coarsest run's error within the bound";
+    // Regression bounds above the measured 6-cell errors (docs/verify/psm_variants.md).
+    b.max_error = quick ? 1.0 : 2.0;
+    b.show = {"signed_error", "k_over_d2", "ratio_kc", "drag_over_applied", "drag_over_pressure",
+              "ns_per_cell_step", "converged"};
+    double k_ref = NAN;
+    for (double d : ds) {
+      coupling::PermeabilityInput in;
+      in.pack = &pack;
+      in.cells_per_diameter = d;
+      in.weighting = v.weighting;
+      in.solid_collision = v.solid;
+      in.trt_lambda = v.trt_lambda;
+      in.remaining_tolerance = 1e-4;
+      in.max_steps = 6000;  // the steady runs stop after 800-2000 steps
+      const coupling::PermeabilityResult r = coupling::packing_permeability(in);
+      // k / d^2: the lattice spacing is fixed, so the pack's size in metres follows the resolution
+      if (std::isnan(k_ref)) k_ref = r.k_over_d2;
+      const bool balanced = std::abs(r.drag_over_applied - 1) <= 1e-4;
+      RunResult rr;
+      rr.h = d;
+      rr.error = r.converged && balanced ? std::abs(r.k_over_d2 / k_ref - 1) : NAN;
+      rr.wall_s = r.seconds;
+      rr.steps = double(r.steps);
+      rr.extra = {{"signed_error", r.k_over_d2 / k_ref - 1},
+                  {"k_over_d2", r.k_over_d2},
+                  {"ratio_kc", r.ratio},
+                  {"porosity", r.porosity},
+                  {"drag_over_applied", r.drag_over_applied},
+                  {"drag_over_pressure", r.drag_over_pressure},
+                  {"cells_per_mean_diameter", r.cells_per_diameter},
+                  {"period_cells", double(r.period)},
+                  {"remaining", r.remaining},
+                  {"ns_per_cell_step", 1e9 * r.seconds / (r.cells * std::max(1, r.steps))},
+                  {"spheres", double(r.spheres)},
+                  {"converged", r.converged ? 1.0 : 0.0}};
+      b.runs.push_back(rr);
+    }
+    b.observed_order = observed_order(b.runs, true);
+    out.push_back(std::move(b));
+  }
+  return out;
 }
 
 std::vector<SettlingStudy> coupled_settling(bool quick) {

@@ -241,19 +241,46 @@ namespace softsand::coupling {
 PermeabilityResult packing_permeability(const PermeabilityInput& in) {
   const auto t0 = Clock::now();
   PermeabilityResult r;
-  double box = 0;
-  const double d = in.cells_per_diameter;
-  std::vector<Vec3> c = jittered_fcc(in.fcc_cells, d, 1 - in.porosity, 4242, box);
-  const int L = in.box_cells > 0 ? in.box_cells : int(std::lround(box));
-  const double s = double(L) / box;
+  // Centres and diameters in cells, the period L in cells.
+  std::vector<Vec3> c;
+  std::vector<double> diameter;
+  int L = 0;
+  double d_kc = 0;  // the diameter of Kozeny-Carman, cells
+  if (in.pack) {
+    L = std::max(3, int(std::lround(in.pack->box * in.cells_per_diameter)));
+    const double s = double(L) / in.pack->box;
+    for (std::size_t i = 0; i < in.pack->centre.size(); ++i) {
+      c.push_back(in.pack->centre[i] * s);
+      diameter.push_back(in.pack->diameter[i] * s);
+    }
+    double d2 = 0, d3 = 0;
+    for (double d : diameter) {
+      d2 += d * d;
+      d3 += d * d * d;
+    }
+    d_kc = d3 / d2;
+    r.cells_per_diameter = s;
+    r.porosity = in.pack->porosity;
+  } else {
+    double box = 0;
+    const double d = in.cells_per_diameter;
+    const std::vector<Vec3> fcc = jittered_fcc(in.fcc_cells, d, 1 - in.porosity, 4242, box);
+    L = in.box_cells > 0 ? in.box_cells : int(std::lround(box));
+    const double s = double(L) / box;
+    for (const Vec3& x : fcc) c.push_back(x * s);
+    diameter.assign(fcc.size(), d);
+    d_kc = d;
+    r.cells_per_diameter = d;
+    r.porosity = 1 - double(c.size()) * pi / 6 * d * d * d / (double(L) * L * L);
+  }
   r.spheres = int(c.size());
   r.period = L;
-  r.porosity = 1 - double(c.size()) * pi / 6 * d * d * d / (double(L) * L * L);
+  r.cells = double(L) * L * L;
 
   const double dx = 1e-4, nu = 1e-6, rho = 1000;
   const lbm::LbmUnits units = lbm::LbmUnits::from_tau(dx, in.tau, nu, rho);
   const double n = r.porosity;
-  r.k_kc = d * d * n * n * n / (180 * (1 - n) * (1 - n)) * dx * dx;
+  r.k_kc = d_kc * d_kc * n * n * n / (180 * (1 - n) * (1 - n)) * dx * dx;
   // force for a superficial lattice speed ~ 1e-4 at the KC permeability
   const double g_lat = 1e-4 * units.nu_lattice() / (r.k_kc / (dx * dx));
   const double g_si = g_lat * rho * dx / (units.dt() * units.dt());
@@ -264,45 +291,66 @@ PermeabilityResult packing_permeability(const PermeabilityInput& in) {
   dem::DemSettings ds;
   ds.skin = 0.1 * dx;
   dem::DemSystem dem(dom, dem::MaterialTable{}, ds);
-  for (const Vec3& x : c) dem.add_particle(-1, 0, x * s * dx, (0.5 * d + in.radius_offset) * dx);
+  for (std::size_t i = 0; i < c.size(); ++i)
+    dem.add_particle(-1, 0, c[i] * dx, (0.5 * diameter[i] + in.radius_offset) * dx);
   CouplingOptions opt;
   opt.freeze_particles = true;
+  opt.weighting = in.weighting;
   opt.solid_collision = in.solid_collision;
   opt.body_force = {g_si, 0, 0};
   lbm::CollisionParams cp;
   cp.kind = in.collision;
   cp.tau = in.tau;
+  cp.trt_lambda = in.trt_lambda;
   CoupledSystem sys(std::move(dem), {L, L, L}, units, cp, opt);
   sys.lattice().set_equilibrium(1.0, {0, 0, 0});
-  double prev = 0;
+  auto superficial = [&] {
+    const auto u = sys.velocity();
+    const auto eps = sys.solid_fraction();
+    double flux = 0;
+    for (std::size_t q = 0; q < u.size(); ++q) flux += (1 - eps[q]) * u[q][0];
+    return flux / double(u.size());
+  };
+  double prev = 0, U_prev = 0, dU_prev = 0;
+  int settled = 0;
   const int chunk = 200;
   for (r.steps = 0; r.steps < in.max_steps;) {
     sys.run(chunk, chunk);
     r.steps += chunk;
     double F = 0;
     for (const Vec3& f : sys.hydro_force()) F += f.x();
-    if (prev != 0 && std::abs(F - prev) <= 1e-5 * std::abs(F)) {
+    const bool drag_steady = prev != 0 && std::abs(F - prev) <= 1e-5 * std::abs(F);
+    prev = F;
+    bool flux_steady = true;
+    if (in.remaining_tolerance > 0) {
+      const double U = superficial(), dU = U - U_prev;
+      const double ratio = dU_prev != 0 ? dU / dU_prev : 0;
+      r.remaining = ratio > 0 && ratio < 1 ? std::abs(dU) * ratio / (1 - ratio) / std::abs(U) : INFINITY;
+      settled = r.remaining <= in.remaining_tolerance ? settled + 1 : 0;
+      flux_steady = settled >= 2;
+      U_prev = U;
+      dU_prev = dU;
+    }
+    if (drag_steady && flux_steady) {
       r.converged = true;
       break;
     }
-    prev = F;
   }
   double F = 0;
   for (const Vec3& f : sys.hydro_force()) F += f.x();
-  const auto u = sys.velocity();
   const auto eps = sys.solid_fraction();
-  double flux = 0;
-  for (std::size_t q = 0; q < u.size(); ++q) flux += (1 - eps[q]) * u[q][0];
-  const double U = flux / double(u.size());
+  const double U = superficial();
   const double V = std::pow(L * dx, 3);
   const double G = F / (n * V);
   double fluid_weight = 0;
-  for (double e : eps) fluid_weight += 1 - psm_weight(std::min(1.0, e), in.tau, Weighting::noble_torczynski);
+  for (double e : eps) fluid_weight += 1 - psm_weight(std::min(1.0, e), in.tau, in.weighting);
   r.drag_sum = F;
   r.drag_over_pressure = F / (g_si * n * V);
   r.drag_over_applied = F / (g_si * fluid_weight * dx * dx * dx);
   r.k = rho * nu * U / G;
   r.ratio = r.k / r.k_kc;
+  const double d_mean = in.pack ? r.cells_per_diameter * dx : in.cells_per_diameter * dx;
+  r.k_over_d2 = r.k / (d_mean * d_mean);
   r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
 }

@@ -116,6 +116,8 @@ StiffCaseReport stiff_case(const StiffCaseInput& in = {});
 
 namespace softsand::coupling {
 
+struct RandomPack;  // packing.hpp
+
 // Permeability of a fixed pack against Kozeny-Carman k_KC = d^2 n^3 / (180 (1 - n)^2),
 // n the porosity. The pack is a jittered FCC (packing.hpp) in a periodic cube driven by a
 // body force (equivalent mean pressure gradient G = sum F / V_fluid); k = mu U / G with U
@@ -131,6 +133,19 @@ struct PermeabilityInput {
   int box_cells = 0;         // the period L; 0: the pack's box rounded to whole cells. The
                              // same pack at another resolution: L = 3 d (porosity 0.379)
   int max_steps = 20000;
+  Weighting weighting = Weighting::noble_torczynski;
+  double trt_lambda = 3.0 / 16.0;
+  // A random pack (packing.hpp) instead of the FCC: cells_per_diameter is per mean
+  // diameter; the period is the pack's box rounded to whole cells and the whole pack scaled
+  // to it (the same geometry at every resolution); porosity, fcc_cells and box_cells are
+  // unused, and Kozeny-Carman takes the Sauter mean diameter sum d^3 / sum d^2.
+  const RandomPack* pack = nullptr;
+  // Steady state: the summed drag changes by less than 1e-5 of itself over 200 steps and,
+  // when remaining_tolerance > 0, the change still to come of the superficial velocity U,
+  // estimated from the geometric decay of its changes over successive 200-step chunks
+  // (|dU| r / (1 - r), r the ratio of the last two changes, required in (0, 1)), is below
+  // remaining_tolerance |U| at two successive checks.
+  double remaining_tolerance = 0;
 };
 struct PermeabilityResult {
   int spheres = 0, period = 0;
@@ -143,6 +158,10 @@ struct PermeabilityResult {
   double drag_sum = 0;              // N
   double drag_over_pressure = 0;    // drag_sum / (g n V)
   double drag_over_applied = 0;     // drag_sum / (g sum (1 - B) dx^3)
+  double cells_per_diameter = 0;    // actual (mean diameter, after the period's rounding)
+  double k_over_d2 = 0;             // k / (mean diameter)^2
+  double remaining = 0;             // estimated relative change of U still to come (remaining_tolerance)
+  double cells = 0;                 // lattice cells
   int steps = 0;
   double seconds = 0;
   bool converged = false;

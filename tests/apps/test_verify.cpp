@@ -3,11 +3,13 @@
 // watchdog (exit code 3 semantics) with a cause, or be stable at the automatic time step;
 // the quick coupled studies through run_verify (verify.json).
 #include "apps/verify.hpp"
+#include "coupling/packing.hpp"
 
 #include <doctest/doctest.h>
 // ctest label (tests/CMakeLists.txt): end-to-end runs of the softsand program.
 TEST_SUITE_BEGIN("apps");
 #include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <filesystem>
@@ -82,6 +84,44 @@ TEST_CASE("verify: LBM BGK at tau = 0.5 + 1e-5, Mach 0.3 is stopped, tau = 0.5 i
   CHECK_FALSE(s.silent_failure);
 }
 
+TEST_CASE("random dense pack of the paper's sand: porosity, no lasting overlap, reproducible at any thread count") {
+  using namespace softsand::coupling;
+  RandomPackSpec spec;
+  const RandomPack a = random_dense_pack(spec);
+  REQUIRE(a.centre.size() == 72);
+  CHECK(a.porosity == doctest::Approx(0.4).epsilon(1e-9));
+  CHECK(a.max_overlap <= spec.overlap_tolerance);
+  double lo = 1e9, hi = 0, mean = 0;
+  for (double d : a.diameter) {
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+    mean += d / double(a.diameter.size());
+  }
+  CHECK(mean == doctest::Approx(1.0).epsilon(1e-12));  // lengths in mean diameters
+  CHECK(lo * a.mean_diameter_m >= 0.9e-3 - 1e-12);     // the paper's bounds
+  CHECK(hi * a.mean_diameter_m <= 1.8e-3 + 1e-12);
+  CHECK(a.box > 3 * hi);                                // the DEM's periodic grid
+  for (const softsand::Vec3& x : a.centre)
+    for (int k = 0; k < 3; ++k) {
+      CHECK(x[k] >= 0);
+      CHECK(x[k] < a.box);
+    }
+  // The same pack on one thread.
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const RandomPack b = random_dense_pack(spec);
+  REQUIRE(b.centre.size() == a.centre.size());
+  bool same = true;
+  for (std::size_t i = 0; i < a.centre.size(); ++i) same = same && a.centre[i] == b.centre[i] && a.diameter[i] == b.diameter[i];
+  CHECK(same);
+  // Another seed, another pack.
+  spec.seed = 19;
+  const RandomPack c = random_dense_pack(spec);
+  CHECK(c.centre[0] != a.centre[0]);
+  // A porosity below random close packing is refused.
+  spec.porosity = 0.3;
+  CHECK_THROWS_AS(random_dense_pack(spec), softsand::InputError);
+}
+
 TEST_CASE("verify --quick --only coupled: the coupled studies in verify.json") {
   namespace fs = std::filesystem;
   const fs::path out = fs::temp_directory_path() / ("softsand_verify_coupled_" + std::to_string(getpid()));
@@ -102,7 +142,7 @@ TEST_CASE("verify --quick --only coupled: the coupled studies in verify.json") {
     return nullptr;
   };
   for (const char* name : {"coupled_drag_c0.125", "coupled_drag_c0.216", "coupled_drag_c0.343",
-                           "coupled_permeability", "coupled_settling_E2"}) {
+                           "coupled_permeability", "coupled_pack_sc1", "coupled_settling_E2"}) {
     CAPTURE(name);
     const nlohmann::json* b = bench(name);
     REQUIRE(b != nullptr);
@@ -126,6 +166,25 @@ TEST_CASE("verify --quick --only coupled: the coupled studies in verify.json") {
       CHECK(r["signed_error"].get<double>() < 0);  // PSM penetration: below Zick & Homsy
     }
   CHECK(found);
+  // The random pack of the paper's sand, default PSM: the 6-cell permeability within the
+  // bound of the 12-cell one and above it (measured +88%: the PSM lets fluid through the
+  // partly covered cells), and the grains' summed drag balancing the applied body force.
+  const nlohmann::json* pack = bench("coupled_pack_sc1");
+  REQUIRE(pack != nullptr);
+  REQUIRE((*pack)["runs"].size() == 2);
+  CHECK((*pack)["ok"].get<bool>());
+  for (const auto& r : (*pack)["runs"]) {
+    CHECK(r["converged"].get<double>() == 1);
+    CHECK(std::abs(r["drag_over_applied"].get<double>() - 1) < 1e-4);
+    CHECK(r["drag_over_pressure"].get<double>() > 1.0);  // partly covered cells are driven as fluid
+    CHECK(r["drag_over_pressure"].get<double>() < 1.4);
+    CHECK(r["porosity"].get<double>() == doctest::Approx(0.4).epsilon(1e-3));
+    CHECK(r["ratio_kc"].get<double>() > 0.5);
+  }
+  const nlohmann::json& coarse = (*pack)["runs"][1];
+  CHECK(coarse["resolution"].get<double>() == 6);
+  CHECK(coarse["signed_error"].get<double>() > 0.75);
+  CHECK(coarse["signed_error"].get<double>() < 1.0);
   // The stiff 0.1 cP case is refused with a reason and the needed resolution.
   REQUIRE(doc["coupled_stiff"].size() == 2);
   for (const auto& v : doc["coupled_stiff"]) {
