@@ -14,7 +14,7 @@
 //   poiseuille_bgk  body-force Poiseuille channel, BGK tau = 0.9, over H; expected order 2.
 //   poiseuille_trt  the same with TRT Lambda = 3/16: exact to round-off, no order fitted.
 //   taylor_green    2-D Taylor-Green decay rate (BGK tau = 0.8) over N; expected order 2.
-// Coupled LBM-DEM studies (coupling/verify_coupled.hpp; --only coupled selects all four):
+// Coupled LBM-DEM studies (coupling/verify_coupled.hpp; --only coupled selects them all):
 //   coupled_drag    drag K on a fixed sphere in a periodic simple cubic array in Stokes flow
 //                   (PSM Noble-Torczynski, TRT tau = 1) against Zick & Homsy (1982), one
 //                   benchmark per solid fraction c = 0.064 (full only), 0.125, 0.216, 0.343

@@ -61,7 +61,7 @@ struct RandomPackSpec {
   int growth_increments = 400;        // radius growth in this many equal steps of the solid fraction
   int steps_per_increment = 40;       // DEM steps after each increment
   double overlap_tolerance = 1e-3;    // relaxation ends when every overlap / smaller diameter is below
-  long max_relax_steps = 400000;
+  long max_relax_steps = 400000;      // DEM steps in all (growth included) before giving up
 };
 
 namespace detail {
