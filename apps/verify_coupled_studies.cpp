@@ -144,8 +144,8 @@ std::vector<Benchmark> coupled_pack(bool quick, const std::function<bool(const s
   for (const PackVariant& v : pack_variants) any = any || runs(v);
   if (!any) return out;
   // The paper's sand (truncated normal, [0.9, 1.8] mm, mean 1.363 mm, sd 0.3 mm) at porosity
-  // 0.4. 72 grains: the smallest pack whose period (4.2 mean diameters) holds the three
-  // largest diameters the DEM's periodic grid needs; the 24-cell reference is 101^3 cells.
+  // 0.4. 72 grains: a period of 4.07 mean diameters holds the three largest diameters (plus
+  // the skin) the DEM's periodic grid needs; the 24-cell reference is 98^3 cells.
   coupling::RandomPackSpec ps;
   ps.grains = 72;
   const auto t_pack = std::chrono::steady_clock::now();
