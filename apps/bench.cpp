@@ -1,11 +1,15 @@
 #include "apps/bench.hpp"
 
+#include "apps/peak_memory.hpp"
+#include "apps/text_format.hpp"
+
 #include "core/error.hpp"
 #include "coupling/bench_coupled.hpp"
 #include "dem/bench_dem.hpp"
 #include "lbm/bench_lbm.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -36,13 +40,30 @@ bool have_command(const std::string& name) {
   return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0;
 }
 
+// "5e5", "1.6e5": the grain count in the key of the sized figure.
+std::string count_tag(double n) {
+  const int e = static_cast<int>(std::floor(std::log10(n)));
+  return fmt("%g", n / std::pow(10.0, e)) + "e" + std::to_string(e);
+}
+
 int bench_dem(const Options& o) {
   dem::DemBenchOptions opt;
   // The packing takes a minute or two to build; it is kept between invocations.
   opt.cache_file = (fs::temp_directory_path() / "softsand_bench_dem_20k.data").string();
   if (!o.json) std::fprintf(stderr, "building the dense cohesive packing (%lld spheres)...\n", (long long)opt.particles);
-  const dem::DemBenchScene scene = dem::build_dem_bench_scene(opt);
-  if (!o.json) std::fprintf(stderr, "%s\n", scene.describe().c_str());
+  const dem::DemBenchScene base = dem::build_dem_bench_scene(opt);
+  if (!o.json) std::fprintf(stderr, "%s\n", base.describe().c_str());
+  // --particles N: the packing tiled to ~N grains; the steps scaled so that a timed run does
+  // the same particle-steps as the default (2000 x 20,000), with at least 50 of each.
+  const bool sized = o.particles > 0;
+  const dem::DemBenchScene scene =
+      sized ? dem::tile_dem_bench_scene(base, static_cast<Index>(std::llround(o.particles)), opt) : base;
+  if (sized) {
+    const double scale = static_cast<double>(opt.particles) / static_cast<double>(scene.system.particles().size());
+    opt.warmup_steps = std::max<Index>(50, std::llround(static_cast<double>(opt.warmup_steps) * scale));
+    opt.timed_steps = std::max<Index>(50, std::llround(static_cast<double>(opt.timed_steps) * scale));
+    if (!o.json) std::fprintf(stderr, "tiled: %s\n", scene.describe().c_str());
+  }
   const dem::DemBenchResult r1 = dem::run_dem_bench(scene, 1, opt);
   const dem::DemBenchResult r2 = dem::run_dem_bench(scene, 2, opt);
   nlohmann::json j;
@@ -55,6 +76,15 @@ int bench_dem(const Options& o) {
   j["particle_steps_per_s_2t"] = r2.particle_steps_per_s;
   j["speedup_2t"] = r2.particle_steps_per_s / r1.particle_steps_per_s;
   j["bytes_per_particle"] = r1.bytes_per_particle;
+  if (sized) {
+    const std::string tag = count_tag(static_cast<double>(r1.particles));
+    j["particle_steps_per_s_1t_" + tag] = r1.particle_steps_per_s;
+    j["particle_steps_per_s_2t_" + tag] = r2.particle_steps_per_s;
+    j["particle_steps_per_cpu_s_1t"] = r1.particle_steps_per_cpu_s;
+    j["warmup_steps"] = opt.warmup_steps;
+    // Upper bound: the base packing, the tiled scene and the timed copy are all alive.
+    j["peak_rss_mib"] = peak_rss_mib();
+  }
 
   const fs::path script = fs::path(SOFTSAND_SOURCE_DIR) / "bench" / "liggghts" / "run_bench.sh";
   if (have_command("liggghts") && fs::exists(script)) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdlib>
 #include <thread>
 
 namespace softsand::app {
@@ -73,7 +74,7 @@ number of grains, memory estimate, stages with their step counts and a rough run
 this machine. Nothing is written.
 )";
   if (topic == "bench")
-    return R"(usage: softsand bench dem|lbm|coupled [--json]
+    return R"(usage: softsand bench dem|lbm|coupled [--json] [--particles N]
 
 Timed benchmarks (not tests). `dem`: a dense cohesive packing of 20,000 spheres; particle-
 steps per second at 1 and 2 threads, bytes per particle, and LIGGGHTS on the same packing
@@ -82,6 +83,8 @@ bandwidth roofline measured in the same run, and Palabos when libplb-dev is inst
 `coupled`: a dense fixed packing of 2,000 spheres at 8 cells per diameter with pressure-
 driven flow: the coupled step split into LBM+PSM, solid fraction, forces and DEM, and the
 overhead against the pure LBM step on the same lattice.
+--particles N (dem only): the 20,000-sphere packing tiled periodically to about N grains
+(a multiple of 20,000; e.g. 5e5), with fewer timed steps for the same work per run.
 --json prints the figures as one JSON object.
 )";
   if (topic == "keys")
@@ -173,6 +176,13 @@ Options parse_command_line(int argc, char** argv) {
       o.resume = true;
     } else if (a == "--json") {
       o.json = true;
+    } else if (a == "--particles") {
+      if (o.command != "bench") throw InputError("--particles is an option of softsand bench dem only");
+      const std::string v = value(a);
+      char* end = nullptr;
+      o.particles = std::strtod(v.c_str(), &end);
+      if (end != v.c_str() + v.size() || !(o.particles >= 1e3) || !(o.particles <= 2e7))
+        throw InputError("--particles needs a number of grains in [1e3, 2e7] (e.g. 5e5), got '" + v + "'");
     } else if (a == "--quick") {
       o.quick = true;
     } else if (!a.empty() && a[0] == '-') {

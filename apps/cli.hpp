@@ -18,6 +18,7 @@ struct Options {
   bool resume = false;  // sweep: continue an earlier sweep folder, keeping its finished runs
   bool json = false;
   bool quick = false;
+  double particles = 0;  // bench dem --particles N (0: the default 20,000)
   std::vector<std::string> positional;  // e.g. bench target
 };
 

@@ -8,6 +8,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -53,8 +54,7 @@ std::string DemBenchScene::describe() const {
 
 namespace {
 void measure_scene(DemBenchScene& scene) {
-  const Real side = scene.system.domain().length().x();
-  const Region box = Region::box(Vec3::Zero(), Vec3::Constant(side));
+  const Region box = Region::box(scene.system.domain().lo, scene.system.domain().hi);
   scene.packing_fraction = packing_fraction(scene.system, box);
   const CoordinationStats cs = mean_coordination(scene.system);
   scene.coordination = cs.mean_all;
@@ -143,6 +143,49 @@ DemBenchScene build_dem_bench_scene(const DemBenchOptions& opt) {
   DemBenchScene scene{sys};
   measure_scene(scene);
   if (!opt.cache_file.empty()) write_dem_bench_data(scene, opt.cache_file);
+  scene.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return scene;
+}
+
+DemBenchScene tile_dem_bench_scene(const DemBenchScene& base, Index particles, const DemBenchOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const ParticleStore& p = base.system.particles();
+  const Index nb = static_cast<Index>(p.size());
+  if (nb == 0) throw InputError("dem bench: the base scene is empty");
+  const Index copies = std::max<Index>(1, std::llround(static_cast<double>(particles) / static_cast<double>(nb)));
+  // The most even split of `copies` into three factors (largest first).
+  std::array<Index, 3> f{copies, 1, 1};
+  for (Index a = 1; a * a * a <= copies; ++a) {
+    if (copies % a) continue;
+    for (Index b = a; a * b * b <= copies; ++b) {
+      if ((copies / a) % b) continue;
+      const Index c = copies / a / b;
+      if (c - a < f[0] - f[2]) f = {c, b, a};
+    }
+  }
+  const Real side = base.system.domain().length().x();
+  Domain d;
+  d.lo = Vec3::Zero();
+  d.hi = Vec3(f[0] * side, f[1] * side, f[2] * side);
+  d.periodic = {true, true, true};
+  DemSettings st;
+  st.dt = opt.dt;
+  st.skin = opt.skin;
+  st.gravity = false;
+  DemSystem sys(d, base.system.materials(), st);
+  sys.particles_mut().reserve(static_cast<std::size_t>(copies * nb));
+  Index copy = 0;
+  for (Index cz = 0; cz < f[2]; ++cz)
+    for (Index cy = 0; cy < f[1]; ++cy)
+      for (Index cx = 0; cx < f[0]; ++cx, ++copy) {
+        const Vec3 shift = side * Vec3(static_cast<Real>(cx), static_cast<Real>(cy), static_cast<Real>(cz));
+        for (std::size_t i = 0; i < p.size(); ++i)
+          sys.add_particle(p.id[i] + copy * nb, p.type[i], p.x[i] - base.system.domain().lo + shift, p.radius[i], p.v[i],
+                           p.omega[i]);
+      }
+  DemBenchScene scene{sys};
+  scene.system.setup();
+  measure_scene(scene);
   scene.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return scene;
 }

@@ -63,6 +63,12 @@ struct DemBenchResult {
 
 // Builds the scene (a few tens of seconds for 20,000 particles).
 DemBenchScene build_dem_bench_scene(const DemBenchOptions& opt = {});
+// The scene repeated nx x ny x nz times in a periodic box of nx L x ny L x nz L (a periodic
+// packing tiles into a periodic packing with the same local structure: same phi, contacts
+// and pressure); the factors are the most even split of round(particles / base size), so
+// `bench dem --particles 5e5` is 25 copies of the 20,000-sphere packing (5 x 5 x 1). Ids are
+// id + copy x base size; no contact history (as read_data), velocities copied.
+DemBenchScene tile_dem_bench_scene(const DemBenchScene& base, Index particles, const DemBenchOptions& opt = {});
 // Writes the scene as a LIGGGHTS data file (atom_style granular).
 void write_dem_bench_data(const DemBenchScene& scene, const std::string& path);
 // Times a copy of the scene at `threads` threads (tbb::task_arena): warm-up, then timed steps.

@@ -47,7 +47,8 @@ std::size_t cap_bytes(const V& v) {
 }  // namespace
 
 std::size_t PairList::bytes() const {
-  return cap_bytes(start) + cap_bytes(j) + cap_bytes(shift) + cap_bytes(shear) + cap_bytes(rec) + cap_bytes(rev_start) + cap_bytes(rev);
+  return cap_bytes(start) + cap_bytes(j) + cap_bytes(shift) + cap_bytes(shear) + cap_bytes(rec) + cap_bytes(roll) +
+         cap_bytes(rev_start) + cap_bytes(rev);
 }
 std::size_t WallContactList::bytes() const {
   return cap_bytes(wall_start) + cap_bytes(particle) + cap_bytes(shear) + cap_bytes(force) + cap_bytes(torque_p) +
@@ -80,11 +81,17 @@ Index DemSystem::add_particle(Index id, int type, const Vec3& x, Real radius, co
     throw InputError("dem: particle " + std::to_string(id) + " at " + vec_str(x) + " m is outside the domain " +
                      vec_str(domain_.lo) + " - " + vec_str(domain_.hi));
   if (id < next_id_) {
-    // Ids given out of order: check for a duplicate (rare path).
-    if (std::find(store_.id.begin(), store_.id.end(), id) != store_.id.end())
-      throw InputError("dem: duplicate particle id " + std::to_string(id));
+    // Ids given out of order (e.g. a data file written after spatial sorting): check for a
+    // duplicate in the id set (a linear search here made reading 5e5 grains quadratic).
+    if (!id_set_valid_) {
+      id_set_.clear();
+      id_set_.insert(store_.id.begin(), store_.id.end());
+      id_set_valid_ = true;
+    }
+    if (id_set_.contains(id)) throw InputError("dem: duplicate particle id " + std::to_string(id));
   }
   store_.add(id, type, x, radius, materials_.material(static_cast<std::size_t>(type)).density, v, omega);
+  if (id_set_valid_) id_set_.insert(id);
   next_id_ = std::max(next_id_, id + 1);
   rebuild_requested_ = true;
   forces_valid_ = false;
@@ -103,6 +110,7 @@ std::vector<Index> DemSystem::delete_particles(const Region& region, bool delete
   if (!removed.empty()) {
     collect_history();
     store_.compact(keep);
+    id_set_valid_ = false;
     // Lists are stale: rebuild them now (history is keyed by ids and survives).
     bin(store_.x);
     std::vector<Vec3> origins;
@@ -418,7 +426,10 @@ void DemSystem::rebuild() {
       }
     }
   }
-  if (!keep.empty()) store_.compact(keep);
+  if (!keep.empty()) {
+    store_.compact(keep);
+    id_set_valid_ = false;
+  }
   // Sort particles by cell (spatial locality), then bin again and build.
   bin(store_.x);
   store_.permute(cell_list_);
@@ -892,6 +903,7 @@ void DemSystem::set_state(const DemState& s) {
     if (walls_[w].id != s.wall_ids[w]) throw InputError("dem: checkpoint walls differ from the scene's walls");
 
   store_ = ParticleStore{};
+  id_set_valid_ = false;
   store_.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     store_.id.push_back(s.id[i]);

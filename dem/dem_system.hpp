@@ -26,6 +26,7 @@
 #include <atomic>
 #include <cstdint>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 namespace softsand::dem {
@@ -120,7 +121,11 @@ class DemSystem {
                      const Vec3& omega = Vec3::Zero());
   const ParticleStore& particles() const { return store_; }
   // Mutable access (e.g. to grow radii or set velocities); the next step rebuilds neighbours.
-  ParticleStore& particles_mut() { request_rebuild(); return store_; }
+  ParticleStore& particles_mut() {
+    request_rebuild();
+    id_set_valid_ = false;  // the caller may change ids
+    return store_;
+  }
   // Deletes particles inside (or outside) a region; returns their ids. History of the
   // remaining contacts survives; the remaining particles' forces are kept (no re-setup).
   std::vector<Index> delete_particles(const Region& region, bool delete_inside);
@@ -232,6 +237,10 @@ class DemSystem {
     }
   };
   Alarm overlap_alarm_;
+  // Ids present, for the duplicate check of ids given out of order (built on first need,
+  // dropped when particles are removed); keeps add_particle O(1) for unordered data files.
+  std::unordered_set<Index> id_set_;
+  bool id_set_valid_ = false;
 };
 
 }  // namespace softsand::dem
