@@ -1,4 +1,5 @@
 // Whole-system tests: energy, determinism, checkpoints, history, periodicity, losses.
+#include "dem/bench_dem.hpp"
 #include "dem/dem_system.hpp"
 #include "dem/insertion.hpp"
 #include "dem/measure.hpp"
@@ -171,4 +172,39 @@ TEST_CASE("particles leaving a non-periodic domain are reported and removed") {
   CHECK(s.lost_particles()[0].id == 10);
   CHECK(s.particles().size() == 1);
   CHECK(s.particles().id[0] == 11);
+}
+
+TEST_CASE("ids given out of order: a duplicate is refused, an id freed by a deletion can be used again") {
+  const MaterialTable mt({Material{}});
+  DemSettings st;
+  st.dt = 1e-6;
+  DemSystem s(test::box_domain(0.05), mt, st);
+  s.add_particle(7, 0, Vec3(0.01, 0, 0), 1e-3);
+  s.add_particle(3, 0, Vec3(-0.01, 0, 0), 1e-3);  // below next_id: goes through the id set
+  CHECK_THROWS_AS(s.add_particle(3, 0, Vec3(0, 0.01, 0), 1e-3), InputError);
+  CHECK_THROWS_AS(s.add_particle(7, 0, Vec3(0, 0.01, 0), 1e-3), InputError);
+  s.add_particle(5, 0, Vec3(0, 0.02, 0), 1e-3);
+  CHECK_THROWS_AS(s.add_particle(5, 0, Vec3(0, -0.02, 0), 1e-3), InputError);
+  s.delete_particles(Region::box(Vec3(-0.02, -0.01, -0.01), Vec3(-0.005, 0.01, 0.01)), true);  // removes id 3
+  REQUIRE(s.particles().size() == 2);
+  CHECK(s.add_particle(3, 0, Vec3(-0.01, 0, 0), 1e-3) == 3);
+  CHECK(s.particles().size() == 3);
+}
+
+TEST_CASE("bench scene tiled 2 x 2 x 1: four times the grains, same packing fraction and contacts per grain") {
+  DemBenchOptions opt;
+  opt.particles = 300;
+  opt.growth_steps = 2000;
+  opt.relax_steps = 1000;
+  const DemBenchScene base = build_dem_bench_scene(opt);
+  const DemBenchScene t = tile_dem_bench_scene(base, 1200, opt);
+  const Real side = base.system.domain().length().x();
+  CHECK(t.system.particles().size() == 4 * base.system.particles().size());
+  CHECK(t.system.domain().length().x() == doctest::Approx(2 * side));
+  CHECK(t.system.domain().length().y() == doctest::Approx(2 * side));
+  CHECK(t.system.domain().length().z() == doctest::Approx(side));
+  CHECK(t.packing_fraction == doctest::Approx(base.packing_fraction).epsilon(1e-6));
+  // Contacts across the tiles' faces are found (a missing face would lose several percent).
+  REQUIRE(base.coordination > 3);
+  CHECK(t.coordination == doctest::Approx(base.coordination).epsilon(1e-3));
 }
