@@ -1,5 +1,5 @@
 // Whole-system tests: energy, determinism, checkpoints, history, periodicity, losses.
-#include "dem/bench_dem.hpp"
+#include "apps/studies/bench_dem.hpp"
 #include "dem/dem_system.hpp"
 #include "dem/insertion.hpp"
 #include "dem/measure.hpp"
