@@ -373,7 +373,8 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
                             {"planarity", band.planarity},
                             {"inclination_deg", band.inclination_deg},
                             {"thickness_m", band.thickness_m},
-                            {"normal", {band.normal.x(), band.normal.y(), band.normal.z()}}};
+                            {"normal", {band.normal.x(), band.normal.y(), band.normal.z()}},
+                            {"centre_m", {band.centre.x(), band.centre.y(), band.centre.z()}}};
   }
   // The end of a cementation: its contacts are the sample's bonds from here on.
   if (s.cohesion_pp && *s.cohesion_pp > 0) {

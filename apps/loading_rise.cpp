@@ -35,7 +35,7 @@ void LoadingRise::assign(std::vector<double> stress, std::vector<double> strain)
 }
 
 double secant_modulus_e50(const LoadingRise& rise, double peak_stress) {
-  if (!(peak_stress > 0)) return -1;
+  if (!(peak_stress > 0) || rise.empty() || rise.initial_stress() >= kE50MaxInitialFraction * peak_stress) return -1;
   const double eps50 = rise.strain_at(0.5 * peak_stress);
   return eps50 > 0 ? 0.5 * peak_stress / eps50 : -1;
 }

@@ -31,8 +31,11 @@ class LoadingRise {
 };
 
 // E50, the secant modulus of rock mechanics: half the peak stress over the strain at which the
-// stress first reached it (-1 when the loading started above half the peak: the secant from
-// the origin is then not the sample's stiffness).
+// stress first reached it. It assumes a curve that starts near zero stress (a seated sample):
+// -1 when the loading started at or above kE50MaxInitialFraction of the peak, where the secant
+// from the origin measures the preload, not the sample (ucs_small loaded straight from the fixed
+// plate starts at 50% of its peak and would give 45 MPa against 63 kPa seated).
+constexpr double kE50MaxInitialFraction = 0.1;
 double secant_modulus_e50(const LoadingRise& rise, double peak_stress);
 
 }  // namespace softsand::app

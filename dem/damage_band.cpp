@@ -39,6 +39,7 @@ DamageBand damage_band(const std::vector<Vec3>& x, const std::vector<double>& da
   if (b.damaged_grains < kMinBandGrains) return b;
   const Moments all = moments(x, [](std::size_t) { return 1.0; });
   const Moments dam = moments(x, [&](std::size_t i) { return i < n && damage[i] >= threshold ? damage[i] : 0.0; });
+  b.centre = dam.mean;
   // The sample's moments as the metric: W = C_all^(-1/2), M = W C_dam W.
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> sample(all.cov);
   if (sample.info() != Eigen::Success || !(sample.eigenvalues().minCoeff() > 0)) return b;

@@ -20,6 +20,7 @@ struct DamageBand {
   // horizontal band, 45-70 a shear band, 90 a plane containing the axis (axial splitting).
   double inclination_deg = 0;
   Vec3 normal = Vec3::Zero();  // unit normal of the band
+  Vec3 centre = Vec3::Zero();  // damage-weighted centroid of the damaged grains, m
   double thickness_m = 0;      // sqrt(12) x the damaged cloud's sd along the normal (a slab's width)
 };
 

@@ -215,9 +215,9 @@ TEST_CASE("ucs: E50 and the initial stress from the rising curve of every step" 
   CHECK(r.strain_at(1e6) == -1);  // never reached
   // The table is compact: about ln(200)/1e-3 points, not one per step.
   CHECK(r.stresses().size() < 5000);
-  // A loading that starts above half its peak has no E50.
+  // A loading that starts preloaded (above 10% of its peak) has no E50.
   LoadingRise high;
-  high.add(600, 0);
+  high.add(120, 0);
   high.add(1000, 0.01);
   CHECK(softsand::app::secant_modulus_e50(high, 1000) == -1);
 }
