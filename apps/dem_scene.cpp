@@ -106,12 +106,14 @@ double DemScene::expected_overlap_ratio() const {
       };
       double lo = 0, hi = r;
       if (excess(hi) < 0) {
+        // The Ch suggested keeps a 10% margin below the estimate of the largest admissible one.
+        constexpr double kSuggestedCohesionMargin = 0.9;
         char buf[320];
         std::snprintf(buf, sizeof buf,
                       "cohesion Ch = %g Pa with a confining stress of %g Pa is too strong for Young's modulus %g "
                       "Pa: Hertz repulsion cannot balance it at any overlap below the grain radius (grains would "
                       "fuse and blow apart); keep Ch below about %g Pa (or raise Y)",
-                      ch, p, m.young, y_eff * 2 / (3 * std::numbers::pi) * std::sqrt(0.5) * 0.9);
+                      ch, p, m.young, y_eff * 2 / (3 * std::numbers::pi) * std::sqrt(0.5) * kSuggestedCohesionMargin);
         throw InputError(buf);
       }
       for (int k = 0; k < 200; ++k) {

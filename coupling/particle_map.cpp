@@ -133,8 +133,8 @@ void ParticleMap::clear_tables() {
   block_.assign(2, no_entry);
   free_blocks_.clear();
   for (auto* v : {&s_b_, &s_usx_, &s_usy_, &s_usz_, &s_fx_, &s_fy_, &s_fz_}) v->assign(2, 0.0);
-  s_b_[std::size_t(psm_no_entry_slot)] = -1.0;
-  s_b_[std::size_t(psm_shared_slot)] = -2.0;
+  s_b_[std::size_t(psm_no_entry_slot)] = psm_no_entry_b;
+  s_b_[std::size_t(psm_shared_slot)] = psm_shared_b;
   entry_count_ = shared_count_ = 0;
 }
 

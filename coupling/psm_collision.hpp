@@ -88,6 +88,9 @@ struct PsmDenseTables {
   double* fz = nullptr;
 };
 inline constexpr std::int32_t psm_no_entry_slot = 0, psm_shared_slot = 1;
+// The sentinels' B values, and the threshold between them that the kernel tests (halfway, so
+// that no rounding can move a sentinel across it; real B values lie in [0, 1]).
+inline constexpr double psm_no_entry_b = -1.0, psm_shared_b = -2.0, psm_shared_below = -1.5;
 
 // The dense kernel's inputs and outputs for one block of 8 consecutive cells, gathered from
 // the slots before the block and scattered after it, so that the block's loop reads and
@@ -228,7 +231,7 @@ template <class Op, class Solid, class Force>
 // lbm::stream_collide_run for the PSM, in place: blocks of 8 cells go through the dense
 // kernel into a local block (the loop vectorises; its B, u_s gathered from the slots into
 // lanes first, its forces scattered to the slots of single-entry cells after), the cells
-// with two or more entries (B < -1.5) are computed again with the exact per-entry code
+// with two or more entries (B < psm_shared_below) are computed again with the exact per-entry code
 // (their input slots are still untouched: the block is stored only after), then the block
 // is stored. [[gnu::flatten]]: the PSM kernel makes the loop body too large for GCC's
 // inlining limits, and the base operators' static_for bodies would become calls (no
@@ -274,7 +277,7 @@ template <class Op, class Solid, class Force>
     }
     scatter(n, PsmLanes::width);
     for (int l = 0; l < PsmLanes::width; ++l) {
-      if (!(lanes.b[l] < -1.5)) continue;
+      if (!(lanes.b[l] < psm_shared_below)) continue;
       Cell c;
       psm_exact_cell(k, n + l, exact, force, c);
       static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
@@ -290,7 +293,7 @@ template <class Op, class Solid, class Force>
     op.lane0 = n;
     for (int l = 0; l < len; ++l) {
       Cell c;
-      if (lanes.b[l] < -1.5)
+      if (lanes.b[l] < psm_shared_below)
         psm_exact_cell(k, n + l, exact, force, c);
       else
         update_cell(k, n + l, op, force, c);

@@ -30,7 +30,7 @@ SubcyclingReport plan_subcycling(const SubcyclingInput& in) {
     << " per smallest\n";
   if (r.under_resolved)
     t << "warning: fewer than 6 cells per particle diameter: drag errors exceed ~5-10% "
-         "(see the drag study of `softsand verify`); refine dx\n";
+         "(see the PSM drag study); refine dx\n";
   if (in.dt_dem_limit > 0 && r.dt_dem > in.dt_dem_limit) {
     const int need = int(std::ceil(in.dt_lbm / in.dt_dem_limit));
     std::ostringstream m;
