@@ -27,6 +27,12 @@ std::string gq(const std::string& s) {
   return out + "\"";
 }
 
+bool gnuplot_installed(std::string* why) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) return true;
+  if (why) *why = "gnuplot is not installed (apt-get install gnuplot-nox); no PNG written";
+  return false;
+}
+
 // Runs a gnuplot script that writes `tmp_png`; moves it to `png` on success.
 bool run_gnuplot(const std::string& script, const fs::path& tmp_png, const fs::path& png, std::string* why) {
   FILE* gp = popen("gnuplot 2>/dev/null", "w");
@@ -47,10 +53,7 @@ bool run_gnuplot(const std::string& script, const fs::path& tmp_png, const fs::p
 }  // namespace
 
 bool write_png_plot(const fs::path& png, const PlotSpec& spec, std::string* why) {
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
-    if (why) *why = "gnuplot is not installed (apt-get install gnuplot-nox); no PNG written";
-    return false;
-  }
+  if (!gnuplot_installed(why)) return false;
   const fs::path data = temporary_name(png.parent_path() / (png.stem().string() + ".dat"));
   const fs::path tmp_png = temporary_name(png);
   {
@@ -83,10 +86,7 @@ bool write_png_plot(const fs::path& png, const PlotSpec& spec, std::string* why)
 }
 
 bool write_png_discs(const fs::path& png, const DiscMapSpec& spec, std::string* why) {
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
-    if (why) *why = "gnuplot is not installed (apt-get install gnuplot-nox); no PNG written";
-    return false;
-  }
+  if (!gnuplot_installed(why)) return false;
   const fs::path data = temporary_name(png.parent_path() / (png.stem().string() + ".dat"));
   const fs::path tmp_png = temporary_name(png);
   {
@@ -115,10 +115,7 @@ bool write_png_montage(const fs::path& png, const MontageSpec& spec, std::string
     if (why) *why = "montage " + png.string() + ": the tiles do not fill the grid";
     return false;
   }
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
-    if (why) *why = "gnuplot is not installed (apt-get install gnuplot-nox); no PNG written";
-    return false;
-  }
+  if (!gnuplot_installed(why)) return false;
   const fs::path tmp_png = temporary_name(png);
   const int w = spec.cols * spec.tile_pixels + 120, h = spec.rows * (spec.tile_pixels + 60) + 60;
   std::string script = "set terminal pngcairo size " + std::to_string(w) + "," + std::to_string(h) +

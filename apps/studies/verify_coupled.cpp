@@ -38,6 +38,24 @@ double zick_homsy_drag(double c) {
   return zh_k[7];
 }
 
+namespace {
+// What the drag and the permeability studies share: frozen grains in a periodic box, the
+// flow driven by the body force g_si along x, the case's PSM variant and operator.
+template <class Case>
+std::pair<CouplingOptions, lbm::CollisionParams> frozen_flow_settings(const Case& in, double g_si) {
+  CouplingOptions opt;
+  opt.freeze_particles = true;
+  opt.weighting = in.weighting;
+  opt.solid_collision = in.solid_collision;
+  opt.body_force = {g_si, 0, 0};
+  lbm::CollisionParams cp;
+  cp.kind = in.collision;
+  cp.tau = in.tau;
+  cp.trt_lambda = in.trt_lambda;
+  return {opt, cp};
+}
+}  // namespace
+
 DragResult drag_simple_cubic(const DragCase& in) {
   const auto t0 = Clock::now();
   DragResult r;
@@ -63,15 +81,7 @@ DragResult drag_simple_cubic(const DragCase& in) {
   dem::DemSystem dem(dom, dem::MaterialTable{}, ds);
   dem.add_particle(-1, 0, Vec3::Constant(0.5 * L * dx), (r.radius + in.radius_offset) * dx);
 
-  CouplingOptions opt;
-  opt.freeze_particles = true;
-  opt.weighting = in.weighting;
-  opt.solid_collision = in.solid_collision;
-  opt.body_force = {g_si, 0, 0};
-  lbm::CollisionParams cp;
-  cp.kind = in.collision;
-  cp.tau = in.tau;
-  cp.trt_lambda = in.trt_lambda;
+  const auto [opt, cp] = frozen_flow_settings(in, g_si);
   CoupledSystem sys(std::move(dem), {L, L, L}, units, cp, opt);
   sys.lattice().set_equilibrium(1.0, {0, 0, 0});
 
@@ -294,15 +304,7 @@ PermeabilityResult packing_permeability(const PermeabilityInput& in) {
   dem::DemSystem dem(dom, dem::MaterialTable{}, ds);
   for (std::size_t i = 0; i < c.size(); ++i)
     dem.add_particle(-1, 0, c[i] * dx, (0.5 * diameter[i] + in.radius_offset) * dx);
-  CouplingOptions opt;
-  opt.freeze_particles = true;
-  opt.weighting = in.weighting;
-  opt.solid_collision = in.solid_collision;
-  opt.body_force = {g_si, 0, 0};
-  lbm::CollisionParams cp;
-  cp.kind = in.collision;
-  cp.tau = in.tau;
-  cp.trt_lambda = in.trt_lambda;
+  const auto [opt, cp] = frozen_flow_settings(in, g_si);
   CoupledSystem sys(std::move(dem), {L, L, L}, units, cp, opt);
   sys.lattice().set_equilibrium(1.0, {0, 0, 0});
   auto superficial = [&] {
