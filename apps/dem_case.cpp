@@ -377,7 +377,7 @@ DemCase load_dem_case(ConfigNode root) {
                                "adaptive mode: largest factor by which the time step may grow at one update (a "
                                "falling limit is followed at once)");
   c.time.max_overlap_ratio =
-      t.number("max_overlap_ratio", 0.4, Range::open(0.0, 1.0),
+      t.number("max_overlap_ratio", dem::kDefaultMaxOverlapRatio, Range::open(0.0, 1.0),
                "watchdog: an overlap above this fraction of the smaller radius stops the run (soft grains "
                "such as the paper's Y = 1e7 Pa reach 10-20% physically at 100 kPa)");
   c.time.watchdog_every =

@@ -8,6 +8,7 @@
 #include "core/config.hpp"
 #include "core/types.hpp"
 #include "dem/contact_law.hpp"
+#include "dem/dem_system.hpp"  // kDefaultMaxOverlapRatio
 #include "dem/material.hpp"
 #include "dem/region.hpp"
 #include "dem/wall.hpp"
@@ -110,7 +111,7 @@ struct TimeSpec {
   double expected_overlap = 0;     // typical overlap / mean radius for the time step (0: auto)
   long long adapt_every = 50;      // adaptive: steps between updates of the step
   double max_growth = 1.1;         // adaptive: largest growth factor of the step per update
-  double max_overlap_ratio = 0.4;  // watchdog: overlap / smaller radius that means a blow-up
+  double max_overlap_ratio = dem::kDefaultMaxOverlapRatio;  // watchdog: overlap / smaller radius that means a blow-up
   long long watchdog_every = 20;   // steps between full watchdog checks
 };
 

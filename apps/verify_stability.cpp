@@ -11,7 +11,7 @@
 // tangential spring energy is not in H: a small tolerance). energy_gain = (max H over the
 // last quarter of the run - H0) / (kinetic + elastic + |cohesive| at t = 0).
 // A run is a silent failure when it is finite and not stopped but gained more than 10% of
-// that energy scale, ejected particles, let an overlap beyond the watchdog limit (0.25 R)
+// that energy scale, ejected particles, let an overlap beyond the watchdog limit (kWatchdogOverlap = 0.25 R)
 // pass unseen, or (pair) was not stopped while its fine-dt reference was, unless
 // the program would have refused its dt up front (pre_check "refused", check_time_step);
 // those are listed as "inaccurate, refused up front" in the cause. A finite, bounded pair
@@ -45,6 +45,9 @@ constexpr double kR = 0.68e-3;
 constexpr double kRho = 2650.0;
 constexpr double kNu = 0.15;
 constexpr double kWrong = 0.10;  // 10%: accuracy and energy-gain thresholds
+// The envelope's own overlap watchdog, tighter than the library's default (0.4 R): a stiff pair
+// impact that passes 0.25 R between two checks counts as a silent failure here.
+constexpr double kWatchdogOverlap = 0.25;
 
 // Numbers in the case names and causes: printf's %g.
 std::string g(double v) { return fmt("%g", v); }
@@ -94,6 +97,7 @@ DemRun run_dem(const std::string& scene, const dem::MaterialTable& mat, double c
   DemRun out;
   dem::DemSettings st;
   st.dt = dt;
+  st.max_overlap_ratio = kWatchdogOverlap;
   dem::Domain d;
   d.lo = Vec3::Constant(-0.02);
   d.hi = Vec3::Constant(0.02);
@@ -223,9 +227,9 @@ StabilityCase dem_case(const std::string& scene, double young, double restitutio
   summary << r.steps << " steps, energy change " << g(100 * c.energy_gain) << "%";
   if (scene == "pair") {
     summary << ", max overlap " << g(r.max_overlap / kR) << " R";
-    if (r.max_overlap > 0.25 * kR)
-      wrong.push_back("the overlap reached " + g(r.max_overlap / kR) +
-                      " R, above the watchdog limit 0.25 R, between two watchdog checks");
+    if (r.max_overlap > kWatchdogOverlap * kR)
+      wrong.push_back("the overlap reached " + g(r.max_overlap / kR) + " R, above the watchdog limit " +
+                      g(kWatchdogOverlap) + " R, between two watchdog checks");
     const PairRef& ref = pair_reference(young, restitution, ch, speed);
     if (ref.run.stopped) {
       wrong.push_back("the fine-dt reference (dt = " + g(ref.dt) + " s) was stopped by the watchdog, this run was not: " +

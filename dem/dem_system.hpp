@@ -41,6 +41,11 @@ class WatchdogError : public InstabilityError {
   using InstabilityError::InstabilityError;
 };
 
+// The overlap watchdog's default, for library users and case files alike (time.max_overlap_ratio):
+// an overlap above this fraction of the smaller radius stops the run as a blow-up. Soft grains
+// such as the paper's Y = 1e7 Pa reach 10-20% physically at 100 kPa, so the limit sits well above.
+inline constexpr double kDefaultMaxOverlapRatio = 0.4;
+
 struct DemSettings {
   ContactLaw contact;              // the slots of the contact law (dem/contact_law.hpp); fixed for a system
   Real dt = 0;                     // time step, s (> 0 before stepping; see time_step.hpp)
@@ -49,7 +54,7 @@ struct DemSettings {
   Vec3 g = Vec3(0, 0, -9.81);      // m/s^2
   int watchdog_every = 20;         // steps between full watchdog checks (0: off); runaway
                                    // overlaps are also flagged by the force passes every step
-  Real max_overlap_ratio = 0.25;   // watchdog: overlap / smaller radius (soft materials reach 10% at kPa loads)
+  Real max_overlap_ratio = kDefaultMaxOverlapRatio;  // watchdog: overlap / smaller radius
   Real max_motion_ratio = 0.05;    // watchdog: |v| dt / radius
   // watchdog: kinetic energy growing by more than this factor at each of ke_growth_checks
   // consecutive checks while the fastest particle moves more than 0.5% of its radius per step
