@@ -101,9 +101,6 @@ struct PsmLanes {
   double b[width], usx[width], usy[width], usz[width], fx[width], fy[width], fz[width];
 };
 
-// Branch-free PSM for cells with at most one entry: the same operations as Psm<Op> with
-// one entry (f0 + (1 - B)(Op(f) - f0), f0 kept where B >= 1, then + B Omega^s), selected
-// per cell, Op(f) itself where the cell has no entry.
 // p += c_i om, with the zero components skipped at compile time (0 * om would not fold
 // away under IEEE rules, and the sums must stay those of the scalar reference).
 template <int i>
@@ -117,6 +114,9 @@ template <int i>
   if constexpr (cz[i] < 0) pz -= om;
 }
 
+// Branch-free PSM for cells with at most one entry: the same operations as Psm<Op> with
+// one entry (f0 + (1 - B)(Op(f) - f0), f0 kept where B >= 1, then + B Omega^s), selected
+// per cell, Op(f) itself where the cell has no entry.
 template <class Op, class Solid = SolidNebb>
 struct PsmDense {
   Op base;
