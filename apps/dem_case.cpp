@@ -38,9 +38,12 @@ namespace {
 
 RegionSpec read_region_shape(ConfigNode r) {
   RegionSpec s;
-  s.kind = r.which_of({"box", "cylinder", "octagon"}, "region shape");
-  ConfigNode g = r.child(s.kind, "region geometry");
-  if (s.kind == "box") {
+  const std::string shape = r.which_of({"box", "cylinder", "octagon"}, "region shape");
+  s.kind = shape == "box" ? RegionSpec::Kind::box
+           : shape == "cylinder" ? RegionSpec::Kind::cylinder
+                                 : RegionSpec::Kind::octagonal_prism;
+  ConfigNode g = r.child(shape, "region geometry");
+  if (s.kind == RegionSpec::Kind::box) {
     s.lo = vec(g.quantity_vector("lo", 3, dim::length, "lower corner of the box"));
     s.hi = vec(g.quantity_vector("hi", 3, dim::length, "upper corner of the box"));
     for (int a = 0; a < 3; ++a)
@@ -48,8 +51,9 @@ RegionSpec read_region_shape(ConfigNode r) {
   } else {
     s.centre = vec(g.quantity_vector("centre", 3, dim::length, {0, 0, 0}, "a point on the axis"));
     s.axis = read_axis(g, "axis", "z");
-    s.radius = g.quantity(s.kind == "cylinder" ? "radius" : "inradius", dim::length, Range::positive(),
-                          s.kind == "cylinder" ? "cylinder radius" : "centre-to-face distance of the octagon");
+    const bool cylinder = s.kind == RegionSpec::Kind::cylinder;
+    s.radius = g.quantity(cylinder ? "radius" : "inradius", dim::length, Range::positive(),
+                          cylinder ? "cylinder radius" : "centre-to-face distance of the octagon");
     s.from = g.quantity("from", dim::length, Range::any(), "start of the shape along its axis");
     s.to = g.quantity("to", dim::length, Range::any(), "end of the shape along its axis");
     if (!(s.to > s.from)) g.fail("to", "'to' must exceed 'from'");
@@ -256,9 +260,12 @@ StageSpec read_stage(ConfigNode s, const std::vector<WallSpec>& walls, const std
 }  // namespace
 
 dem::Region RegionSpec::build() const {
-  if (kind == "box") return dem::Region::box(lo, hi);
-  if (kind == "cylinder") return dem::Region::cylinder(centre, axis, radius, from, to);
-  return dem::Region::octagonal_prism(centre, axis, radius, from, to);
+  switch (kind) {
+    case Kind::box: return dem::Region::box(lo, hi);
+    case Kind::cylinder: return dem::Region::cylinder(centre, axis, radius, from, to);
+    case Kind::octagonal_prism: return dem::Region::octagonal_prism(centre, axis, radius, from, to);
+  }
+  return dem::Region::box(lo, hi);
 }
 
 dem::MaterialTable material_table(const DemCase& c) {

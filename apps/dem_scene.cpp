@@ -340,7 +340,7 @@ void DemScene::apply_stage_settings(const StageSpec& s, nlohmann::json& entry) {
     const std::size_t before = sys_->particles().size();
     sys_->delete_particles(s.keep_inside->build(), false);
     entry["grains_deleted"] = before - sys_->particles().size();
-    if (s.keep_inside->kind == "cylinder") {
+    if (s.keep_inside->kind == RegionSpec::Kind::cylinder) {
       stress_area_ = std::numbers::pi * std::pow(s.keep_inside->radius, 2);
       cut_radius_ = s.keep_inside->radius;
       cut_centre_ = s.keep_inside->centre;

@@ -66,7 +66,7 @@ coupling::PatternFrame pattern_frame(const FluidSpec& fluid, const FluidStageSpe
   double cx = 0.5 * (g.lo.x() + g.hi.x()), cy = 0.5 * (g.lo.y() + g.hi.y()), r_inlet = 0;
   if (!stage.pressures.empty())
     for (const FluidBoundarySpec& b : fluid.boundaries)
-      if (b.name == stage.pressures.front().boundary && b.inside && b.inside->kind == "cylinder" && b.inside->axis == 2) {
+      if (b.name == stage.pressures.front().boundary && b.inside && b.inside->kind == RegionSpec::Kind::cylinder && b.inside->axis == 2) {
         cx = b.inside->centre.x();
         cy = b.inside->centre.y();
         r_inlet = b.inside->radius;

@@ -12,7 +12,8 @@
 namespace softsand::app {
 
 struct RegionSpec {
-  std::string kind;  // box, cylinder, octagon
+  using Kind = dem::Region::Kind;
+  Kind kind = Kind::box;  // parsed once from the key: box, cylinder, octagon (octagonal_prism)
   Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  // box
   Vec3 centre = Vec3::Zero();
   int axis = 2;

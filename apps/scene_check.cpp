@@ -59,17 +59,17 @@ std::string DemScene::check_report(int threads) const {
     total_steps += steps;
     // Grains left after a cut: the cylinder's share of the grains' region.
     double stage_grains = grains;
-    if (s.keep_inside && s.keep_inside->kind == "cylinder" && case_.particles.insert) {
+    if (s.keep_inside && s.keep_inside->kind == RegionSpec::Kind::cylinder && case_.particles.insert) {
       const RegionSpec& in = case_.particles.insert->region;
       const dem::Region all = in.build();
       // Only the part of the cylinder at the grains' height keeps grains: clip it to the
       // insertion region along its axis (ucs_small's 72 mm cut of a 40 mm pack counted
       // every grain, 8.8e3, where the run keeps ~6.2e3).
       RegionSpec cut = *s.keep_inside;
-      const double in_lo = in.kind == "box" ? in.lo[cut.axis] : in.from;
-      const double in_hi = in.kind == "box" ? in.hi[cut.axis] : in.to;
+      const double in_lo = in.kind == RegionSpec::Kind::box ? in.lo[cut.axis] : in.from;
+      const double in_hi = in.kind == RegionSpec::Kind::box ? in.hi[cut.axis] : in.to;
       const double lo = std::max(cut.from, in_lo), hi = std::min(cut.to, in_hi);
-      if ((in.kind == "box" || in.axis == cut.axis) && hi > lo) {
+      if ((in.kind == RegionSpec::Kind::box || in.axis == cut.axis) && hi > lo) {
         cut.from = lo;
         cut.to = hi;
       }
