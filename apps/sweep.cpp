@@ -4,6 +4,7 @@
 #include "apps/sweep_heleshaw.hpp"
 
 #include "apps/plot.hpp"
+#include "apps/text_format.hpp"
 #include "apps/dem_case.hpp"
 #include "apps/runner.hpp"
 #include "apps/run_folder.hpp"
@@ -349,9 +350,14 @@ int run_sweep(const Options& o, int threads) {
     double lo = 1e300, hi = 0;
     for (std::size_t i = 0; i < chphi_mpa.size(); ++i)
       if (chphi_mpa[i] > 0 && ucs_mpa[i] > 0) lo = std::min(lo, chphi_mpa[i]), hi = std::max(hi, chphi_mpa[i]);
-    PlotSeries line{"fit: UCS = " + fmt(fit_mpa.prefactor) + " (Ch Phi_c)^" + fmt(fit_mpa.exponent), {}, {}, "lines"};
-    PlotSeries band_lo{"95% band of the fit", {}, {}, "lines"}, band_hi{"", {}, {}, "lines"};
-    PlotSeries paper{"paper: UCS = 0.01 (Ch Phi_c)^3", {}, {}, "lines"};
+    std::string fit_title = "fit: UCS = " + fmt("%.3g", fit_mpa.prefactor) + " (Ch Phi_c)^" + fmt("%.3g", fit_mpa.exponent);
+    if (fit_mpa.points >= 3)
+      fit_title += " (95%: k " + fmt("%.3g", fit_mpa.prefactor_lo()) + "-" + fmt("%.3g", fit_mpa.prefactor_hi()) + ", n " +
+                   fmt("%.3g", fit_mpa.exponent_lo()) + "-" + fmt("%.3g", fit_mpa.exponent_hi()) + ")";
+    PlotSeries line{fit_title, {}, {}, "lines lc rgb '#1f77b4'"};
+    PlotSeries band_lo{"95% band of the fit", {}, {}, "lines dt 2 lc rgb '#1f77b4'"};
+    PlotSeries band_hi{"", {}, {}, "lines dt 2 lc rgb '#1f77b4'"};
+    PlotSeries paper{"paper: UCS = 0.01 (Ch Phi_c)^3", {}, {}, "lines lc rgb '#d62728'"};
     for (int k = 0; k <= 20; ++k) {
       const double x = lo * std::pow(hi / lo, k / 20.0);
       line.x.push_back(x), line.y.push_back(fit_mpa.prefactor * std::pow(x, fit_mpa.exponent));
