@@ -267,7 +267,12 @@ double DemScene::sample_radius(const Vec3& axis) const {
   return std::sqrt(2 * rho2 / static_cast<double>(P.size())) + r_mean;
 }
 
-std::vector<double> DemScene::damage_section(const Vec3& axis) const {
+std::vector<double> DemScene::loading_damage() const {
+  return loading_bonds_.size() > 0 ? dem::bond_damage(*sys_, loading_bonds_).damage_per_grain()
+                                   : std::vector<double>(sys_->particles().size(), 0.0);
+}
+
+std::vector<double> DemScene::damage_section(const Vec3& axis, const std::vector<double>& d) const {
   const auto& P = sys_->particles();
   std::vector<double> out;
   if (P.empty()) return out;
@@ -281,8 +286,6 @@ std::vector<double> DemScene::damage_section(const Vec3& axis) const {
   for (std::size_t i = 0; i < P.size(); ++i) c += P.x[i], r_mean += P.radius[i];
   c /= static_cast<double>(P.size());
   r_mean /= static_cast<double>(P.size());
-  const std::vector<double> d = loading_bonds_.size() > 0 ? dem::bond_damage(*sys_, loading_bonds_).damage_per_grain()
-                                                          : std::vector<double>(P.size(), 0.0);
   for (std::size_t i = 0; i < P.size(); ++i) {
     const Vec3 r = P.x[i] - c;
     if (std::fabs(r.dot(depth)) > 2 * r_mean) continue;
@@ -460,7 +463,7 @@ PolyData DemScene::particle_polydata() const {
     p.point_ints.push_back(IntArray{"bonds", {d.bonds_per_grain.begin(), d.bonds_per_grain.end()}});
   }
   if (loading_bonds_.size() > 0)  // of the bonds intact when the loading began, the broken fraction
-    p.point_data.push_back(DataArray{"loading_damage", 1, dem::bond_damage(*sys_, loading_bonds_).damage_per_grain()});
+    p.point_data.push_back(DataArray{"loading_damage", 1, loading_damage()});
   return p;
 }
 

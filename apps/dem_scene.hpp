@@ -68,8 +68,11 @@ class DemScene {
   double sample_radius(const Vec3& axis) const;
   // The grains within a mean diameter of the vertical plane through the sample's centroid that
   // contains `axis` (and the first world axis not along it): 4 values per grain, the
-  // coordinate across the sample and along -axis (height), the radius, and the loading damage.
-  std::vector<double> damage_section(const Vec3& axis) const;
+  // coordinate across the sample and along -axis (height), the radius, and its `damage`
+  // (one value per grain, in the system's order).
+  std::vector<double> damage_section(const Vec3& axis, const std::vector<double>& damage) const;
+  // Per grain, the fraction of the bonds intact when the loading began that are broken now.
+  std::vector<double> loading_damage() const;
   double kinetic_energy() const;
   struct Quiescence {
     double energy_in_contact = 0;  // J, grains touching a grain or a wall

@@ -312,7 +312,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
       record_every, axial_stress, gauge, pr.peak, t0,
       [&] {
         if (!ctx.dry) write_vtp(ctx.dir / "particles_peak.vtp", particle_polydata());
-        if (loading_bonds_.size() > 0) pr.peak.section = damage_section(gauge.normal);
+        if (loading_bonds_.size() > 0) pr.peak.section = damage_section(gauge.normal, loading_damage());
         return broken_fraction();
       },
       broken_fraction);
@@ -363,11 +363,11 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   // Where the loading's damage localised: grains that lost at least half of the bonds they
   // had when the loading began.
   if (strain_id >= 0 && loading_bonds_.size() > 0) {
-    const std::vector<double> d = dem::bond_damage(*sys_, loading_bonds_).damage_per_grain();
+    const std::vector<double> d = loading_damage();
     const auto& P = sys_->particles();
     const std::vector<Vec3> x(P.x.begin(), P.x.begin() + static_cast<std::ptrdiff_t>(P.size()));
     const dem::DamageBand band = dem::damage_band(x, d, gauge.normal, kBandDamage);
-    if (!ctx.dry) write_damage_pictures(ctx.dir, s.name, pr.peak, damage_section(gauge.normal), band, entry);
+    if (!ctx.dry) write_damage_pictures(ctx.dir, s.name, pr.peak, damage_section(gauge.normal, d), band, entry);
     entry["damage_band"] = {{"damage_threshold", kBandDamage},
                             {"damaged_grains", band.damaged_grains},
                             {"planarity", band.planarity},
