@@ -46,8 +46,10 @@ Exit code 1 when an order misses its expected value or a silent failure was foun
 )";
   if (topic == "sweep")
     return R"(usage: softsand sweep SWEEP.yaml [--out DIR] [--overwrite | --resume] [--threads N]
+                      [--set path.to.key=value ...]
 
-Runs a case over two lists of values; the sweep file says which study:
+Runs a case over two lists of values; the sweep file says which study (--set changes a key
+of the swept case for every run, e.g. the loading speed of a UCS study):
 * `lateral_force` and `cohesion` (the paper's UCS against Ch*Phi_c study): the leading
   `shared_stages` stages run once per force and every cohesion continues from their
   checkpoint. Writes sweep.csv (F_lat, Ch, phi, z_c, Phi_c, Sigma, UCS, strain at peak,

@@ -15,6 +15,7 @@ TEST_SUITE_BEGIN("apps");
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <unistd.h>
@@ -70,8 +71,15 @@ TEST_CASE("ucs: miniature protocol over Ch = 0, 1e5, 3e5 Pa") {
   fs::remove_all(out);
   std::string cmd = "'";
   cmd.append(SOFTSAND_EXE).append("' sweep '").append(SOFTSAND_SOURCE);
-  cmd.append("/tests/cases/ucs_mini_sweep.yaml' --out '").append(out.string()).append("' >/dev/null 2>&1");
+  // A --set of the sweep command reaches every run (here a key with no effect on the physics).
+  cmd.append("/tests/cases/ucs_mini_sweep.yaml' --set stages.4.vtk_every=0 --out '").append(out.string());
+  cmd.append("' >/dev/null 2>&1");
   REQUIRE(std::system(cmd.c_str()) == 0);
+  for (const char* run : {"prep_F0", "run_F0_Ch0", "run_F0_Ch2"}) {
+    std::ifstream resolved(out / run / "case.resolved.yaml");
+    const std::string text((std::istreambuf_iterator<char>(resolved)), std::istreambuf_iterator<char>());
+    CHECK_MESSAGE(text.find("# --set stages.4.vtk_every=0\n") != std::string::npos, run);
+  }
 
   // (a) the pistons reach F_lat: 8 pistons at 0.4 N each.
   const Csv compact = read_csv(out / "prep_F0" / "stage_compact.csv");
