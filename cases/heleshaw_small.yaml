@@ -18,6 +18,14 @@
 # not depend on the viscosity; the flow rate scales as 1/mu and the transient as mu
 # (docs/heleshaw/results.md shows the effect).
 #
+# The inlet pressure, 12 kPa, is twice the pack's Sigma (6.1 kPa after cementation): above
+# the opening threshold (visible opening starts near 0.4-0.7 Sigma at Ch = 1e5 Pa), so the
+# run shows what the paper reports for weakly cemented packs, a widened borehole with short
+# fingers (291 cells opened; at 5 kPa, 0.8 Sigma, 108). expected_velocity replaces the
+# stability report's Bernoulli bound sqrt(2 p / rho) = 4.9 m/s, which is 20x the largest
+# speed measured at 12 kPa (0.22 m/s, Mach 0.012: the flow is Darcy flow through the pack and
+# scales with p); the run's watchdog still checks the real Mach number every step.
+#
 # Run: softsand run cases/heleshaw_small.yaml   (check first: softsand check ...)
 name: heleshaw_small
 seed: 11
@@ -42,6 +50,7 @@ fluid:
   lattice: {spacing: 0.1875 mm, lo: [-30 mm, -30 mm, 0 mm], hi: [30 mm, 30 mm, 1.5 mm]}
   collision: trt
   tau: 0.6
+  expected_velocity: 1 m/s
   boundaries:
     - {name: plates, no_slip: {}, faces: [z_min, z_max]}
     - {name: outlet, pressure: {value: 0 Pa}, faces: [x_min, x_max, y_min, y_max], behind_walls: [pistons]}
@@ -63,6 +72,6 @@ stages:
   - name: inject
     fluid: true
     pressures:
-      - {boundary: inlet, value: 5 kPa, ramp_time: 0.005 s}
+      - {boundary: inlet, value: 12 kPa, ramp_time: 0.005 s}
     vtk_every: 0.01 s
     until: {time: 0.05 s}
