@@ -483,11 +483,19 @@ void DemSystem::pair_pass(bool update_history) {
   const Real ovr = settings_.max_overlap_ratio;
   std::atomic<bool>* alarm = &overlap_alarm_.raised;
   // Capture by value: the loop then keeps the array pointers in registers.
+  // The owner's sums over its pairs are taken here (F_i += f, T_i -= cri tor, in pair order,
+  // touching pairs only: a non-touching record is +0 and adding it would change no bit) and
+  // left in f and torque; gather() continues them with the reverse pairs, in the order it
+  // summed every record before. (The last bits differ from that version all the same: with
+  // -march=native gcc fuses multiply-adds (FMA) per context, and the context changed.)
+  Vec3* Fsum = store_.f.data();
+  Vec3* Tsum = store_.torque.data();
   parallel_for_chunks(n, [=](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       const Vec3 xi = X[i], vi = V[i], wi = Wm[i];
       const Real ri = R[i], mi = M[i];
       const PairCoeffs* row = tab + static_cast<std::size_t>(T[i]) * nt;
+      Vec3 F = Vec3::Zero(), Tq = Vec3::Zero();
       for (std::int32_t pp = start[i]; pp < start[i + 1]; ++pp) {
         const std::size_t p = static_cast<std::size_t>(pp);
         const std::size_t j = static_cast<std::size_t>(J[p]);
@@ -527,10 +535,15 @@ void DemSystem::pair_pass(bool update_history) {
             contact_force<typename Law::Normal, typename Law::Tangential>(c, k, shear[p], dt, update_history);
         Real fn = cf.fn;
         if constexpr (Coh::enabled) fn += Coh::pair(c.cohesion, r, rinv, ri, rj);
-        rec[p] = {fn * en + cf.ft, en.cross(cf.ft), deltan};
+        const Vec3 f = fn * en + cf.ft, tor = en.cross(cf.ft);
+        rec[p] = {f, tor, deltan};
+        F += f;
+        Tq -= cri * tor;
         if constexpr (Roll::enabled) roll[p] = Roll::torque(c, en, k.reff, cf.fn, wi - Wm[j]);
         if (deltan > ovr * std::min(ri, rj)) alarm->store(true, std::memory_order_relaxed);
       }
+      Fsum[i] = F;
+      Tsum[i] = Tq;
     }
   });
 }
@@ -612,14 +625,10 @@ void DemSystem::gather(bool kick) {
   ParticleStore& P = store_;
   parallel_for_chunks(n, [=, &P, &L, &W](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
-      Vec3 F = Vec3::Zero(), Tq = Vec3::Zero();
+      // The owned pairs' sums, left here by the pair pass.
+      Vec3 F = P.f[i], Tq = P.torque[i];
       const PairList::Rec* rec = L.rec.data();
       const Real ri = P.radius[i];
-      for (std::int32_t pp = L.start[i]; pp < L.start[i + 1]; ++pp) {
-        const PairList::Rec& o = rec[static_cast<std::size_t>(pp)];
-        F += o.f;
-        Tq -= (ri - 0.5 * o.dn) * o.tor;
-      }
       for (std::int32_t k = L.rev_start[i]; k < L.rev_start[i + 1]; ++k) {
         const PairList::Rec& o = rec[static_cast<std::size_t>(L.rev[static_cast<std::size_t>(k)])];
         F -= o.f;

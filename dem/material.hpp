@@ -43,6 +43,8 @@ struct PairCoeffs {
   Real cohesion = 0;    // Ch (SJKR cohesion energy density), Pa
   Real rolling_friction = 0;   // mu_r (rolling law "cdt"), -
   Real linear_kn_per_reff = 0; // normal law "linear": kn = this x R*, Pa (see contact/normal_linear.hpp)
+  // Hertz's constant factors, taken once per pair type instead of per contact (4/3 Y*, 2 Y*, 8 G*).
+  Real four_thirds_y_eff = 0, two_y_eff = 0, eight_g_eff = 0;
 };
 
 inline Real beta_from_restitution(Real e) {
@@ -173,6 +175,9 @@ class MaterialTable {
                          2 * (2 - b.poisson) * (1 + b.poisson) / b.young);
         c.beta = beta_from_restitution(restitution_[i * n + j]);
         c.damp = -2.0 * std::sqrt(5.0 / 6.0) * c.beta;
+        c.four_thirds_y_eff = (4.0 / 3.0) * c.y_eff;
+        c.two_y_eff = 2.0 * c.y_eff;
+        c.eight_g_eff = 8.0 * c.g_eff;
         c.st_over_sn = 4.0 * c.g_eff / c.y_eff;
         c.sqrt_st_over_sn = std::sqrt(c.st_over_sn);
         c.friction = friction_[i * n + j];

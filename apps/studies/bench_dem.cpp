@@ -194,6 +194,17 @@ void write_dem_bench_data(const DemBenchScene& scene, const std::string& path) {
   write_liggghts_data(path, scene.system, "softsand bench dem");
 }
 
+std::uint64_t particle_state_hash(const DemSystem& sys) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const std::vector<Vec3>& a) {
+    const auto* b = reinterpret_cast<const unsigned char*>(a.data());
+    for (std::size_t k = 0; k < a.size() * sizeof(Vec3); ++k) h = (h ^ b[k]) * 1099511628211ull;
+  };
+  const ParticleStore& p = sys.particles();
+  for (const auto* a : {&p.x, &p.v, &p.omega, &p.f, &p.torque}) mix(*a);
+  return h;
+}
+
 DemBenchResult run_dem_bench(const DemBenchScene& scene, int threads, const DemBenchOptions& opt) {
   if (threads < 1) throw InputError("dem bench: threads must be >= 1");
   DemBenchResult r;
@@ -215,6 +226,7 @@ DemBenchResult run_dem_bench(const DemBenchScene& scene, int threads, const DemB
   r.particle_steps_per_s = static_cast<Real>(r.particles) * static_cast<Real>(r.steps) / r.seconds;
   r.particle_steps_per_cpu_s = static_cast<Real>(r.particles) * static_cast<Real>(r.steps) / r.cpu_seconds;
   r.bytes_per_particle = static_cast<Real>(sys.bytes()) / static_cast<Real>(r.particles);
+  r.state_hash = particle_state_hash(sys);
   return r;
 }
 

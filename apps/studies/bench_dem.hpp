@@ -59,6 +59,9 @@ struct DemBenchResult {
   Real particle_steps_per_cpu_s = 0;  // per CPU-second (less sensitive to a shared machine)
   Real bytes_per_particle = 0;
   Index rebuilds = 0;          // neighbour rebuilds during the timed steps
+  // FNV-1a hash of the bytes of x, v, omega, f and torque after the timed steps: equal hashes
+  // mean bitwise equal states (to compare thread counts, or a kernel change against main).
+  std::uint64_t state_hash = 0;
 };
 
 // Builds the scene (a few tens of seconds for 20,000 particles).
@@ -72,6 +75,8 @@ DemBenchScene tile_dem_bench_scene(const DemBenchScene& base, Index particles, c
 // Writes the scene as a LIGGGHTS data file (atom_style granular).
 void write_dem_bench_data(const DemBenchScene& scene, const std::string& path);
 // Times a copy of the scene at `threads` threads (tbb::task_arena): warm-up, then timed steps.
+// The hash of DemBenchResult::state_hash for a system's particles.
+std::uint64_t particle_state_hash(const DemSystem& sys);
 DemBenchResult run_dem_bench(const DemBenchScene& scene, int threads, const DemBenchOptions& opt = {});
 
 }  // namespace softsand::dem

@@ -34,11 +34,13 @@ inline Real hertz_contact_time(Real reff, Real meff, Real yeff, Real speed) {
 struct HertzNormal {
   static constexpr std::string_view name = "hertz";
   static inline ContactSprings springs(const PairCoeffs& c, Real reff, Real meff, Real dn) {
+    // The constant factors are PairCoeffs' products (4/3 Y* etc.), the same bits as
+    // multiplying left to right here.
     const Real sqrtval = std::sqrt(reff * dn);
-    const Real sn = 2.0 * c.y_eff * sqrtval;
+    const Real sn = c.two_y_eff * sqrtval;
     ContactSprings s;
-    s.kn = (4.0 / 3.0) * c.y_eff * sqrtval;
-    s.kt = 8.0 * c.g_eff * sqrtval;           // = St
+    s.kn = c.four_thirds_y_eff * sqrtval;
+    s.kt = c.eight_g_eff * sqrtval;           // = St
     s.gn = c.damp * std::sqrt(sn * meff);     // gamma_n
     s.gt = s.gn * c.sqrt_st_over_sn;          // gamma_t = damp sqrt(St m*)
     return s;

@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
     if (t < 1 || t > 9) continue;
     const auto r = softsand::dem::run_dem_bench(scene, t, opt);
     std::printf("threads %d: %.4g particle-steps/s wall (%.3f s for %lld steps), %.4g per CPU-s, %.0f bytes/particle, "
-                "%lld rebuilds\n", t, r.particle_steps_per_s, r.seconds, static_cast<long long>(r.steps),
-                r.particle_steps_per_cpu_s, r.bytes_per_particle, static_cast<long long>(r.rebuilds));
+                "%lld rebuilds, state hash %016llx\n", t, r.particle_steps_per_s, r.seconds, static_cast<long long>(r.steps),
+                r.particle_steps_per_cpu_s, r.bytes_per_particle, static_cast<long long>(r.rebuilds),
+                static_cast<unsigned long long>(r.state_hash));
   }
 }
