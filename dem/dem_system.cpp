@@ -3,13 +3,16 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "dem/contact_model.hpp"
+#include "dem/contact/hertz_history_x4.hpp"
 
 #include <algorithm>
+#include <cstddef>
 #include <atomic>
 #include <cmath>
 #include <numbers>
 #include <numeric>
 #include <sstream>
+#include <type_traits>
 
 namespace softsand::dem {
 
@@ -456,10 +459,176 @@ bool DemSystem::needs_rebuild() const {
 
 // ---------------------------------------------------------------- forces
 
+template <bool Cohesion, bool OneType>
+void DemSystem::pair_pass_x4(bool update_history) {
+  using x4::V4;
+  const std::size_t n = store_.size();
+  const std::size_t nt = materials_.num_types();
+  const PairCoeffs* tab = materials_.pp_table().data();
+  const Real dt = settings_.dt;
+  const Vec3* X = store_.x.data();
+  const Vec3* V = store_.v.data();
+  const Vec3* Wm = store_.omega.data();
+  const Real* R = store_.radius.data();
+  const Real* M = store_.mass.data();
+  const std::int32_t* T = store_.type.data();
+  PairList& L = pairs_;
+  const std::int32_t* start = L.start.data();
+  const std::int32_t* J = L.j.data();
+  const std::uint8_t* S = L.shift.data();
+  Vec3* shear = L.shear.data();
+  PairList::Rec* rec = L.rec.data();
+  const Vec3* shifts = shifts_.data();
+  const Real ovr = settings_.max_overlap_ratio;
+  std::atomic<bool>* alarm = &overlap_alarm_.raised;
+  Vec3* Fsum = store_.f.data();
+  Vec3* Tsum = store_.torque.data();
+  auto coeffs_of = [](const PairCoeffs* c[4]) {
+    x4::Coeffs k;
+    k.four_thirds_y_eff = V4{c[0]->four_thirds_y_eff, c[1]->four_thirds_y_eff, c[2]->four_thirds_y_eff, c[3]->four_thirds_y_eff};
+    k.two_y_eff = V4{c[0]->two_y_eff, c[1]->two_y_eff, c[2]->two_y_eff, c[3]->two_y_eff};
+    k.eight_g_eff = V4{c[0]->eight_g_eff, c[1]->eight_g_eff, c[2]->eight_g_eff, c[3]->eight_g_eff};
+    k.damp = V4{c[0]->damp, c[1]->damp, c[2]->damp, c[3]->damp};
+    k.sqrt_st_over_sn = V4{c[0]->sqrt_st_over_sn, c[1]->sqrt_st_over_sn, c[2]->sqrt_st_over_sn, c[3]->sqrt_st_over_sn};
+    k.friction = V4{c[0]->friction, c[1]->friction, c[2]->friction, c[3]->friction};
+    k.cohesion = V4{c[0]->cohesion, c[1]->cohesion, c[2]->cohesion, c[3]->cohesion};
+    return k;
+  };
+  x4::Coeffs one{};
+  if constexpr (OneType) {
+    const PairCoeffs* c[4] = {tab, tab, tab, tab};
+    one = coeffs_of(c);
+  }
+  parallel_for_chunks(n, [=](std::size_t b, std::size_t e) {
+    // Thread-local scratch for this chunk's touching pairs: their inputs (Stage, 20 values in
+    // five groups of four, one record per pair), turned into lanes by 4 x 4 transposes in
+    // registers, and the results turned back the same way.
+    struct alignas(32) Stage { Real v[20]; };
+    thread_local std::vector<Stage> stage;
+    thread_local std::vector<std::size_t> pair_of, owner_of;
+    const std::size_t cap = (static_cast<std::size_t>(start[e] - start[b]) + 4) & ~std::size_t{3};
+    if (stage.size() < cap) {
+      stage.resize(cap);
+      pair_of.resize(cap);
+      owner_of.resize(cap);
+    }
+    Stage* st = stage.data();
+    // 1. The candidate filter, per owner in pair order: a non-touching pair is cleared, a
+    //    touching one is staged.
+    std::size_t m = 0;
+    for (std::size_t i = b; i < e; ++i) {
+      Fsum[i] = Vec3::Zero();
+      Tsum[i] = Vec3::Zero();
+      const Vec3 xi = X[i], vi = V[i], wi = Wm[i];
+      const Real ri = R[i], mi = M[i];
+      const std::size_t pend = static_cast<std::size_t>(start[i + 1]);
+      for (std::size_t p = static_cast<std::size_t>(start[i]); p < pend; ++p) {
+        const std::size_t j = static_cast<std::size_t>(J[p]);
+        const Vec3 d = xi - X[j] + shifts[S[p]];
+        const Real rj = R[j];
+        const Real radsum = ri + rj;
+        const Real r2 = d.squaredNorm();
+        if (r2 >= radsum * radsum) {
+          if (rec[p].dn != 0) {  // contact just ended (or history handed over): clear it
+            rec[p] = {Vec3::Zero(), Vec3::Zero(), 0.0};
+            shear[p].setZero();
+          }
+          continue;
+        }
+        const Vec3 vr = vi - V[j];
+        const Vec3& wj = Wm[j];
+        const Vec3& sh = shear[p];
+        Real* v = st[m].v;
+        v[0] = d.x(); v[1] = d.y(); v[2] = d.z(); v[3] = r2;
+        v[4] = ri; v[5] = rj; v[6] = mi; v[7] = M[j];
+        v[8] = vr.x(); v[9] = vr.y(); v[10] = vr.z(); v[11] = wi.x();
+        v[12] = wi.y(); v[13] = wi.z(); v[14] = wj.x(); v[15] = wj.y();
+        v[16] = wj.z(); v[17] = sh.x(); v[18] = sh.y(); v[19] = sh.z();
+        pair_of[m] = p;
+        owner_of[m] = i;
+        ++m;
+      }
+    }
+    if (m == 0) return;
+    // Spare lanes of the last group repeat the last contact (computed, never stored).
+    const std::size_t m4 = (m + 3) & ~std::size_t{3};
+    for (std::size_t k = m; k < m4; ++k) st[k] = st[m - 1];
+    // 2. Four contacts at a time.
+    static_assert(sizeof(PairList::Rec) == 64 && offsetof(PairList::Rec, tor) == 24 && offsetof(PairList::Rec, dn) == 48,
+                  "the lanes store a record as two 4-double registers");
+    const __m256i xyz = _mm256_set_epi64x(0, -1, -1, -1);  // the first three doubles (a Vec3)
+    std::size_t owner = owner_of[0];
+    __m256d Facc = _mm256_setzero_pd(), Tacc = _mm256_setzero_pd();
+    for (std::size_t k = 0; k < m4; k += 4) {
+      __m256d g[5][4];
+      for (std::size_t q = 0; q < 5; ++q) {
+        for (std::size_t l = 0; l < 4; ++l) g[q][l] = _mm256_load_pd(st[k + l].v + 4 * q);
+        x4::transpose(g[q][0], g[q][1], g[q][2], g[q][3]);
+      }
+      x4::Contacts c;
+      c.d0 = V4(g[0][0]); c.d1 = V4(g[0][1]); c.d2 = V4(g[0][2]); c.r2 = V4(g[0][3]);
+      c.ri = V4(g[1][0]); c.rj = V4(g[1][1]); c.mi = V4(g[1][2]); c.mj = V4(g[1][3]);
+      c.vr0 = V4(g[2][0]); c.vr1 = V4(g[2][1]); c.vr2 = V4(g[2][2]); c.wi0 = V4(g[2][3]);
+      c.wi1 = V4(g[3][0]); c.wi2 = V4(g[3][1]); c.wj0 = V4(g[3][2]); c.wj1 = V4(g[3][3]);
+      c.wj2 = V4(g[4][0]); c.s0 = V4(g[4][1]); c.s1 = V4(g[4][2]); c.s2 = V4(g[4][3]);
+      x4::Coeffs co;
+      if constexpr (OneType) {
+        co = one;
+      } else {
+        const PairCoeffs* cp[4];
+        for (std::size_t l = 0; l < 4; ++l) {
+          const std::size_t q = std::min(k + l, m - 1);
+          cp[l] = tab + static_cast<std::size_t>(T[owner_of[q]]) * nt +
+                  static_cast<std::size_t>(T[static_cast<std::size_t>(J[pair_of[q]])]);
+        }
+        co = coeffs_of(cp);
+      }
+      const x4::Results o = x4::hertz_history<Cohesion>(c, co, dt, update_history);
+      // Alarm: any stored lane beyond the overlap limit (spare lanes repeat a stored contact).
+      if (_mm256_movemask_pd(__m256d(o.dn > ovr * x4::vmin(c.ri, c.rj)))) alarm->store(true, std::memory_order_relaxed);
+      // Back to one register per contact: [f0 f1 f2 t0], [t1 t2 dn cri], [s0 s1 s2 0]; the
+      // first two are the record as it lies in memory (cri lands in its padding).
+      __m256d h[3][4] = {{__m256d(o.f0), __m256d(o.f1), __m256d(o.f2), __m256d(o.t0)},
+                         {__m256d(o.t1), __m256d(o.t2), __m256d(o.dn), __m256d(o.cri)},
+                         {__m256d(o.s0), __m256d(o.s1), __m256d(o.s2), _mm256_setzero_pd()}};
+      for (std::size_t q = 0; q < 3; ++q) x4::transpose(h[q][0], h[q][1], h[q][2], h[q][3]);
+      const std::size_t cnt = std::min<std::size_t>(4, m - k);
+      for (std::size_t l = 0; l < cnt; ++l) {
+        const std::size_t p = pair_of[k + l];
+        Real* r = reinterpret_cast<Real*>(rec + p);
+        _mm256_store_pd(r, h[0][l]);
+        _mm256_store_pd(r + 4, h[1][l]);
+        _mm256_maskstore_pd(shear[p].data(), xyz, h[2][l]);
+        // 3. The owner's sums in pair order, as pair_pass(): F += f, T -= cri (en x Ft).
+        if (owner_of[k + l] != owner) {
+          _mm256_maskstore_pd(Fsum[owner].data(), xyz, Facc);
+          _mm256_maskstore_pd(Tsum[owner].data(), xyz, Tacc);
+          owner = owner_of[k + l];
+          Facc = Tacc = _mm256_setzero_pd();
+        }
+        Facc = _mm256_add_pd(Facc, h[0][l]);
+        const __m256d tor = _mm256_permute4x64_pd(_mm256_blend_pd(h[0][l], h[1][l], 0b0011), 0x93);  // [t0 t1 t2 .]
+        Tacc = _mm256_fnmadd_pd(_mm256_permute4x64_pd(h[1][l], 0xFF), tor, Tacc);
+      }
+    }
+    _mm256_maskstore_pd(Fsum[owner].data(), xyz, Facc);
+    _mm256_maskstore_pd(Tsum[owner].data(), xyz, Tacc);
+  });
+}
+
 template <class Law>
 void DemSystem::pair_pass(bool update_history) {
   using Coh = typename Law::Cohesion;
   using Roll = typename Law::Rolling;
+  // The default law (hertz, history, none or sjkr, no rolling) runs four contacts at a time.
+  if constexpr (x4::kAvailable && std::is_same_v<typename Law::Normal, HertzNormal> &&
+                std::is_same_v<typename Law::Tangential, HistoryTangential> && !Roll::enabled) {
+    if (materials_.num_types() == 1)
+      pair_pass_x4<Coh::enabled, true>(update_history);
+    else
+      pair_pass_x4<Coh::enabled, false>(update_history);
+    return;
+  }
   const std::size_t n = store_.size();
   const std::size_t nt = materials_.num_types();
   const PairCoeffs* tab = materials_.pp_table().data();

@@ -197,6 +197,8 @@ class DemSystem {
 
  private:
   template <class Law> void pair_pass(bool update_history);
+  // The default law's pair pass with four contacts per instruction (dem/contact/hertz_history_x4.hpp).
+  template <bool Cohesion, bool OneType> void pair_pass_x4(bool update_history);
   template <class Law> void wall_pass(bool update_history);
   template <bool Walls, bool Rolling> void gather(bool kick);
   void compute_forces(bool update_history, bool kick);

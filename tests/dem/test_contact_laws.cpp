@@ -1,7 +1,9 @@
 // The contact-law slots beyond the default: the linear spring-dashpot against its analytic
 // collision, the constant-torque rolling resistance against a sphere rolling to rest, and the
 // one equilibrium-overlap balance for both normal laws.
+#include "dem/contact/hertz_history_x4.hpp"
 #include "dem/contact_law.hpp"
+#include "dem/contact_model.hpp"
 #include "dem/dem_system.hpp"
 #include "dem/measure.hpp"
 #include "dem/time_step.hpp"
@@ -12,6 +14,7 @@ TEST_SUITE_BEGIN("unit");
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 using namespace softsand;
 using namespace softsand::dem;
@@ -267,6 +270,92 @@ TEST_CASE("per-pair friction: a frictionless wall against frictional grains lets
   CHECK(rel(w_mixed * kR, 5.0 / 7.0 * v0) < 0.01);
   CHECK(rel(v_free, v0) < 1e-9);
   CHECK(w_free == 0.0);
+}
+
+// The four-lane kernel of the pair pass (dem/contact/hertz_history_x4.hpp) against the slot
+// functions on one contact at a time: sticking, sliding, frictionless and fresh contacts,
+// unequal grains and two materials, with and without the history update. The two differ only
+// in where the compiler fuses multiply-adds, so the agreement is round-off (1e-12 relative).
+TEST_CASE("pair pass lanes: the default law on four contacts matches the slot functions") {
+  if constexpr (!x4::kAvailable) return;
+  Material a, b;
+  b.young = 3e7;
+  b.friction = 0.3;
+  b.restitution = 0.5;
+  MaterialTable mt({a, b});
+  mt.set_cohesion_all(3e5);
+  mt.set_friction(0, 1, 0.0);  // frictionless pair: no tangential force at all
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  double worst = 0;
+  int sliding = 0;
+  for (int round = 0; round < 64; ++round) {
+    for (bool update : {true, false}) {
+      x4::Contacts c{};
+      x4::Coeffs co{};
+      struct One { Vec3 d, vr, wi, wj, s; double ri, rj, mi, mj; int ti, tj; } in[4];
+      for (int l = 0; l < 4; ++l) {
+        One& o = in[l];
+        o.ri = 0.5e-3 * (1.5 + 0.5 * u(rng));
+        o.rj = 0.5e-3 * (1.5 + 0.5 * u(rng));
+        o.mi = 2650 * 4.18879 * o.ri * o.ri * o.ri;
+        o.mj = 2650 * 4.18879 * o.rj * o.rj * o.rj;
+        const Vec3 dir = Vec3(u(rng), u(rng), u(rng)).normalized();
+        o.d = (o.ri + o.rj) * (1 - 0.05 * (0.5 + 0.5 * u(rng))) * dir;
+        o.vr = 0.1 * Vec3(u(rng), u(rng), u(rng));
+        o.wi = 50 * Vec3(u(rng), u(rng), u(rng));
+        o.wj = 50 * Vec3(u(rng), u(rng), u(rng));
+        // history from none (a fresh contact) to large (sliding)
+        const double scale = (round % 4 == 0) ? 0.0 : 1e-6 * std::pow(10.0, (round % 4) - 1);
+        o.s = scale * Vec3(u(rng), u(rng), u(rng));
+        o.ti = (round + l) % 2;
+        o.tj = (round / 2 + l) % 2;
+        c.d0[l] = o.d.x(); c.d1[l] = o.d.y(); c.d2[l] = o.d.z(); c.r2[l] = o.d.squaredNorm();
+        c.ri[l] = o.ri; c.rj[l] = o.rj; c.mi[l] = o.mi; c.mj[l] = o.mj;
+        c.vr0[l] = o.vr.x(); c.vr1[l] = o.vr.y(); c.vr2[l] = o.vr.z();
+        c.wi0[l] = o.wi.x(); c.wi1[l] = o.wi.y(); c.wi2[l] = o.wi.z();
+        c.wj0[l] = o.wj.x(); c.wj1[l] = o.wj.y(); c.wj2[l] = o.wj.z();
+        c.s0[l] = o.s.x(); c.s1[l] = o.s.y(); c.s2[l] = o.s.z();
+        const PairCoeffs& pc = mt.pp(static_cast<std::size_t>(o.ti), static_cast<std::size_t>(o.tj));
+        co.four_thirds_y_eff[l] = pc.four_thirds_y_eff; co.two_y_eff[l] = pc.two_y_eff;
+        co.eight_g_eff[l] = pc.eight_g_eff; co.damp[l] = pc.damp; co.sqrt_st_over_sn[l] = pc.sqrt_st_over_sn;
+        co.friction[l] = pc.friction; co.cohesion[l] = pc.cohesion;
+      }
+      const double dt = 4e-6;
+      const x4::Results res = x4::hertz_history<true>(c, co, dt, update);
+      for (int l = 0; l < 4; ++l) {
+        const One& o = in[l];
+        const PairCoeffs& pc = mt.pp(static_cast<std::size_t>(o.ti), static_cast<std::size_t>(o.tj));
+        const double r = o.d.norm();
+        ContactKinematics k;
+        k.en = o.d / r;
+        k.deltan = o.ri + o.rj - r;
+        k.reff = o.ri * o.rj / (o.ri + o.rj);
+        k.meff = o.mi * o.mj / (o.mi + o.mj);
+        k.vn = o.vr.dot(k.en);
+        const double cri = o.ri - 0.5 * k.deltan, crj = o.rj - 0.5 * k.deltan;
+        k.vtr = (o.vr - k.vn * k.en) - (cri * o.wi + crj * o.wj).cross(k.en);
+        Vec3 shear = o.s;
+        const ContactForce cf = contact_force<HertzNormal, HistoryTangential>(pc, k, shear, dt, update);
+        const double fn = cf.fn + SjkrCohesion::pair(pc.cohesion, r, 1 / r, o.ri, o.rj);
+        const Vec3 f = fn * k.en + cf.ft, tor = k.en.cross(cf.ft);
+        if (pc.friction > 0 && cf.ft.norm() > 0 && cf.ft.norm() >= pc.friction * std::abs(cf.fn) * (1 - 1e-12)) ++sliding;
+        const Vec3 fl(res.f0[l], res.f1[l], res.f2[l]), tl(res.t0[l], res.t1[l], res.t2[l]);
+        const Vec3 sl(res.s0[l], res.s1[l], res.s2[l]);
+        const double fs = f.norm(), ts = std::max(cf.ft.norm(), 1e-300), ss = std::max(shear.norm(), 1e-300);
+        worst = std::max({worst, (fl - f).norm() / fs, (tl - tor).norm() / std::max(ts, 1e-12 * fs),
+                          (sl - shear).norm() / std::max(ss, 1e-18), std::abs(res.dn[l] - k.deltan) / k.deltan,
+                          std::abs(res.cri[l] - cri) / cri});
+        if (pc.friction == 0) {
+          CHECK(tl.norm() == 0.0);
+          CHECK(sl.norm() == 0.0);
+        }
+      }
+    }
+  }
+  CHECK(sliding > 20);  // the sliding branch is exercised
+  CHECK(worst < 1e-12);
+  MESSAGE("largest relative difference " << worst << ", " << sliding << " sliding contacts");
 }
 
 TEST_SUITE_END();
