@@ -11,6 +11,12 @@
 #include <immintrin.h>
 #include <numbers>
 
+// Without AVX2 (a build with SOFTSAND_NATIVE=OFF, or a host without it) kAvailable is false
+// and DemSystem keeps the scalar pass; these definitions are then compiled but never called,
+// and GCC's note that a 32-byte vector return changes the ABI without AVX is moot.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace softsand::dem::x4 {
 
 #if defined(__AVX2__) && defined(__FMA__)
@@ -128,3 +134,5 @@ inline Results hertz_history(const Contacts& k, const Coeffs& c, Real dt, bool u
 }
 
 }  // namespace softsand::dem::x4
+
+#pragma GCC diagnostic pop
