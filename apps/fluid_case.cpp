@@ -101,6 +101,11 @@ std::optional<FluidSpec> load_fluid_spec(ConfigNode& root, const Vec3& domain_lo
   s.density = f.quantity("density", dim::density, 1000.0, Range::positive(), "fluid density");
   s.viscosity = f.quantity("viscosity", dim::pressure * dim::time, Range::closed(1e-7, 1e4),
                            "dynamic viscosity (from below any gas's to well above honey's)");
+  s.precision = f.choice("precision", {"double", "single"}, "double",
+                         "population storage: single stores each as a float of its deviation from the rest "
+                         "weight (half the memory and traffic; arithmetic stays double; lbm/README.md)") == "single"
+                    ? lbm::Precision::single_precision
+                    : lbm::Precision::double_precision;
 
   ConfigNode l = f.child("lattice", "the lattice box and spacing (cubic cells)");
   s.dx = l.quantity("spacing", dim::length, Range::positive(), "cell size dx");
@@ -127,10 +132,10 @@ std::optional<FluidSpec> load_fluid_spec(ConfigNode& root, const Vec3& domain_lo
                             " along " + "xyz"[a] + ")");
     s.cells[std::size_t(a)] = int(std::lround(n));
   }
-  // Two D3Q19 population sets in double precision are at least 304 bytes a cell; the exact
+  // One D3Q19 population set is at least 76 bytes a cell (single precision); the exact
   // estimate is taken only where it cannot overflow size_t.
-  const double need = cells * 304.0 > 1e18 ? cells * 304.0
-                                           : double(lbm::memory_estimate({s.cells[0], s.cells[1], s.cells[2]}));
+  const double need =
+      cells * 76.0 > 1e18 ? cells * 76.0 : double(lbm::memory_estimate({s.cells[0], s.cells[1], s.cells[2]}, s.precision));
   if (const double have = physical_memory_bytes(); have > 0 && need > have)
     l.fail("spacing", "the lattice of " + std::to_string(s.cells[0]) + " x " + std::to_string(s.cells[1]) + " x " +
                           std::to_string(s.cells[2]) + " = " + fmt("%.3g", cells) + " cells needs " + mib(need) +

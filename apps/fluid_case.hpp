@@ -50,6 +50,7 @@ struct FluidSpec {
   Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  // lattice box
   std::array<int, 3> cells{0, 0, 0};
   lbm::CollisionKind collision = lbm::CollisionKind::trt;  // kinds parsed once, at input
+  lbm::Precision precision = lbm::Precision::double_precision;  // population storage
   double trt_lambda = 3.0 / 16.0;
   double tau = 0;          // set from `tau`, or from `dt`
   double dt = 0;           // s

@@ -74,7 +74,7 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
   const double tables = double(lbm::padded_cells(size)) * double(coupling::ParticleMap::bytes_per_padded_cell) +
                         double(grains) * (entries_per_grain * bytes_per_entry + bytes_per_grain);
   plan.memory_bytes =
-      std::size_t(double(lbm::memory_estimate(size)) + tables + process_bytes);
+      std::size_t(double(lbm::memory_estimate(size, spec.precision)) + tables + process_bytes);
   // A checkpoint writes the populations from the lattice in slabs (core/checkpoint.cpp); it
   // adds the solid fraction (a double a cell) and two slabs.
   plan.peak_memory_bytes =
@@ -84,11 +84,11 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
   t.precision(4);
   t << "fluid: rho " << spec.density << " kg/m^3, mu " << spec.viscosity << " Pa s (nu " << units.nu()
     << " m^2/s), lattice " << size.nx << " x " << size.ny << " x " << size.nz << " = " << double(size.cells())
-    << " cells, dx " << spec.dx << " m\n";
+    << " cells, dx " << spec.dx << " m, populations in " << lbm::precision_name(spec.precision) << " precision\n";
   t << plan.stability.text(collision_key_words);
   t << plan.subcycling.text;
   t << "fluid memory: " << double(plan.memory_bytes) / 1048576.0 << " MiB during the steps (lattice "
-    << double(lbm::memory_estimate(size)) / 1048576.0 << " MiB, coupling tables " << tables / 1048576.0
+    << double(lbm::memory_estimate(size, spec.precision)) / 1048576.0 << " MiB, coupling tables " << tables / 1048576.0
     << " MiB), peak " << double(plan.peak_memory_bytes) / 1048576.0 << " MiB while a checkpoint is written\n";
   plan.text = t.str();
   lbm::enforce(plan.stability, spec.stability, collision_key_words);
@@ -104,6 +104,7 @@ FluidStage::FluidStage(const FluidSpec& spec, const FluidPlan& plan, dem::DemSys
   opt.remap_distance = spec.remap_distance;
   opt.weighting = spec.weighting;
   opt.solid_collision = spec.solid_collision;
+  opt.precision = spec.precision;
   opt.dem_substeps = plan.subcycling.substeps;
   const lbm::CollisionParams cp{spec.collision, plan.units.tau(), spec.trt_lambda};
   sys_ = std::make_unique<coupling::CoupledSystem>(dem, coupling::CoupledSystem::Borrow{}, size, plan.units, cp, opt);

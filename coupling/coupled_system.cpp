@@ -51,7 +51,7 @@ CoupledSystem::CoupledSystem(std::unique_ptr<dem::DemSystem> owned, dem::DemSyst
                              const lbm::LbmUnits& units, lbm::CollisionParams collision, CouplingOptions options)
     : owned_(std::move(owned)),
       dem_(owned_ ? owned_.get() : borrowed),
-      lat_(std::make_unique<lbm::Lattice>(size)),
+      lat_(std::make_unique<lbm::Lattice>(size, lbm::LatticeOptions{0, options.precision})),
       units_(units),
       collision_(collision),
       opt_(checked(options)),
@@ -163,17 +163,20 @@ std::vector<std::array<double, 3>> CoupledSystem::velocity(int k0, int k1) const
   const std::size_t layers = std::size_t(std::max(0, k1 - k0));
   std::vector<std::array<double, 3>> out(layers * std::size_t(s.ny) * std::size_t(s.nx));
   const double vs = units_.lattice_speed();
-  const lbm::ConstSlots post = std::as_const(*lat_).post_collision();
-  parallel_for(layers * std::size_t(s.ny), [&](std::size_t kj) {
-    const int k = k0 + int(kj / std::size_t(s.ny)), j = int(kj % std::size_t(s.ny));
-    for (int i = 0; i < s.nx; ++i) {
-      const Index n = lat_->index(i, j, k);
-      double c[lbm::Q];
-      for (int q = 0; q < lbm::Q; ++q) c[q] = post(q, n);
-      double rho, ux, uy, uz;
-      lbm::moments(c, -force_lattice_[0], -force_lattice_[1], -force_lattice_[2], rho, ux, uy, uz);
-      out[kj * std::size_t(s.nx) + std::size_t(i)] = {ux * vs, uy * vs, uz * vs};
-    }
+  lat_->with_storage([&](auto tag) {
+    using S = typename decltype(tag)::type;
+    const lbm::ConstSlotsOf<S> post = std::as_const(*lat_).post_collision<S>();
+    parallel_for(layers * std::size_t(s.ny), [&](std::size_t kj) {
+      const int k = k0 + int(kj / std::size_t(s.ny)), j = int(kj % std::size_t(s.ny));
+      for (int i = 0; i < s.nx; ++i) {
+        const Index n = lat_->index(i, j, k);
+        double c[lbm::Q];
+        for (int q = 0; q < lbm::Q; ++q) c[q] = post(q, n);
+        double rho, ux, uy, uz;
+        lbm::moments(c, -force_lattice_[0], -force_lattice_[1], -force_lattice_[2], rho, ux, uy, uz);
+        out[kj * std::size_t(s.nx) + std::size_t(i)] = {ux * vs, uy * vs, uz * vs};
+      }
+    });
   });
   return out;
 }
@@ -182,21 +185,27 @@ std::vector<double> CoupledSystem::pressure(int k0, int k1) const {
   const auto& s = lat_->size();
   std::vector<double> out;
   out.reserve(std::size_t(std::max(0, k1 - k0)) * std::size_t(s.ny) * std::size_t(s.nx));
-  const lbm::ConstSlots post = std::as_const(*lat_).post_collision();
-  for (int k = k0; k < k1; ++k)
-    for (int j = 0; j < s.ny; ++j)
-      for (int i = 0; i < s.nx; ++i) {
-        const Index n = lat_->index(i, j, k);
-        double rho = 0;
-        for (int q = 0; q < lbm::Q; ++q) rho += post(q, n);
-        out.push_back(units_.density_to_pressure(rho));
-      }
+  lat_->with_storage([&](auto tag) {
+    using S = typename decltype(tag)::type;
+    const lbm::ConstSlotsOf<S> post = std::as_const(*lat_).post_collision<S>();
+    for (int k = k0; k < k1; ++k)
+      for (int j = 0; j < s.ny; ++j)
+        for (int i = 0; i < s.nx; ++i) {
+          const Index n = lat_->index(i, j, k);
+          double rho = 0;
+          for (int q = 0; q < lbm::Q; ++q) rho += post(q, n);
+          out.push_back(units_.density_to_pressure(rho));
+        }
+  });
   return out;
 }
 
 void CoupledSystem::save(Checkpoint& cp) const {
   // Written slab by slab from the lattice while the checkpoint is saved: never a whole copy.
   const lbm::Lattice* lat = lat_.get();
+  // The populations as stored (lattice.hpp): f in double, f - w in single; the precision
+  // says which, and a restart in the other one is refused.
+  cp.put_text("coupling.precision", lbm::precision_name(lat->precision()));
   cp.put_source("coupling.populations", lat->population_values(),
                 [lat](std::size_t begin, std::span<double> out) { lat->save_populations(begin, out); });
   cp.put("coupling.solid_fraction", map_.cell_solid_fraction());
@@ -212,6 +221,12 @@ void CoupledSystem::save(Checkpoint& cp) const {
 }
 
 void CoupledSystem::restore(const Checkpoint& cp) {
+  // Checkpoints from before the single-precision option hold no precision: they are double.
+  const std::string saved = cp.has("coupling.precision") ? cp.text("coupling.precision") : "double";
+  if (saved != lbm::precision_name(lat_->precision()))
+    throw InputError("the checkpoint's populations are stored in " + saved + " precision, but the case has " +
+                     "fluid.precision: " + lbm::precision_name(lat_->precision()) +
+                     "; restart with the precision the run was written in (fluid.precision: " + saved + ")");
   if (cp.real_size("coupling.populations") != lat_->population_values())
     throw InputError("lattice checkpoint has " + std::to_string(cp.real_size("coupling.populations")) +
                      " populations, expected " + std::to_string(lat_->population_values()));

@@ -43,6 +43,7 @@ struct CouplingOptions {
   double remap_distance = 0;   // cells; see MapOptions
   int dem_substeps = 0;        // DEM steps per LBM step; 0: choose from the two time steps
   bool freeze_particles = false;  // fixed beds and drag tests: no DEM steps, forces still summed
+  lbm::Precision precision = lbm::Precision::double_precision;  // population storage (lattice.hpp)
   std::array<double, 3> body_force{0, 0, 0};  // fluid body force density, N/m^3 (e.g. a
                                               // mean pressure gradient in periodic flow)
 };

@@ -222,8 +222,8 @@ struct Psm {
 };
 
 // The exact per-entry code for cell n (two or more entries) into c: stream, moments, Psm.
-template <class Op, class Solid, class Force>
-[[gnu::noinline]] void psm_exact_cell(const lbm::StepSlots& k, Index n, const Psm<Op, Solid>& exact, const Force& force,
+template <class S, class Op, class Solid, class Force>
+[[gnu::noinline]] void psm_exact_cell(const lbm::StepSlots<S>& k, Index n, const Psm<Op, Solid>& exact, const Force& force,
                                       lbm::Cell& c) {
   lbm::update_cell(k, n, exact, force, c);
 }
@@ -236,12 +236,12 @@ template <class Op, class Solid, class Force>
 // is stored. [[gnu::flatten]]: the PSM kernel makes the loop body too large for GCC's
 // inlining limits, and the base operators' static_for bodies would become calls (no
 // vectorisation).
-template <class Op, class Solid, class Force>
-[[gnu::flatten]] void psm_stream_collide_run(const lbm::StepSlots& slots, Index begin, Index end,
+template <class S, class Op, class Solid, class Force>
+[[gnu::flatten]] void psm_stream_collide_run(const lbm::StepSlots<S>& slots, Index begin, Index end,
                                              const PsmDense<Op, Solid>& dense, const Psm<Op, Solid>& exact,
                                              const Force& force) {
   using namespace softsand::lbm;
-  const StepSlots k = slots;  // a local copy: the pointers stay in registers
+  const StepSlots<S> k = slots;  // a local copy: the pointers stay in registers
   PsmLanes lanes;
   PsmDense<Op, Solid> op = dense;
   op.lanes = &lanes;
@@ -283,8 +283,8 @@ template <class Op, class Solid, class Force>
       static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
     }
     static_for<Q>([&](auto I) {
-      double* d = k.out[I] + n;
-      for (int l = 0; l < PsmLanes::width; ++l) d[l] = out[I][l];
+      S* d = k.out[I] + n;
+      for (int l = 0; l < PsmLanes::width; ++l) d[l] = StepSlots<S>::Codec::encode(out[I][l], I);
     });
   }
   if (n < end) {
@@ -303,17 +303,20 @@ template <class Op, class Solid, class Force>
   }
 }
 
-// lbm::stream_collide with psm_stream_collide_run (the same runs, grain and slots).
+// lbm::stream_collide with psm_stream_collide_run (the same runs, grain and slots), for
+// the lattice's storage (double or float, chosen once per step).
 template <class Op, class Solid, class Force>
 void psm_stream_collide(lbm::Lattice& lat, const PsmDense<Op, Solid>& op, const Psm<Op, Solid>& exact,
                         const Force& force) {
   using namespace softsand::lbm;
-  const StepSlots slots(lat);
-  const std::vector<Run>& runs = lat.runs();
-  const std::size_t grain = std::max<std::size_t>(1, 8192 / std::size_t(std::max(1, lat.size().nx)));
-  parallel_for(
-      runs.size(), [&](std::size_t r) { psm_stream_collide_run(slots, runs[r].begin, runs[r].end, op, exact, force); },
-      grain);
+  lat.with_storage([&](auto tag) {
+    const StepSlots<typename decltype(tag)::type> slots(lat);
+    const std::vector<Run>& runs = lat.runs();
+    const std::size_t grain = std::max<std::size_t>(1, 8192 / std::size_t(std::max(1, lat.size().nx)));
+    parallel_for(
+        runs.size(),
+        [&](std::size_t r) { psm_stream_collide_run(slots, runs[r].begin, runs[r].end, op, exact, force); }, grain);
+  });
 }
 
 }  // namespace softsand::coupling

@@ -17,29 +17,31 @@ LatticeMoments lattice_moments(const Lattice& lat, std::array<double, 3> F) {
   m.ux.resize(cells);
   m.uy.resize(cells);
   m.uz.resize(cells);
-  const ConstSlots post = lat.post_collision();
-  parallel_for(std::size_t(s.ny) * s.nz, [&](std::size_t row) {
-    const int j = int(row % std::size_t(s.ny)), k = int(row / std::size_t(s.ny));
-    for (int i = 0; i < s.nx; ++i) {
-      const Index n = lat.index(i, j, k);
-      const std::size_t out = std::size_t(i) + std::size_t(s.nx) * row;
-      const Flag fl = lat.flag_at(n);
-      if (fl != fluid_flag) {
-        const BoundaryCondition& bc = lat.boundary(fl);
-        m.rho[out] = (bc.kind == BoundaryKind::pressure || bc.kind == BoundaryKind::pressure_abb)
-                         ? bc.rho
-                         : 1.0;
-        const bool moving = bc.kind == BoundaryKind::moving_wall;
-        m.ux[out] = moving ? bc.u[0] : 0.0;
-        m.uy[out] = moving ? bc.u[1] : 0.0;
-        m.uz[out] = moving ? bc.u[2] : 0.0;
-        continue;
+  lat.with_storage([&](auto tag) {
+    const ConstSlotsOf<typename decltype(tag)::type> post = lat.post_collision<typename decltype(tag)::type>();
+    parallel_for(std::size_t(s.ny) * s.nz, [&](std::size_t row) {
+      const int j = int(row % std::size_t(s.ny)), k = int(row / std::size_t(s.ny));
+      for (int i = 0; i < s.nx; ++i) {
+        const Index n = lat.index(i, j, k);
+        const std::size_t out = std::size_t(i) + std::size_t(s.nx) * row;
+        const Flag fl = lat.flag_at(n);
+        if (fl != fluid_flag) {
+          const BoundaryCondition& bc = lat.boundary(fl);
+          m.rho[out] = (bc.kind == BoundaryKind::pressure || bc.kind == BoundaryKind::pressure_abb)
+                           ? bc.rho
+                           : 1.0;
+          const bool moving = bc.kind == BoundaryKind::moving_wall;
+          m.ux[out] = moving ? bc.u[0] : 0.0;
+          m.uy[out] = moving ? bc.u[1] : 0.0;
+          m.uz[out] = moving ? bc.u[2] : 0.0;
+          continue;
+        }
+        double c[Q];
+        for (int q = 0; q < Q; ++q) c[q] = post(q, n);
+        moments(c, -F[0], -F[1], -F[2], m.rho[out], m.ux[out], m.uy[out], m.uz[out]);
       }
-      double c[Q];
-      for (int q = 0; q < Q; ++q) c[q] = post(q, n);
-      moments(c, -F[0], -F[1], -F[2], m.rho[out], m.ux[out], m.uy[out], m.uz[out]);
-    }
-  }, 16);
+    }, 16);
+  });
   return m;
 }
 

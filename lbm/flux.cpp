@@ -24,12 +24,14 @@ std::vector<double> boundary_inflow(const Lattice& lat) {
 
 double fluid_mass(const Lattice& lat) {
   const auto& runs = lat.runs();
-  const ConstSlots post = lat.post_collision();
-  return deterministic_sum<double>(runs.size(), [&](std::size_t r) {
-    double m = 0;
-    for (Index n = runs[r].begin; n < runs[r].end; ++n)
-      for (int i = 0; i < Q; ++i) m += post(i, n);
-    return m;
+  return lat.with_storage([&](auto tag) {
+    const ConstSlotsOf<typename decltype(tag)::type> post = lat.post_collision<typename decltype(tag)::type>();
+    return deterministic_sum<double>(runs.size(), [&](std::size_t r) {
+      double m = 0;
+      for (Index n = runs[r].begin; n < runs[r].end; ++n)
+        for (int i = 0; i < Q; ++i) m += post(i, n);
+      return m;
+    });
   });
 }
 

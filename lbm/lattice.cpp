@@ -10,6 +10,8 @@
 #include <utility>
 #include <new>
 #include <sstream>
+#include <stdexcept>
+#include <type_traits>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -39,13 +41,15 @@ int array_planes(int q, int nz) { return nz + (cz[q] != 0 ? 1 : 0); }
 
 }  // namespace
 
-std::size_t memory_estimate(LatticeSize size) {
+const char* precision_name(Precision p) { return p == Precision::single_precision ? "single" : "double"; }
+
+std::size_t memory_estimate(LatticeSize size, Precision precision) {
   const double px = std::ceil((size.nx + 2.0) / kAlign) * kAlign, py = size.ny + 2.0,
                pz = size.nz + 2.0;
   const double padded = px * py * pz;
   double planes = 1;  // the spare plane in front (Lattice::Lattice)
   for (int q = 0; q < Q; ++q) planes += array_planes(q, size.nz);
-  const double populations = planes * px * py * sizeof(double);
+  const double populations = planes * px * py * double(storage_bytes_per_cell(precision) / Q);
   const double flags = padded * sizeof(Flag);
   const double runs = double(size.ny) * size.nz * sizeof(Run);
   // Boundary links: up to 5 per face cell on the box faces (interior solids add more;
@@ -74,28 +78,30 @@ std::size_t available_memory() {
   return 0;
 }
 
-void Lattice::FreeDeleter::operator()(double* p) const { std::free(p); }
+void Lattice::FreeDeleter::operator()(std::byte* p) const { std::free(p); }
 
-Lattice::Lattice(LatticeSize size, LatticeOptions options) : size_(size) {
+Lattice::Lattice(LatticeSize size, LatticeOptions options) : size_(size), precision_(options.precision) {
   if (size.nx <= 0 || size.ny <= 0 || size.nz <= 0) {
     std::ostringstream m;
     m << "lattice size " << size.nx << " x " << size.ny << " x " << size.nz
       << " is invalid: every dimension must be at least 1 cell";
     throw InputError(m.str());
   }
-  const std::size_t need = memory_estimate(size);
+  const std::size_t need = memory_estimate(size, precision_);
   const std::size_t limit = options.memory_limit ? options.memory_limit : available_memory();
   if (limit != 0 && need > limit) {
     std::ostringstream m;
     m << "lattice " << size.nx << " x " << size.ny << " x " << size.nz << " (" << size.cells()
-      << " cells) needs " << format_bytes(need) << " for a D3Q19 population set in double"
-      << " precision, but only " << format_bytes(limit)
+      << " cells) needs " << format_bytes(need) << " for a D3Q19 population set in "
+      << precision_name(precision_) << " precision, but only " << format_bytes(limit)
       << " is available; use a coarser grid (memory scales with dx^-3) or a smaller domain";
     throw InputError(m.str());
   }
-  // Rows padded to a multiple of 8 doubles and the arrays shifted by 7, so that every
-  // interior row (x = 1) starts on a 64-byte line: the stores and the 9 loads with
-  // c_x = 0 are aligned vector accesses.
+  // Rows padded to a multiple of 8 values and the arrays shifted by 7, so that every
+  // interior row (x = 1) starts on a 64-byte line (in double; a 32-byte half line in
+  // single): the stores and the 9 loads with c_x = 0 are aligned vector accesses. The
+  // padding is the same in both precisions, so per-cell tables (coupling/) do not depend
+  // on it.
   px_ = int(round_up(size.nx + 2, kAlign));
   py_ = size.ny + 2;
   pz_ = size.nz + 2;
@@ -118,9 +124,9 @@ Lattice::Lattice(LatticeSize size, LatticeOptions options) : size_(size) {
     z_hi_[std::size_t(q)] = array_z_lo(q) + array_planes(q, size.nz) - 1;
     total += Index(array_planes(q, size.nz)) * plane_;
   }
-  const std::size_t bytes =
-      (std::size_t(total + kAlign) * sizeof(double) + huge - 1) / huge * huge;
-  storage_.reset(static_cast<double*>(std::aligned_alloc(huge, bytes)));
+  const std::size_t value_bytes = storage_bytes_per_cell(precision_) / Q;
+  const std::size_t bytes = (std::size_t(total + kAlign) * value_bytes + huge - 1) / huge * huge;
+  storage_.reset(static_cast<std::byte*>(std::aligned_alloc(huge, bytes)));
   if (!storage_) throw InputError("lattice allocation of " + format_bytes(need) + " failed (out of memory)");
   madvise(storage_.get(), bytes, MADV_HUGEPAGE);  // advice only: failure is harmless
   try {
@@ -128,10 +134,10 @@ Lattice::Lattice(LatticeSize size, LatticeOptions options) : size_(size) {
   } catch (const std::bad_alloc&) {
     throw InputError("lattice allocation of " + format_bytes(need) + " failed (out of memory)");
   }
-  double* base = storage_.get() + (kAlign - 1);
+  static_assert(kAlignValues == kAlign);
   Index at = plane_;
   for (int q = 0; q < Q; ++q) {
-    a_[std::size_t(q)] = base + at - Index(z_lo_[std::size_t(q)]) * plane_;
+    a_at_[std::size_t(q)] = at - Index(z_lo_[std::size_t(q)]) * plane_;
     at += Index(z_hi_[std::size_t(q)] - z_lo_[std::size_t(q)] + 1) * plane_;
   }
   bcs_.push_back({"fluid", BoundaryKind::no_slip, 1.0, {0, 0, 0}, false});
@@ -139,41 +145,65 @@ Lattice::Lattice(LatticeSize size, LatticeOptions options) : size_(size) {
   set_equilibrium(1.0, {0, 0, 0});
 }
 
+template <class S>
+void Lattice::require_storage() const {
+  const Precision p = std::is_same_v<S, float> ? Precision::single_precision : Precision::double_precision;
+  if (p != precision_)
+    throw std::logic_error(std::string("lattice populations stored in ") + precision_name(precision_) +
+                           " precision read as " + precision_name(p) + " (use Lattice::with_storage)");
+}
+
 // post(q, y): "local" state A_{-q}(y), "shifted" state A_q(y + c_q).
-ConstSlots Lattice::post_collision() const {
-  ConstSlots v;
+template <class S>
+SlotsOf<S> Lattice::post_collision() {
+  require_storage<S>();
+  SlotsOf<S> v;
   for (int q = 0; q < Q; ++q) {
     const auto u = std::size_t(q);
-    v.base[u] = shifted_ ? a_[u] : a_[std::size_t(opposite(q))];
+    v.base[u] = shifted_ ? array<S>(q) : array<S>(opposite(q));
     v.shift[u] = shifted_ ? offset_[q] : 0;
   }
   return v;
 }
 
-Slots Lattice::post_collision() {
-  const ConstSlots c = std::as_const(*this).post_collision();
-  Slots v;
-  for (std::size_t u = 0; u < std::size_t(Q); ++u) {
-    v.base[u] = const_cast<double*>(c.base[u]);  // the same storage, owned here
-    v.shift[u] = c.shift[u];
-  }
-  return v;
+template <class S>
+ConstSlotsOf<S> Lattice::post_collision() const {
+  return const_cast<Lattice&>(*this).post_collision<S>();  // a read-only view of it
+}
+
+double Lattice::population(int q, Index n) const {
+  return with_storage([&](auto tag) { return post_collision<typename decltype(tag)::type>()(q, n); });
+}
+
+void Lattice::set_population(int q, Index n, double v) {
+  with_storage([&](auto tag) { post_collision<typename decltype(tag)::type>().set(q, n, v); });
 }
 
 // f_q(x) = post(q, x - c_q).
-ConstSlots Lattice::step_input() const {
-  ConstSlots v = post_collision();
+template <class S>
+ConstSlotsOf<S> Lattice::step_input() const {
+  ConstSlotsOf<S> v = post_collision<S>();
   for (int q = 0; q < Q; ++q) v.shift[std::size_t(q)] -= offset_[q];
   return v;
 }
 
 // The post-collision view of the other parity.
-Slots Lattice::step_output() {
+template <class S>
+SlotsOf<S> Lattice::step_output() {
   shifted_ = !shifted_;
-  const Slots v = post_collision();
+  const SlotsOf<S> v = post_collision<S>();
   shifted_ = !shifted_;
   return v;
 }
+
+template SlotsOf<double> Lattice::post_collision<double>();
+template SlotsOf<float> Lattice::post_collision<float>();
+template ConstSlotsOf<double> Lattice::post_collision<double>() const;
+template ConstSlotsOf<float> Lattice::post_collision<float>() const;
+template ConstSlotsOf<double> Lattice::step_input<double>() const;
+template ConstSlotsOf<float> Lattice::step_input<float>() const;
+template SlotsOf<double> Lattice::step_output<double>();
+template SlotsOf<float> Lattice::step_output<float>();
 
 std::array<int, 3> Lattice::coords(Index n) const {
   const int x = int(n % px_);
@@ -273,7 +303,12 @@ void Lattice::fill_periodic_flags() {
 // the box. In the shifted state post(q, y) is the slot y + c_q: skipped where that leaves
 // the padded box across another axis (no interior cell reads those).
 void Lattice::fill_periodic_ghosts() {
-  const Slots post = post_collision();
+  with_storage([&](auto tag) { fill_periodic_ghosts_as<typename decltype(tag)::type>(); });
+}
+
+template <class S>
+void Lattice::fill_periodic_ghosts_as() {
+  const SlotsOf<S> post = post_collision<S>();
   const int n[3] = {size_.nx, size_.ny, size_.nz};
   const Index stride[3] = {1, px_, Index(px_) * py_};
   const int p[3] = {px_, py_, pz_};
@@ -307,17 +342,19 @@ void Lattice::fill_periodic_ghosts() {
               for (int q = 0; q < 5; ++q) {
                 const Index ahead = base + 4 * stride[b];
                 if (inside(plus[q], u + 4, v)) {
-                  __builtin_prefetch(&post(plus[q], ahead + lo_src));
-                  __builtin_prefetch(&post(plus[q], ahead), 1);
+                  __builtin_prefetch(&post.slot(plus[q], ahead + lo_src));
+                  __builtin_prefetch(&post.slot(plus[q], ahead), 1);
                 }
                 if (inside(minus[q], u + 4, v)) {
-                  __builtin_prefetch(&post(minus[q], ahead + stride[a]));
-                  __builtin_prefetch(&post(minus[q], ahead + hi_dst), 1);
+                  __builtin_prefetch(&post.slot(minus[q], ahead + stride[a]));
+                  __builtin_prefetch(&post.slot(minus[q], ahead + hi_dst), 1);
                 }
               }
             for (int q = 0; q < 5; ++q) {
-              if (inside(plus[q], u, v)) post(plus[q], base) = post(plus[q], base + lo_src);
-              if (inside(minus[q], u, v)) post(minus[q], base + hi_dst) = post(minus[q], base + stride[a]);
+              // Raw copies: the same bits in either storage.
+              if (inside(plus[q], u, v)) post.slot(plus[q], base) = post.slot(plus[q], base + lo_src);
+              if (inside(minus[q], u, v))
+                post.slot(minus[q], base + hi_dst) = post.slot(minus[q], base + stride[a]);
             }
           }
         },
@@ -427,8 +464,11 @@ void Lattice::set_equilibrium(const std::function<double(int, int, int)>& rho,
         double feq[Q];
         equilibrium(rho(ic, jc, kc), v[0], v[1], v[2], feq);
         const Index n = index(i, j, k);
-        for (int q = 0; q < Q; ++q)
-          if (holds_plane(opposite(q), k + 1)) a_[std::size_t(opposite(q))][n] = feq[q];
+        with_storage([&](auto tag) {
+          using S = typename decltype(tag)::type;
+          for (int q = 0; q < Q; ++q)
+            if (holds_plane(opposite(q), k + 1)) array<S>(opposite(q))[n] = PopulationCodec<S>::encode(feq[q], q);
+        });
       }
   shifted_ = false;  // written in the local state's layout
 }
@@ -436,10 +476,15 @@ void Lattice::set_equilibrium(const std::function<double(int, int, int)>& rho,
 void Lattice::set_equilibrium(double rho, std::array<double, 3> u) {
   double feq[Q];
   equilibrium(rho, u[0], u[1], u[2], feq);
-  for (int q = 0; q < Q; ++q) {
-    const std::size_t a = std::size_t(opposite(q));
-    std::fill(a_[a] + Index(z_lo_[a]) * plane_, a_[a] + Index(z_hi_[a] + 1) * plane_, feq[q]);
-  }
+  with_storage([&](auto tag) {
+    using S = typename decltype(tag)::type;
+    for (int q = 0; q < Q; ++q) {
+      const int o = opposite(q);
+      const std::size_t a = std::size_t(o);
+      std::fill(array<S>(o) + Index(z_lo_[a]) * plane_, array<S>(o) + Index(z_hi_[a] + 1) * plane_,
+                PopulationCodec<S>::encode(feq[q], q));
+    }
+  });
   shifted_ = false;
 }
 
@@ -478,20 +523,28 @@ void for_flat_range(const Lattice& lat, std::size_t begin, std::size_t count, co
 
 void Lattice::save_populations(std::size_t begin, std::span<double> out) const {
   if (begin + out.size() > population_values()) throw InputError("lattice: population slab out of range");
-  const ConstSlots post = post_collision();
-  for_flat_range(*this, begin, out.size(), [&](std::size_t o, int q, Index n, std::size_t len) {
-    for (std::size_t l = 0; l < len; ++l) {
-      const Index m = n + Index(l);
-      out[o + l] = flags_[std::size_t(m)] == fluid_flag ? post(q, m) : w[q];
-    }
+  with_storage([&](auto tag) {
+    using S = typename decltype(tag)::type;
+    const ConstSlotsOf<S> post = post_collision<S>();
+    for_flat_range(*this, begin, out.size(), [&](std::size_t o, int q, Index n, std::size_t len) {
+      const S rest = PopulationCodec<S>::encode(w[q], q);
+      for (std::size_t l = 0; l < len; ++l) {
+        const Index m = n + Index(l);
+        out[o + l] = double(flags_[std::size_t(m)] == fluid_flag ? post.slot(q, m) : rest);
+      }
+    });
   });
 }
 
 void Lattice::load_populations(std::size_t begin, std::span<const double> in) {
   if (begin + in.size() > population_values()) throw InputError("lattice: population slab out of range");
   shifted_ = false;  // restored in the local state's layout: the same bits either way
-  for_flat_range(*this, begin, in.size(), [&](std::size_t o, int q, Index n, std::size_t len) {
-    std::copy(in.begin() + std::ptrdiff_t(o), in.begin() + std::ptrdiff_t(o + len), a_[std::size_t(opposite(q))] + n);
+  with_storage([&](auto tag) {
+    using S = typename decltype(tag)::type;
+    for_flat_range(*this, begin, in.size(), [&](std::size_t o, int q, Index n, std::size_t len) {
+      S* a = array<S>(opposite(q)) + n;
+      for (std::size_t l = 0; l < len; ++l) a[l] = S(in[o + l]);  // exact: values of S widened
+    });
   });
 }
 

@@ -43,6 +43,7 @@
 //   normal strain of diverging flows (a radial inlet) that a zero gradient would lose.
 // The wall or pressure sits half-way along the link. Periodic faces are ghost copies.
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -82,6 +83,17 @@ using Flag = std::uint8_t;
 inline constexpr Flag fluid_flag = 0;
 inline constexpr Flag solid_flag = 1;  // id of the built-in no-slip condition "solid"
 
+// How populations are stored (fluid.precision). Arithmetic is in double either way; single
+// precision halves the storage and the bytes a cell update moves.
+enum class Precision : std::uint8_t { double_precision, single_precision };
+const char* precision_name(Precision p);  // "double", "single"
+
+// Bytes of population storage per padded cell (Q stored values: one set; the z ghost planes
+// are held only by the directions that stream into them, see Lattice's constructor).
+constexpr std::size_t storage_bytes_per_cell(Precision p) {
+  return std::size_t(Q) * (p == Precision::single_precision ? sizeof(float) : sizeof(double));
+}
+
 struct LatticeSize {
   int nx = 0, ny = 0, nz = 0;
   Index cells() const { return Index(nx) * ny * nz; }
@@ -89,7 +101,7 @@ struct LatticeSize {
 
 // Bytes the lattice will allocate (one population set over the padded box, flags, and
 // an allowance for link and run lists), computed before any allocation.
-std::size_t memory_estimate(LatticeSize size);
+std::size_t memory_estimate(LatticeSize size, Precision precision = Precision::double_precision);
 // Cells of the padded box (ghost layer, rows rounded up to 8): the length of per-cell arrays
 // indexed by the padded linear index (the coupling's tables).
 Index padded_cells(LatticeSize size);
@@ -99,6 +111,7 @@ std::size_t available_memory();
 struct LatticeOptions {
   // Refuse lattices whose memory_estimate exceeds this; 0 means the available memory.
   std::size_t memory_limit = 0;
+  Precision precision = Precision::double_precision;
 };
 
 // A run of consecutive fluid cells [begin, end) along x (padded linear indices).
@@ -134,14 +147,41 @@ struct PressureSources {
   std::size_t size() const { return m.size(); }
 };
 
+// The stored value of population f_q. Double: f_q itself. Single: the float of the deviation
+// f_q - w_q from the rest weight: near rest f_q = w_q (1 + O(Ma)), and a float of f_q itself
+// would spend its 24 bits on w_q and keep ~1e-8 of absolute resolution; the deviation keeps
+// 24 bits of what the flow carries (round-off 6e-8 relative to the deviation, not to w_q).
+template <class S>
+struct PopulationCodec;
+template <>
+struct PopulationCodec<double> {
+  [[gnu::always_inline]] static double decode(double s, int) { return s; }
+  [[gnu::always_inline]] static double encode(double f, int) { return f; }
+};
+template <>
+struct PopulationCodec<float> {
+  [[gnu::always_inline]] static double decode(float s, int q) { return w[q] + double(s); }
+  [[gnu::always_inline]] static float encode(double f, int q) { return float(f - w[q]); }
+};
+
 // Where population q of padded cell n lives in the single array set:
 // base[q][n + shift[q]]. Views of the same storage for the current post-collision state
-// and for the input and output of the next step (see the top of this file).
+// and for the input and output of the next step (see the top of this file). T is the
+// stored type (double or float, const for a read-only view); operator() and set() decode
+// and encode (PopulationCodec), slot() is the raw storage (for copies and prefetches).
 template <class T>
 struct PopulationSlots {
+  using Stored = std::remove_const_t<T>;
+  using Codec = PopulationCodec<Stored>;
   std::array<T*, Q> base{};
   std::array<Index, Q> shift{};
-  T& operator()(int q, Index n) const { return base[std::size_t(q)][n + shift[std::size_t(q)]]; }
+  T& slot(int q, Index n) const { return base[std::size_t(q)][n + shift[std::size_t(q)]]; }
+  double operator()(int q, Index n) const { return Codec::decode(slot(q, n), q); }
+  void set(int q, Index n, double f) const
+    requires(!std::is_const_v<T>)
+  {
+    slot(q, n) = Codec::encode(f, q);
+  }
   // A writable view reads as a read-only one.
   operator PopulationSlots<const T>() const
     requires(!std::is_const_v<T>)
@@ -154,8 +194,18 @@ struct PopulationSlots {
     return v;
   }
 };
-using Slots = PopulationSlots<double>;
-using ConstSlots = PopulationSlots<const double>;
+template <class S>
+using SlotsOf = PopulationSlots<S>;
+template <class S>
+using ConstSlotsOf = PopulationSlots<const S>;
+using Slots = SlotsOf<double>;
+using ConstSlots = ConstSlotsOf<double>;
+
+// The stored type of a precision, as a tag for Lattice::with_storage's visitor.
+template <class S>
+struct StorageTag {
+  using type = S;
+};
 
 class Lattice {
  public:
@@ -208,27 +258,44 @@ class Lattice {
   void set_equilibrium(const std::function<double(int, int, int)>& rho,
                        const std::function<std::array<double, 3>(int, int, int)>& u);
   void set_equilibrium(double rho, std::array<double, 3> u);
+  // How the populations are stored (LatticeOptions::precision).
+  Precision precision() const { return precision_; }
+  // Calls f(StorageTag<S>{}) with S the stored type (double or float): code that reads or
+  // writes populations is instantiated for both storages and chosen once per call here,
+  // never per cell.
+  template <class F>
+  decltype(auto) with_storage(F&& f) const {
+    if (precision_ == Precision::single_precision) return f(StorageTag<float>{});
+    return f(StorageTag<double>{});
+  }
   // Post-collision populations f*_q(n) of the current state (at a non-fluid cell: what
-  // its boundary links hold, or stale values).
-  ConstSlots post_collision() const;
-  Slots post_collision();
-  double population(int q, Index n) const { return post_collision()(q, n); }
-  void set_population(int q, Index n, double v) { post_collision()(q, n) = v; }
+  // its boundary links hold, or stale values), as views of stored type S (std::logic_error
+  // if S is not the lattice's: read through with_storage).
+  template <class S = double>
+  ConstSlotsOf<S> post_collision() const;
+  template <class S = double>
+  SlotsOf<S> post_collision();
+  double population(int q, Index n) const;
+  void set_population(int q, Index n, double v);
   // Where the next step reads f_q(n) = post(q, n - c_q) and where it writes f*_q(n).
-  ConstSlots step_input() const;
-  Slots step_output();
+  template <class S = double>
+  ConstSlotsOf<S> step_input() const;
+  template <class S = double>
+  SlotsOf<S> step_output();
   // After a step's kernel: its output becomes the current state (flips the parity).
   void advance() { shifted_ = !shifted_; }
   // true: the next step is the local one (the state is "shifted").
   bool shifted() const { return shifted_; }
-  // Bytes of population storage per padded cell (Q doubles: one set; the z ghost planes are
-  // held only by the directions that stream into them, see the constructor).
+  // Bytes of population storage per padded cell in double (storage_bytes_per_cell).
   static constexpr std::size_t bytes_per_cell_storage = Q * sizeof(double);
 
   // Checkpoint: interior cells only, layout [i][k][j][x] (x fastest), Q * cells values,
-  // the post-collision populations whatever the parity (non-fluid cells: the rest
-  // equilibrium w_i, as nothing reads them). A state restored from these continues
-  // bitwise identically (both kernels do the same arithmetic).
+  // the stored post-collision populations whatever the parity, widened to double: f*_q in
+  // double precision, the deviation f*_q - w_q in single (exact in both directions, so a
+  // restart continues bit for bit; a checkpoint of one precision is meaningless in the
+  // other: its owner records the precision and refuses a mismatch). Non-fluid cells hold
+  // the rest state (w_i; 0 in single), as nothing reads them. Both kernels do the same
+  // arithmetic, so a restored state continues bitwise identically in either parity.
   std::vector<double> save_populations() const;
   void load_populations(const std::vector<double>& flat);  // InputError on wrong size
   // The same in slabs (checkpoints write and read them without a whole copy): values
@@ -251,6 +318,16 @@ class Lattice {
   void fill_periodic_ghosts();
 
  private:
+  template <class S>
+  void fill_periodic_ghosts_as();
+  template <class S>
+  void require_storage() const;
+  // A_q of stored type S, at padded index 0 (valid for z_lo_..z_hi_ only).
+  template <class S>
+  S* array(int q) const {
+    return reinterpret_cast<S*>(storage_.get()) + (kAlignValues - 1) + a_at_[std::size_t(q)];
+  }
+  static constexpr Index kAlignValues = 8;  // rows are padded to this many values
   void fill_periodic_flags();
   void require_interior(int i, int j, int k) const;
 
@@ -259,12 +336,13 @@ class Lattice {
   Index padded_;
   Index offset_[Q];
   struct FreeDeleter {
-    void operator()(double* p) const;
+    void operator()(std::byte* p) const;
   };
-  std::unique_ptr<double[], FreeDeleter> storage_;  // the Q arrays, 2 MiB aligned
+  Precision precision_ = Precision::double_precision;
+  std::unique_ptr<std::byte[], FreeDeleter> storage_;  // the Q arrays, 2 MiB aligned
   Index plane_;                         // cells of a z plane of the padded box
   std::array<int, Q> z_lo_{}, z_hi_{};  // z planes (padded) held by A_q (see the constructor)
-  std::array<double*, Q> a_{};          // A_q, at padded index 0 (valid for z_lo_..z_hi_ only)
+  std::array<Index, Q> a_at_{};         // A_q's padded index 0, in values from the first row
   bool holds_plane(int array, int z) const {
     return z >= z_lo_[std::size_t(array)] && z <= z_hi_[std::size_t(array)];
   }

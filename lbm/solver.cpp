@@ -39,26 +39,28 @@ void Solver::run(Index steps) {
 WatchdogReport Solver::scan() const {
   const std::vector<Run>& runs = lat_.runs();
   std::vector<Index> first_bad(runs.size(), -1);
-  const ConstSlots f = lat_.post_collision();
   const double dmax = watchdog_.max_density_deviation, u2max = watchdog_.max_speed * watchdog_.max_speed;
   const double Fx = force_[0], Fy = force_[1], Fz = force_[2];
-  parallel_for(
-      runs.size(),
-      [&](std::size_t r) {
-        for (Index n = runs[r].begin; n < runs[r].end; ++n) {
-          double c[Q];
-          for (int q = 0; q < Q; ++q) c[q] = f(q, n);
-          double rho, ux, uy, uz;
-          moments(c, -Fx, -Fy, -Fz, rho, ux, uy, uz);
-          const double u2 = ux * ux + uy * uy + uz * uz;
-          // Written so that NaN fails every test.
-          if (!(std::abs(rho - 1.0) <= dmax) || !(u2 <= u2max)) {
-            first_bad[r] = n;
-            return;
+  lat_.with_storage([&](auto tag) {
+    const ConstSlotsOf<typename decltype(tag)::type> f = lat_.post_collision<typename decltype(tag)::type>();
+    parallel_for(
+        runs.size(),
+        [&](std::size_t r) {
+          for (Index n = runs[r].begin; n < runs[r].end; ++n) {
+            double c[Q];
+            for (int q = 0; q < Q; ++q) c[q] = f(q, n);
+            double rho, ux, uy, uz;
+            moments(c, -Fx, -Fy, -Fz, rho, ux, uy, uz);
+            const double u2 = ux * ux + uy * uy + uz * uz;
+            // Written so that NaN fails every test.
+            if (!(std::abs(rho - 1.0) <= dmax) || !(u2 <= u2max)) {
+              first_bad[r] = n;
+              return;
+            }
           }
-        }
-      },
-      64);
+        },
+        64);
+  });
   WatchdogReport rep;
   rep.step = steps_;
   Index bad = -1;
@@ -74,7 +76,7 @@ WatchdogReport Solver::scan() const {
   rep.j = ijk[1];
   rep.k = ijk[2];
   double c[Q];
-  for (int q = 0; q < Q; ++q) c[q] = f(q, bad);
+  for (int q = 0; q < Q; ++q) c[q] = lat_.population(q, bad);
   double ux, uy, uz;
   moments(c, -Fx, -Fy, -Fz, rep.rho, ux, uy, uz);
   rep.speed = std::sqrt(ux * ux + uy * uy + uz * uz);

@@ -42,10 +42,11 @@ template <class Force, class View>
 // source) `ahead` iterations on (perf: 83% of the pressure-link time sat on one load).
 inline constexpr std::size_t boundary_prefetch_ahead = 8;
 
-template <class Force>
-void apply_boundaries(Lattice& lat, const Force& force) {
+template <class S, class Force>
+void apply_boundaries_as(Lattice& lat, const Force& force) {
+  using Codec = PopulationCodec<S>;
   lat.fill_periodic_ghosts();
-  const Slots post = lat.post_collision();
+  const SlotsOf<S> post = lat.post_collision<S>();
   Index off[Q];
   for (int i = 0; i < Q; ++i) off[i] = lat.offset(i);
   LinkList& walls = lat.wall_links();
@@ -55,8 +56,8 @@ void apply_boundaries(Lattice& lat, const Force& force) {
       [&](std::size_t l) {
         if (const std::size_t p = l + boundary_prefetch_ahead; p < walls.size()) {
           const int ip = walls.dir[p];
-          __builtin_prefetch(&post(opposite(ip), walls.cell[p]));
-          __builtin_prefetch(&post(ip, walls.cell[p] - off[ip]), 1);
+          __builtin_prefetch(&post.slot(opposite(ip), walls.cell[p]));
+          __builtin_prefetch(&post.slot(ip, walls.cell[p] - off[ip]), 1);
         }
         const Index n = walls.cell[l];
         const int i = walls.dir[l];
@@ -69,11 +70,14 @@ void apply_boundaries(Lattice& lat, const Force& force) {
           const double cu = cx[i] * bc.u[0] + cy[i] * bc.u[1] + cz[i] * bc.u[2];
           v += 6.0 * w[i] * rho * cu;
         }
+        // The flux records what was stored (in single: after rounding), so that the
+        // mass balance closes on the populations the fluid actually receives.
+        const S stored = Codec::encode(v, i);
         if (record) {
-          walls.in[l] = v;
+          walls.in[l] = Codec::decode(stored, i);
           walls.out[l] = lost;
         }
-        post(i, n - off[i]) = v;
+        post.slot(i, n - off[i]) = stored;
       },
       1024);
   // pressure: the ghost takes the state of its own fluid neighbour m (a source row) with
@@ -86,9 +90,9 @@ void apply_boundaries(Lattice& lat, const Force& force) {
       src.size(),
       [&](std::size_t r) {
         if (const std::size_t p = r + 2; p < src.size()) {
-          for (int q = 0; q < Q; ++q) __builtin_prefetch(&post(q, src.m[p]));
+          for (int q = 0; q < Q; ++q) __builtin_prefetch(&post.slot(q, src.m[p]));
           if (src.m2[p] >= 0 && src.extrapolate[p])
-            for (int q = 0; q < Q; ++q) __builtin_prefetch(&post(q, src.m2[p]));
+            for (int q = 0; q < Q; ++q) __builtin_prefetch(&post.slot(q, src.m2[p]));
         }
         const Index m = src.m[r];
         double cell[Q], rho, ux, uy, uz;
@@ -128,8 +132,8 @@ void apply_boundaries(Lattice& lat, const Force& force) {
       [&](std::size_t l) {
         if (const std::size_t p = l + boundary_prefetch_ahead; p < press.size()) {
           const int ip = press.dir[p];
-          __builtin_prefetch(&post(opposite(ip), press.cell[p]));
-          __builtin_prefetch(&post(ip, press.cell[p] - off[ip]), 1);
+          __builtin_prefetch(&post.slot(opposite(ip), press.cell[p]));
+          __builtin_prefetch(&post.slot(ip, press.cell[p] - off[ip]), 1);
         }
         const int i = press.dir[l];
         const Index x = press.cell[l];
@@ -159,11 +163,17 @@ void apply_boundaries(Lattice& lat, const Force& force) {
           const double feq_s = w[i] * rho_s * (1.0 + 3.0 * cv + 4.5 * cv * cv - 1.5 * vsq);
           v = feq_s + 4.5 * w[i] * qp;
         }
-        press.in[l] = v;
+        const S stored = Codec::encode(v, i);
+        press.in[l] = Codec::decode(stored, i);
         press.out[l] = lost;
-        post(i, x - off[i]) = v;
+        post.slot(i, x - off[i]) = stored;
       },
       1024);
+}
+
+template <class Force>
+void apply_boundaries(Lattice& lat, const Force& force) {
+  lat.with_storage([&](auto tag) { apply_boundaries_as<typename decltype(tag)::type>(lat, force); });
 }
 
 // The raw slots of one step: f_q(n) = in[q][n] and f*_q(n) goes to out[q][n] (both
@@ -171,12 +181,16 @@ void apply_boundaries(Lattice& lat, const Force& force) {
 // pointers, not 38 pointers and 38 shifts, compete for the registers of the kernel
 // loop). A shifted pointer stays inside the allocation: the shift is below one array's
 // stride and direction 0, the first array, is never shifted.
+// S: the stored type (double or float); the loads decode, the stores encode
+// (PopulationCodec: in single the deviation from w_q, one add per population).
+template <class S>
 struct StepSlots {
-  const double* in[Q];
-  double* out[Q];
+  using Codec = PopulationCodec<S>;
+  const S* in[Q];
+  S* out[Q];
   explicit StepSlots(Lattice& lat) {
-    const ConstSlots i = lat.step_input();
-    const Slots o = lat.step_output();
+    const ConstSlotsOf<S> i = lat.step_input<S>();
+    const SlotsOf<S> o = lat.step_output<S>();
     for (std::size_t q = 0; q < std::size_t(Q); ++q) {
       in[q] = i.base[q] + i.shift[q];
       out[q] = o.base[q] + o.shift[q];
@@ -185,25 +199,26 @@ struct StepSlots {
 };
 
 // Stream (load f_q(n)), moments, collide for one cell n; post-collision populations in c.f.
-template <class Op, class Force>
-[[gnu::always_inline]] inline void update_cell(const StepSlots& k, Index n, const Op& op, const Force& force,
+template <class S, class Op, class Force>
+[[gnu::always_inline]] inline void update_cell(const StepSlots<S>& k, Index n, const Op& op, const Force& force,
                                                Cell& c) {
-  static_for<Q>([&](auto I) { c.f[I] = k.in[I][n]; });
+  static_for<Q>([&](auto I) { c.f[I] = StepSlots<S>::Codec::decode(k.in[I][n], I); });
   force.at(n, c.Fx, c.Fy, c.Fz);
   moments(c.f, c.Fx, c.Fy, c.Fz, c.rho, c.ux, c.uy, c.uz);
   c.n = n;
   op.template collide<Force::active>(c);
 }
 
-[[gnu::always_inline]] inline void store_cell(const StepSlots& k, Index n, const double (&f)[Q]) {
-  static_for<Q>([&](auto I) { k.out[I][n] = f[I]; });
+template <class S>
+[[gnu::always_inline]] inline void store_cell(const StepSlots<S>& k, Index n, const double (&f)[Q]) {
+  static_for<Q>([&](auto I) { k.out[I][n] = StepSlots<S>::Codec::encode(f[I], I); });
 }
 
 // Stream, moments, collide, store, over [begin, end) of one run. In place: the cells of
 // a run touch disjoint slots (lattice.hpp), hence ivdep.
-template <class Op, class Force>
-inline void stream_collide_run(const StepSlots& slots, Index begin, Index end, const Op& op, const Force& force) {
-  const StepSlots k = slots;  // a local copy: the pointers stay in registers
+template <class S, class Op, class Force>
+inline void stream_collide_run(const StepSlots<S>& slots, Index begin, Index end, const Op& op, const Force& force) {
+  const StepSlots<S> k = slots;  // a local copy: the pointers stay in registers
 #pragma GCC ivdep
   for (Index n = begin; n < end; ++n) {
     Cell c;
@@ -212,15 +227,20 @@ inline void stream_collide_run(const StepSlots& slots, Index begin, Index end, c
   }
 }
 
-template <class Op, class Force>
-void stream_collide(Lattice& lat, const Op& op, const Force& force) {
-  const StepSlots slots(lat);
+template <class S, class Op, class Force>
+void stream_collide_as(Lattice& lat, const Op& op, const Force& force) {
+  const StepSlots<S> slots(lat);
   const std::vector<Run>& runs = lat.runs();
   const std::size_t grain =
       std::max<std::size_t>(1, 8192 / std::size_t(std::max(1, lat.size().nx)));
   parallel_for(
       runs.size(), [&](std::size_t r) { stream_collide_run(slots, runs[r].begin, runs[r].end, op, force); },
       grain);
+}
+
+template <class Op, class Force>
+void stream_collide(Lattice& lat, const Op& op, const Force& force) {
+  lat.with_storage([&](auto tag) { stream_collide_as<typename decltype(tag)::type>(lat, op, force); });
 }
 
 // A full step: boundaries, stream-collide, advance. Finalizes the lattice if needed.

@@ -3,6 +3,7 @@ softsand_add_test_exe(test_coupling
   test_solid_fraction.cpp
   test_psm.cpp
   test_psm_variants.cpp
+  test_psm_single.cpp
   test_particle_map.cpp
   test_verify.cpp
   test_wall_cells.cpp
