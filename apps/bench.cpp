@@ -157,6 +157,18 @@ int bench_lbm(const Options& o) {
   j["fraction_of_roofline"] = r2.fraction_trt;
   j["fraction_of_roofline_bounded_1t"] = r1.fraction_bounded;
   j["fraction_of_roofline_bounded_2t"] = r2.fraction_bounded;
+  // Single-precision storage (fluid.precision: single): TRT on the same periodic box, its
+  // roofline from its own bytes per update (152 B) and the same triad.
+  j["mlups_single_1t"] = r1.mlups_single;
+  j["mlups_single_2t"] = r2.mlups_single;
+  j["bytes_per_cell_storage_single"] = r1.bytes_per_cell_storage_single;
+  j["bytes_per_cell_update_single"] = r1.bytes_per_cell_single;
+  j["roofline_mlups_single_1t"] = r1.roofline_single_mlups;
+  j["roofline_mlups_single_2t"] = r2.roofline_single_mlups;
+  j["fraction_of_roofline_single_1t"] = r1.fraction_single;
+  j["fraction_of_roofline_single_2t"] = r2.fraction_single;
+  j["single_over_double_1t"] = r1.mlups_single / r1.mlups_trt;
+  j["single_over_double_2t"] = r2.mlups_single / r2.mlups_trt;
   const fs::path script = fs::path(SOFTSAND_SOURCE_DIR) / "bench" / "palabos" / "build_and_run.sh";
   if (fs::exists("/usr/include/palabos") || fs::exists("/usr/include/palabos3D.h")) {
     if (auto v = run_and_read("bash '" + script.string() + "' " + std::to_string(n), "palabos_mlups_1t")) {

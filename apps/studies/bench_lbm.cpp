@@ -106,6 +106,13 @@ LbmBenchResult bench_lbm(int threads, int n, int steps, int repeats) {
                         return std::array<double, 3>{u0 * std::sin(k * i) * std::cos(k * j),
                                                      -u0 * std::cos(k * i) * std::sin(k * j), 0.0};
                       });
+  // The same periodic flow with single-precision storage.
+  Lattice lat_single({n, n, n}, {0, Precision::single_precision});
+  lat_single.set_equilibrium([](int, int, int) { return 1.0; },
+                             [&](int i, int j, int) {
+                               return std::array<double, 3>{u0 * std::sin(k * i) * std::cos(k * j),
+                                                            -u0 * std::cos(k * i) * std::sin(k * j), 0.0};
+                             });
   // The bounded box: the same size, flow driven by a density difference between the x
   // faces through a square duct (no-slip walls at y and z).
   Lattice box({n, n, n});
@@ -122,19 +129,25 @@ LbmBenchResult bench_lbm(int threads, int n, int steps, int repeats) {
   const Regularized reg(tau);
   // Interleaved rounds, best of each: on a shared machine the load changes from second
   // to second, and interleaving keeps the triad and the kernels under the same load.
+  // About 7 * repeats * (steps + 1) * n^3 / (mlups * 1e6) s with the single lattice.
   for (int round = 0; round < repeats; ++round) {
     r.triad_gbs_stream = std::max(r.triad_gbs_stream, triad_gbs(2));
     r.mlups_bgk = std::max(r.mlups_bgk, time_operator(lat, bgk, steps, 1));
     r.mlups_trt = std::max(r.mlups_trt, time_operator(lat, trt, steps, 1));
     r.mlups_regularized = std::max(r.mlups_regularized, time_operator(lat, reg, steps, 1));
     r.mlups_bounded = std::max(r.mlups_bounded, time_operator(box, trt, steps, 1));
+    r.mlups_single = std::max(r.mlups_single, time_operator(lat_single, trt, steps, 1));
   }
+  r.bytes_per_cell_storage_single = double(storage_bytes_per_cell(Precision::single_precision));
+  r.bytes_per_cell_single = 2.0 * r.bytes_per_cell_storage_single;
   r.bytes_per_cell_storage = double(Lattice::bytes_per_cell_storage);
   r.triad_gbs_actual = r.triad_gbs_stream * 32.0 / 24.0;
   r.roofline_mlups = r.triad_gbs_actual * 1e9 / r.bytes_per_cell * 1e-6;
   r.fraction_bgk = r.mlups_bgk / r.roofline_mlups;
   r.fraction_trt = r.mlups_trt / r.roofline_mlups;
   r.fraction_bounded = r.mlups_bounded / r.roofline_mlups;
+  r.roofline_single_mlups = r.triad_gbs_actual * 1e9 / r.bytes_per_cell_single * 1e-6;
+  r.fraction_single = r.mlups_single / r.roofline_single_mlups;
   return r;
 }
 
@@ -152,6 +165,9 @@ std::string LbmBenchResult::text() const {
     << "  bounded (pressure faces at x, walls at y, z; " << bounded_links << " links): TRT " << mlups_bounded
     << " MLUPS (" << 100 * fraction_bounded << "%), " << 100 * (mlups_bounded / mlups_trt)
     << "% of the periodic box\n"
+    << "  single-precision storage (" << bytes_per_cell_storage_single << " B per cell, " << bytes_per_cell_single
+    << " B per update): TRT " << mlups_single << " MLUPS (" << 100 * fraction_single << "% of its roofline, "
+    << roofline_single_mlups << " MLUPS), " << mlups_single / mlups_trt << "x the double kernel\n"
     << "  (shared machine: timings are noisy; best of repeats)\n";
   return s.str();
 }

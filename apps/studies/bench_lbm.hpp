@@ -10,6 +10,8 @@
 // per element with write-allocate (STREAM counts 24). The roofline is
 //   roofline_mlups = (triad_bytes_per_s with write-allocate) / 304 B.
 // (The former two-lattice pull moved 456 B: 19 read, 19 written, 19 write-allocated.)
+// Single-precision storage (fluid.precision: single) moves 19 floats each way, 152 B; its
+// roofline is the same triad over its own bytes per update.
 #include <string>
 
 namespace softsand::lbm {
@@ -27,6 +29,11 @@ struct LbmBenchResult {
   double bytes_per_cell_storage = 152;  // population storage per cell (one set of 19 doubles)
   double roofline_mlups = 0;    // triad_gbs_actual / bytes_per_cell
   double fraction_bgk = 0, fraction_trt = 0, fraction_bounded = 0;  // mlups / roofline_mlups
+  double mlups_single = 0;                   // TRT, periodic box, populations stored in single
+  double bytes_per_cell_single = 152;        // moved per cell update in single
+  double bytes_per_cell_storage_single = 76; // population storage per cell in single
+  double roofline_single_mlups = 0;          // triad_gbs_actual / bytes_per_cell_single
+  double fraction_single = 0;                // mlups_single / roofline_single_mlups
   std::string text() const;
 };
 
