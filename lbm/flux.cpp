@@ -1,5 +1,7 @@
 #include "lbm/flux.hpp"
 
+#include <algorithm>
+
 #include "core/parallel.hpp"
 
 namespace softsand::lbm {
@@ -26,10 +28,21 @@ double fluid_mass(const Lattice& lat) {
   const auto& runs = lat.runs();
   return lat.with_storage([&](auto tag) {
     const ConstSlotsOf<typename decltype(tag)::type> post = lat.post_collision<typename decltype(tag)::type>();
+    // Per cell the 19 populations in direction order, then the cells in order: the
+    // direction-outer loop over a block of cells is unit stride and vectorises (a single
+    // running sum over every population was one dependent add each: 21% of a
+    // heleshaw_paper injection in perf, called for every CSV row).
     return deterministic_sum<double>(runs.size(), [&](std::size_t r) {
+      constexpr Index block = 256;
+      double cell[block];
       double m = 0;
-      for (Index n = runs[r].begin; n < runs[r].end; ++n)
-        for (int i = 0; i < Q; ++i) m += post(i, n);
+      for (Index a = runs[r].begin; a < runs[r].end; a += block) {
+        const Index len = std::min(block, runs[r].end - a);
+        for (Index l = 0; l < len; ++l) cell[l] = post(0, a + l);
+        for (int i = 1; i < Q; ++i)
+          for (Index l = 0; l < len; ++l) cell[l] += post(i, a + l);
+        for (Index l = 0; l < len; ++l) m += cell[l];
+      }
       return m;
     });
   });
