@@ -28,7 +28,7 @@ change; see README, Restarting). --until-stage NAME stops after stage NAME (its 
 can start several continuations).
 )";
   if (topic == "verify")
-    return R"(usage: softsand verify [--quick] [--out DIR] [--only NAME]
+    return R"(usage: softsand verify [--quick] [--out DIR] [--only NAME] [--fluid-precision double|single]
 
 The verification suite: error against wall time for references with known answers (Hertz
 impact over time steps, cohesive pair equilibrium, Poiseuille and Taylor-Green over
@@ -42,6 +42,9 @@ Writes per benchmark a CSV and a PNG of error against wall time, stability.csv, 
 and summary.md into DIR (default runs/verify). --only takes a benchmark name or prefix
 (hertz_impact, cohesive_pair, poiseuille, taylor_green, coupled or coupled_drag,
 coupled_permeability, coupled_settling, coupled_stiff, stability_dem, stability_lbm).
+--fluid-precision single runs Poiseuille, Taylor-Green, the drag table and the settling
+sphere with the populations stored in single precision (fluid.precision: single; default
+double), to compare their figures with double's.
 Exit code 1 when an order misses its expected value or a silent failure was found.
 )";
   if (topic == "sweep")
@@ -185,6 +188,12 @@ Options parse_command_line(int argc, char** argv) {
         throw InputError("--particles needs a number of grains in [1e3, 2e7] (e.g. 5e5), got '" + v + "'");
     } else if (a == "--quick") {
       o.quick = true;
+    } else if (a == "--fluid-precision") {
+      if (o.command != "verify") throw InputError("--fluid-precision is an option of softsand verify only");
+      const std::string v = value(a);
+      if (v != "double" && v != "single")
+        throw InputError("--fluid-precision takes double or single, got '" + v + "'");
+      o.fluid_single = v == "single";
     } else if (!a.empty() && a[0] == '-') {
       throw InputError("unknown option '" + a + "' for softsand " + o.command + "; see softsand " + o.command +
                        " --help");

@@ -19,6 +19,7 @@ struct Options {
   bool json = false;
   bool quick = false;
   double particles = 0;  // bench dem --particles N (0: the default 20,000)
+  bool fluid_single = false;  // verify --fluid-precision single: the fluid studies in single storage
   std::vector<std::string> positional;  // e.g. bench target
 };
 

@@ -56,13 +56,17 @@ int run_verify(const Options& o, int threads) {
   doc["stability"] = json::array();
   doc["coupled_stiff"] = json::array();
   bool ok = true;
-  std::string md = std::string("# softsand verify") + (o.quick ? " --quick" : "") + "\n";
+  const lbm::Precision fluid_precision =
+      o.fluid_single ? lbm::Precision::single_precision : lbm::Precision::double_precision;
+  doc["fluid_precision"] = lbm::precision_name(fluid_precision);
+  std::string md = std::string("# softsand verify") + (o.quick ? " --quick" : "") +
+                   (o.fluid_single ? " --fluid-precision single" : "") + "\n";
   std::vector<verify::Benchmark> benches;
   if (selected("hertz_impact")) benches.push_back(verify::hertz_impact(o.quick));
   if (selected("cohesive_pair")) benches.push_back(verify::cohesive_pair(o.quick));
-  if (selected("poiseuille_bgk")) benches.push_back(verify::poiseuille(false, o.quick));
-  if (selected("poiseuille_trt")) benches.push_back(verify::poiseuille(true, o.quick));
-  if (selected("taylor_green")) benches.push_back(verify::taylor_green(o.quick));
+  if (selected("poiseuille_bgk")) benches.push_back(verify::poiseuille(false, o.quick, fluid_precision));
+  if (selected("poiseuille_trt")) benches.push_back(verify::poiseuille(true, o.quick, fluid_precision));
+  if (selected("taylor_green")) benches.push_back(verify::taylor_green(o.quick, fluid_precision));
   for (const auto& b : benches) {
     output_benchmark(dir, b, doc, md);
     if (!verify::benchmark_ok(b)) {
@@ -75,7 +79,7 @@ int run_verify(const Options& o, int threads) {
   std::vector<verify::Benchmark> coupled;
   if (selected("coupled_drag")) {
     const auto t0 = std::chrono::steady_clock::now();
-    const auto drag = verify::coupled_drag(o.quick);
+    const auto drag = verify::coupled_drag(o.quick, fluid_precision);
     output_drag(dir, drag, doc, md);
     coupled.insert(coupled.end(), drag.begin(), drag.end());
     std::printf("  coupled_drag: %.1f s\n",
@@ -90,7 +94,7 @@ int run_verify(const Options& o, int threads) {
     output_benchmark(dir, coupled.back(), doc, md);
   }
   if (selected("coupled_settling"))
-    for (const auto& st : verify::coupled_settling(o.quick)) {
+    for (const auto& st : verify::coupled_settling(o.quick, fluid_precision)) {
       output_settling(dir, st, doc, md);
       coupled.push_back(st.bench);
     }

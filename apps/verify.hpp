@@ -52,6 +52,7 @@
 
 #include "apps/cli.hpp"
 #include "lbm/collision_table.hpp"
+#include "lbm/lattice.hpp"
 
 namespace softsand::app {
 
@@ -90,8 +91,9 @@ std::optional<double> observed_order(const std::vector<RunResult>& runs, bool re
 
 Benchmark hertz_impact(bool quick);
 Benchmark cohesive_pair(bool quick);
-Benchmark poiseuille(bool trt, bool quick);
-Benchmark taylor_green(bool quick);
+// The fluid studies take the population storage (softsand verify --fluid-precision).
+Benchmark poiseuille(bool trt, bool quick, lbm::Precision precision = lbm::Precision::double_precision);
+Benchmark taylor_green(bool quick, lbm::Precision precision = lbm::Precision::double_precision);
 
 struct StabilityCase {
   std::string name;        // e.g. "dem pair Y=1e+08 e=0.5 Ch=0 v=10 dt=0.2tR"
@@ -121,7 +123,7 @@ std::vector<StabilityCase> stability_lbm(bool quick);
 // Drag on a simple cubic array: one benchmark per solid fraction (name coupled_drag_c<c>),
 // h = cells per diameter; extra: signed_error, K, K_ref, period_cells, reynolds, converged.
 // A run that does not reach a steady force has error NaN (null in verify.json) and fails.
-std::vector<Benchmark> coupled_drag(bool quick);
+std::vector<Benchmark> coupled_drag(bool quick, lbm::Precision precision = lbm::Precision::double_precision);
 // Permeability against Kozeny-Carman; h = cells per diameter; extra: ratio (k/k_KC),
 // porosity, spheres, period_cells, converged.
 Benchmark coupled_permeability(bool quick);
@@ -143,7 +145,7 @@ struct SettlingStudy {
   int fluid = 0;                    // 1..4: the measured curve drawn with the runs
 };
 // ten Cate et al. (2002): one study per fluid.
-std::vector<SettlingStudy> coupled_settling(bool quick);
+std::vector<SettlingStudy> coupled_settling(bool quick, lbm::Precision precision = lbm::Precision::double_precision);
 
 struct StiffVerdict {
   std::string collision;

@@ -16,7 +16,7 @@
 
 namespace softsand::app::verify {
 
-std::vector<Benchmark> coupled_drag(bool quick) {
+std::vector<Benchmark> coupled_drag(bool quick, lbm::Precision precision) {
   const std::vector<double> cs = quick ? std::vector<double>{0.125, 0.216, 0.343}
                                        : std::vector<double>{0.064, 0.125, 0.216, 0.343};
   const std::vector<double> ds = quick ? std::vector<double>{6, 8} : std::vector<double>{6, 8, 12, 16};
@@ -45,6 +45,7 @@ std::vector<Benchmark> coupled_drag(bool quick) {
       coupling::DragCase dc;
       dc.cells_per_diameter = d;
       dc.solid_fraction = c;
+      dc.precision = precision;
       const coupling::DragResult r = coupling::drag_simple_cubic(dc);
       RunResult rr;
       rr.h = d;
@@ -217,7 +218,7 @@ std::vector<Benchmark> coupled_pack(bool quick, const std::function<bool(const s
   return out;
 }
 
-std::vector<SettlingStudy> coupled_settling(bool quick) {
+std::vector<SettlingStudy> coupled_settling(bool quick, lbm::Precision precision) {
   struct Plan { int fluid; std::vector<double> ds; };
   const std::vector<Plan> plans =
       quick ? std::vector<Plan>{{2, {6}}} : std::vector<Plan>{{1, {8}}, {2, {6, 8, 12}}, {3, {8}}, {4, {8}}};
@@ -248,6 +249,7 @@ std::vector<SettlingStudy> coupled_settling(bool quick) {
       coupling::SettlingInput in;
       in.fluid = p.fluid;
       in.cells_per_diameter = d;
+      in.precision = precision;
       const coupling::SettlingResult r = coupling::settling_ten_cate(in);
       RunResult rr;
       rr.h = d;

@@ -203,7 +203,7 @@ Benchmark cohesive_pair(bool quick) {
   return b;
 }
 
-Benchmark poiseuille(bool trt, bool quick) {
+Benchmark poiseuille(bool trt, bool quick, lbm::Precision precision) {
   Benchmark b;
   b.name = trt ? "poiseuille_trt" : "poiseuille_bgk";
   b.parameter = "resolution";
@@ -219,7 +219,7 @@ Benchmark poiseuille(bool trt, bool quick) {
   }
   std::vector<int> hs = quick ? std::vector<int>{8, 16, 32, 64} : std::vector<int>{8, 16, 32, 64, 128};
   for (int H : hs) {
-    lbm::Lattice lat({1, H, 1});
+    lbm::Lattice lat({1, H, 1}, {0, precision});
     const lbm::Flag wall = lat.add_boundary({"plates", lbm::BoundaryKind::no_slip});
     lat.set_face(lbm::Face::y_min, wall);
     lat.set_face(lbm::Face::y_max, wall);
@@ -247,7 +247,7 @@ Benchmark poiseuille(bool trt, bool quick) {
   return b;
 }
 
-Benchmark taylor_green(bool quick) {
+Benchmark taylor_green(bool quick, lbm::Precision precision) {
   Benchmark b;
   b.name = "taylor_green";
   b.parameter = "resolution";
@@ -259,7 +259,7 @@ Benchmark taylor_green(bool quick) {
   for (int N : ns) {
     const double nu = (p.tau - 0.5) / 3.0;
     const auto t0 = Clock::now();
-    const lbm::TaylorGreenDecay d = lbm::measure_taylor_green_decay(p, N);
+    const lbm::TaylorGreenDecay d = lbm::measure_taylor_green_decay(p, N, 0.01, precision);
     RunResult r;
     r.wall_s = seconds_since(t0);
     r.h = N;

@@ -17,8 +17,8 @@ double kinetic_energy(const Lattice& lat) {
   return 0.5 * e;
 }
 
-TaylorGreenDecay measure_taylor_green_decay(const CollisionParams& p, int n, double u0) {
-  Lattice lat({n, n, 1});
+TaylorGreenDecay measure_taylor_green_decay(const CollisionParams& p, int n, double u0, Precision precision) {
+  Lattice lat({n, n, 1}, {0, precision});
   const double k = 2.0 * std::numbers::pi / n;
   lat.set_equilibrium(
       [&](int i, int j, int) {

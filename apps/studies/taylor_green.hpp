@@ -14,6 +14,7 @@ struct TaylorGreenDecay {
   double viscosity = 0;  // measured, lattice units
   long steps = 0;        // steps run
 };
-TaylorGreenDecay measure_taylor_green_decay(const CollisionParams& p, int n, double u0 = 0.01);
+TaylorGreenDecay measure_taylor_green_decay(const CollisionParams& p, int n, double u0 = 0.01,
+                                            Precision precision = Precision::double_precision);
 
 }  // namespace softsand::lbm

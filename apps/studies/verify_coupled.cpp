@@ -48,6 +48,7 @@ std::pair<CouplingOptions, lbm::CollisionParams> frozen_flow_settings(const Case
   opt.weighting = in.weighting;
   opt.solid_collision = in.solid_collision;
   opt.body_force = {g_si, 0, 0};
+  if constexpr (requires { in.precision; }) opt.precision = in.precision;
   lbm::CollisionParams cp;
   cp.kind = in.collision;
   cp.tau = in.tau;
@@ -432,6 +433,7 @@ SettlingResult settling_ten_cate(const SettlingInput& in) {
   cp.tau = r.tau;
   CouplingOptions opt;
   opt.solid_collision = in.solid_collision;
+  opt.precision = in.precision;
   CoupledSystem sys(std::move(dem), {nx, nx, nz}, units, cp, opt);
   for (lbm::Face face : {lbm::Face::x_min, lbm::Face::x_max, lbm::Face::y_min, lbm::Face::y_max, lbm::Face::z_min,
                          lbm::Face::z_max})

@@ -7,6 +7,7 @@
 #include "coupling/psm_solid_collision.hpp"
 #include "coupling/solid_fraction.hpp"
 #include "lbm/collision_table.hpp"
+#include "lbm/lattice.hpp"
 
 namespace softsand::coupling {
 
@@ -32,6 +33,7 @@ struct DragCase {
   double tolerance = 1e-5;        // steady: relative change of F over check_every steps
   int check_every = 200;
   int max_steps = 40000;
+  lbm::Precision precision = lbm::Precision::double_precision;  // population storage
 };
 
 struct DragResult {
@@ -189,6 +191,7 @@ struct SettlingInput {
   double mach = 0.08;             // lattice speed of u_inf / c_s
   lbm::CollisionKind collision = lbm::CollisionKind::trt;
   SolidCollision solid_collision = SolidCollision::nonequilibrium_bounce_back;
+  lbm::Precision precision = lbm::Precision::double_precision;  // population storage
 };
 struct SettlingResult {
   double u_terminal = 0;       // m/s, the largest settling speed
