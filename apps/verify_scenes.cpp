@@ -244,6 +244,12 @@ Benchmark poiseuille(bool trt, bool quick, lbm::Precision precision) {
     b.runs.push_back(r);
   }
   if (!trt) fit_order(b);
+  if (precision == lbm::Precision::single_precision)
+    b.note += std::string(b.note.empty() ? "" : "; ") +
+              "populations stored in single precision: the approach to the steady state stalls once a step's "
+              "change of a population is below half a float ulp of its stored deviation, so the error has a floor "
+              "that grows with the relaxation time H^2/nu (measured 1e-6 at H = 8 to 1.5e-4 at H = 128): the BGK "
+              "order holds to H = 32 and is lost above (lbm/README.md)";
   return b;
 }
 

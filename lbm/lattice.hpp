@@ -2,7 +2,8 @@
 // The D3Q19 lattice: populations, cell flags, boundary conditions and the lists the
 // stream-collide kernel runs over.
 //
-// Storage: structure of arrays, one contiguous array of doubles A_q per direction q, over
+// Storage: structure of arrays, one contiguous array A_q per direction q (doubles, or in
+// single precision floats of f_q - w_q: PopulationCodec below), over
 // a box padded by one ghost layer on every side (linear index n = x + px*(y + py*z), x in
 // [0, nx+1], interior x in [1, nx]; px is nx + 2 rounded up to 8 so that interior rows
 // start on a cache line). ONE such set: streaming is in place, in the AA pattern (Bailey

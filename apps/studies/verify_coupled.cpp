@@ -48,6 +48,8 @@ std::pair<CouplingOptions, lbm::CollisionParams> frozen_flow_settings(const Case
   opt.weighting = in.weighting;
   opt.solid_collision = in.solid_collision;
   opt.body_force = {g_si, 0, 0};
+  // The drag case carries the population storage (verify --fluid-precision); the
+  // permeability case has none and stays in double.
   if constexpr (requires { in.precision; }) opt.precision = in.precision;
   lbm::CollisionParams cp;
   cp.kind = in.collision;
