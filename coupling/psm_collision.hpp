@@ -269,11 +269,28 @@ template <class S, class Op, class Solid, class Force>
     gather(n, PsmLanes::width);
     op.lane0 = n;
     double out[Q][PsmLanes::width];
+    if constexpr (std::is_same_v<S, float>) {
+      // Single: the block's inputs decoded into double lanes first, in a loop of their own,
+      // so that the collision loop reads doubles as in double precision.
+      double in[Q][PsmLanes::width];
+      static_for<Q>([&](auto I) {
+        const float* src = k.in[I] + n;
+        for (int l = 0; l < PsmLanes::width; ++l) in[I][l] = StepSlots<S>::Codec::decode(src[l], I);
+      });
 #pragma GCC ivdep
-    for (int l = 0; l < PsmLanes::width; ++l) {
-      Cell c;
-      update_cell(k, n + l, op, force, c);
-      static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
+      for (int l = 0; l < PsmLanes::width; ++l) {
+        Cell c;
+        static_for<Q>([&](auto I) { c.f[I] = in[I][l]; });
+        collide_cell(n + l, op, force, c);
+        static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
+      }
+    } else {
+#pragma GCC ivdep
+      for (int l = 0; l < PsmLanes::width; ++l) {
+        Cell c;
+        update_cell(k, n + l, op, force, c);
+        static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
+      }
     }
     scatter(n, PsmLanes::width);
     for (int l = 0; l < PsmLanes::width; ++l) {

@@ -198,15 +198,21 @@ struct StepSlots {
   }
 };
 
+// Moments and collision of cell n whose streamed populations are in c.f.
+template <class Op, class Force>
+[[gnu::always_inline]] inline void collide_cell(Index n, const Op& op, const Force& force, Cell& c) {
+  force.at(n, c.Fx, c.Fy, c.Fz);
+  moments(c.f, c.Fx, c.Fy, c.Fz, c.rho, c.ux, c.uy, c.uz);
+  c.n = n;
+  op.template collide<Force::active>(c);
+}
+
 // Stream (load f_q(n)), moments, collide for one cell n; post-collision populations in c.f.
 template <class S, class Op, class Force>
 [[gnu::always_inline]] inline void update_cell(const StepSlots<S>& k, Index n, const Op& op, const Force& force,
                                                Cell& c) {
   static_for<Q>([&](auto I) { c.f[I] = StepSlots<S>::Codec::decode(k.in[I][n], I); });
-  force.at(n, c.Fx, c.Fy, c.Fz);
-  moments(c.f, c.Fx, c.Fy, c.Fz, c.rho, c.ux, c.uy, c.uz);
-  c.n = n;
-  op.template collide<Force::active>(c);
+  collide_cell(n, op, force, c);
 }
 
 template <class S>

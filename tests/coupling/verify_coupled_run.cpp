@@ -4,7 +4,8 @@
 // permeability d [fcc_cells [L]]: L = 3 d gives the same pack at every resolution.
 // Environment: SOLID=sc1|sc2|sc3 (drag1, fit, permeability, settling, the radius variant),
 // RADIUS_OFFSET=<cells> (variants, permeability), VARIANTS=<names joined by |> (variants),
-// LAMBDA, TOLERANCE, MAXSTEPS (drag1; for instruction counts at a fixed step count).
+// LAMBDA, TOLERANCE, MAXSTEPS (drag1; for instruction counts at a fixed step count),
+// PRECISION=single (drag1: populations stored in single precision).
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -43,6 +44,8 @@ int main(int argc, char** argv) {
     if (const char* l = std::getenv("LAMBDA")) c.trt_lambda = std::atof(l);
     if (const char* tol = std::getenv("TOLERANCE")) c.tolerance = std::atof(tol);
     c.max_steps = std::getenv("MAXSTEPS") ? std::atoi(std::getenv("MAXSTEPS")) : 400000;
+    if (const char* p = std::getenv("PRECISION"); p && std::string(p) == "single")
+      c.precision = lbm::Precision::single_precision;
     const DragResult r = drag_simple_cubic(c);
     std::printf("L %d a %.3f K %.4f K_ref %.4f error %.2f%% Re %.2e steps %d %.2f s %s\n", r.period, r.radius, r.K,
                 r.K_ref, 100 * r.error, r.reynolds, r.steps, r.seconds, r.converged ? "" : "NOT CONVERGED");
