@@ -224,9 +224,9 @@ void CoupledSystem::restore(const Checkpoint& cp) {
   // Checkpoints from before the single-precision option hold no precision: they are double.
   const std::string saved = cp.has("coupling.precision") ? cp.text("coupling.precision") : "double";
   if (saved != lbm::precision_name(lat_->precision()))
-    throw InputError("the checkpoint's populations are stored in " + saved + " precision, but the case has " +
-                     "fluid.precision: " + lbm::precision_name(lat_->precision()) +
-                     "; restart with the precision the run was written in (fluid.precision: " + saved + ")");
+    throw InputError("the checkpoint's populations are stored in " + saved + " precision, but this lattice stores " +
+                     lbm::precision_name(lat_->precision()) + " precision: restart with the precision the run was "
+                     "written in (" + saved + ")");
   if (cp.real_size("coupling.populations") != lat_->population_values())
     throw InputError("lattice checkpoint has " + std::to_string(cp.real_size("coupling.populations")) +
                      " populations, expected " + std::to_string(lat_->population_values()));

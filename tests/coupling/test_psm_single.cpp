@@ -86,6 +86,6 @@ TEST_CASE("PSM in single precision: a checkpoint restart continues bit for bit, 
   Checkpoint from_double;
   other.save(from_double);
   CoupledSystem c = make_cube(20, grains, with_precision(lbm::Precision::single_precision));
-  CHECK_THROWS_WITH_AS(c.restore(from_double), doctest::Contains("fluid.precision: double"), InputError);
+  CHECK_THROWS_WITH_AS(c.restore(from_double), doctest::Contains("stored in double precision, but this lattice stores single"), InputError);
   std::filesystem::remove(path);
 }
