@@ -287,8 +287,6 @@ class Lattice {
   void advance() { shifted_ = !shifted_; }
   // true: the next step is the local one (the state is "shifted").
   bool shifted() const { return shifted_; }
-  // Bytes of population storage per padded cell in double (storage_bytes_per_cell).
-  static constexpr std::size_t bytes_per_cell_storage = Q * sizeof(double);
 
   // Checkpoint: interior cells only, layout [i][k][j][x] (x fastest), Q * cells values,
   // the stored post-collision populations whatever the parity, widened to double: f*_q in

@@ -140,7 +140,7 @@ LbmBenchResult bench_lbm(int threads, int n, int steps, int repeats) {
   }
   r.bytes_per_cell_storage_single = double(storage_bytes_per_cell(Precision::single_precision));
   r.bytes_per_cell_single = 2.0 * r.bytes_per_cell_storage_single;
-  r.bytes_per_cell_storage = double(Lattice::bytes_per_cell_storage);
+  r.bytes_per_cell_storage = double(storage_bytes_per_cell(Precision::double_precision));
   r.triad_gbs_actual = r.triad_gbs_stream * 32.0 / 24.0;
   r.roofline_mlups = r.triad_gbs_actual * 1e9 / r.bytes_per_cell * 1e-6;
   r.fraction_bgk = r.mlups_bgk / r.roofline_mlups;
