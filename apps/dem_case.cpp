@@ -181,7 +181,7 @@ WallControl read_control(ConfigNode c, const std::vector<std::string>& wall_name
                          "compressive force to hold (per wall: each piston of an octagon pushes with it)");
     w.max_speed = s.quantity("max_speed", dim::velocity, 0.05, Range::positive(), "speed limit of the wall");
     w.gain = s.quantity("gain", dim::velocity / dim::force, 0.0, Range::non_negative(),
-                        "speed per unit force error; 0 derives it from the contact stiffness");
+                        "speed per unit force error; 0: max_speed / force. Either is capped at the stability limit of the wall's contacts, 1 / (2 (dashpot + stiffness dt)) summed over them");
     w.ramp_time = s.quantity("ramp_time", dim::time, 0.0, Range::non_negative(),
                              "ramp the target force linearly from the wall's current load over this time");
     s.finish();

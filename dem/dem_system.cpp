@@ -779,6 +779,22 @@ void DemSystem::wall_pass(bool update_history) {
     });
     walls_[w].force = -fs.vec();
     walls_[w].torque = ts.vec();
+    if (wall.motion == WallMotion::servo) {
+      // How the load answers the wall's motion (the servo's gain limit, wall.hpp).
+      const Sum3 resp = deterministic_sum<Sum3>(cnt, [&](std::size_t k) {
+        const std::size_t e = b0 + k;
+        const Real dn = W.dn[e];
+        if (!(dn > 0)) return Sum3{};
+        const std::size_t i = static_cast<std::size_t>(W.particle[e]);
+        const Real ri = store_.radius[i];
+        const PairCoeffs& c = tab[static_cast<std::size_t>(store_.type[i]) * nt + static_cast<std::size_t>(wall.material_type)];
+        Real kn = Law::Normal::stiffness(c, ri, dn);
+        if constexpr (Coh::enabled) kn += Coh::wall_stiffness(c.cohesion, ri, dn);
+        return Sum3{kn, std::abs(Law::Normal::springs(c, ri, store_.mass[i], dn).gn), 0.0};
+      });
+      walls_[w].contact_stiffness = resp.a;
+      walls_[w].contact_damping = resp.b;
+    }
   }
 }
 
@@ -874,7 +890,7 @@ void DemSystem::integrate_first() {
 
 void DemSystem::integrate_second() {
   // The particles' half kick is fused into gather(); walls update their servo speed.
-  for (Wall& w : walls_) w.update_servo();
+  for (Wall& w : walls_) w.update_servo(settings_.dt);
 }
 
 void DemSystem::check_setup() const {
@@ -886,7 +902,7 @@ void DemSystem::setup() {
   check_setup();
   if (needs_rebuild()) rebuild();
   compute_forces(false, false);
-  for (Wall& w : walls_) w.update_servo();
+  for (Wall& w : walls_) w.update_servo(settings_.dt);
 }
 
 void DemSystem::step() {

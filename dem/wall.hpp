@@ -11,7 +11,16 @@
 // the sample). `force` is the force the particles exert ON the wall (N), `torque` its
 // moment about the wall's origin (N m). A servo compares its target with the compressive
 // load F = -force.normal (> 0 when particles push the wall back) and moves along +normal
-// with speed clamp(gain (target - F), -max_speed, max_speed).
+// with speed clamp(g (target - F), -max_speed, max_speed), g = min(gain, gain limit below).
+//
+// The servo's stability limit. The load answers the wall's step at once through its
+// contacts: dF = K dx + Gamma dv, K and Gamma the summed normal tangent stiffness and
+// dashpot of the wall's contacts. With v(n+1) = g (target - F(n)) the speeds obey
+// v(n+1) - v(n) = -g K dt v(n) - g Gamma (v(n) - v(n-1)), stable only for g Gamma < 1 and
+// g K dt < 2 (1 - g Gamma). Above it the wall chatters between +-max_speed, one step each
+// way, and stands still off its target (a 2 mN seating load at max_speed 0.01 m/s asks for
+// g = 5 m/s/N against Gamma ~ 1 N s/m). The gain is therefore capped at
+// 1 / (2 (Gamma + K dt)), which keeps both conditions with a factor of two.
 #include "core/error.hpp"
 #include "core/types.hpp"
 
@@ -64,6 +73,10 @@ struct Wall {
   // Results, updated every step.
   Vec3 force = Vec3::Zero();
   Vec3 torque = Vec3::Zero();
+  // Servo walls: the summed normal tangent stiffness (N/m) and dashpot (N s/m) of their
+  // contacts at the last force evaluation, for the gain limit (see above).
+  Real contact_stiffness = 0;
+  Real contact_damping = 0;
   // Displacement since the last neighbour build (for the rebuild criterion).
   Vec3 moved = Vec3::Zero();
 
@@ -126,10 +139,16 @@ struct Wall {
     origin += dx;
     moved += dx;
   }
-  // Servo: new velocity from the current load (call after the forces of a step).
-  void update_servo() {
+  // Servo gain in use: the requested gain, capped at the stability limit of the contacts.
+  Real servo_gain(Real dt) const {
+    const Real response = contact_damping + contact_stiffness * dt;  // dF per unit speed
+    return response > 0 ? std::min(servo.gain, 0.5 / response) : servo.gain;
+  }
+  // Servo: new velocity from the current load (call after the forces of a step of dt).
+  void update_servo(Real dt) {
     if (motion != WallMotion::servo) return;
-    const Real vn = std::clamp(servo.gain * (servo.target_force - normal_load()), -servo.max_speed, servo.max_speed);
+    const Real vn =
+        std::clamp(servo_gain(dt) * (servo.target_force - normal_load()), -servo.max_speed, servo.max_speed);
     velocity = vn * normal;
   }
 

@@ -22,6 +22,7 @@ struct NoCohesion {
   static inline Real pair(Real, Real, Real, Real, Real) { return 0.0; }
   static inline Real wall(Real, Real, Real) { return 0.0; }
   static inline Real area(Real, Real, Real) { return 0.0; }
+  static inline Real wall_stiffness(Real, Real, Real) { return 0.0; }
 };
 
 // SJKR cohesion: normal force -Ch A (N, along en; negative = attractive).
@@ -35,6 +36,8 @@ struct SjkrCohesion {
   }
   // r: distance from the particle centre to the wall contact point.
   static inline Real wall(Real ch, Real r, Real ri) { return -ch * std::numbers::pi * (ri * ri - r * r); }
+  // |dF/d(dn)| of the wall cohesion at overlap dn (r = ri - dn): 2 pi Ch (ri - dn), N/m.
+  static inline Real wall_stiffness(Real ch, Real ri, Real dn) { return 2.0 * std::numbers::pi * ch * (ri - dn); }
   // The area at overlap dn of spheres ri and rj (rj = 0: a wall), for force balances.
   static inline Real area(Real ri, Real rj, Real dn) {
     if (rj <= 0) return std::numbers::pi * (ri * ri - (ri - dn) * (ri - dn));

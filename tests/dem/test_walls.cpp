@@ -45,6 +45,71 @@ TEST_CASE("servo wall holds its target force within 1% on a static packing" * do
   CHECK(mean_coordination(s).mean_all > 3.0);
 }
 
+TEST_CASE("a servo asked for a gain above its stability limit settles on its target") {
+  // A sphere between a floor and a servo lid, no gravity. The requested gain (100 m/s/N) times
+  // the contact's dashpot is far above 1: uncapped, the lid chatters between +-max_speed one
+  // step each way and stands off its target. Capped, the lid comes to rest where both
+  // contacts carry the target: (4/3) Y* sqrt(R) dn^1.5 = F.
+  DemSettings st;
+  st.dt = 1e-6;
+  DemSystem s(test::box_domain(0.01), test::paper_material(0.5, 0.5), st);
+  const double R = 0.5e-3, target = 2e-3, gain = 100.0;
+  const Index floor_id = s.add_wall(Wall::plane(Vec3::Zero(), Vec3::UnitZ()));
+  const Index lid = s.add_wall(Wall::plane(Vec3(0, 0, 2 * R + 1e-5), -Vec3::UnitZ()).with_servo({target, 0.01, gain}));
+  s.add_particle(0, 0, Vec3(0, 0, R), R);
+  s.run(20000);
+  const Wall& w = s.wall(lid);
+  CHECK(w.contact_damping * gain > 1.0);  // the scene is beyond the uncapped servo's limit
+  CHECK(w.servo_gain(st.dt) < gain);
+  double worst = 0, fastest = 0;
+  for (int k = 0; k < 100; ++k) {
+    s.step();
+    worst = std::max(worst, std::abs(s.wall(lid).normal_load() - target) / target);
+    fastest = std::max(fastest, s.wall(lid).velocity.norm());
+  }
+  CHECK(worst < 1e-6);
+  CHECK(fastest < 1e-8);  // at rest, not chattering at max_speed
+  CHECK(s.wall(floor_id).normal_load() == doctest::Approx(target).epsilon(1e-6));
+  const double dn = std::pow(target / ((4.0 / 3.0) * s.materials().pw(0, 0).y_eff * std::sqrt(R)), 2.0 / 3.0);
+  CHECK(s.wall(lid).origin.z() == doctest::Approx(2 * R - 2 * dn).epsilon(1e-9));
+}
+
+TEST_CASE("a seating servo (small target, derived gain) brings a cemented pack's lid to its target" *
+          doctest::test_suite("physics")) {
+  // The ucs_small seating stage in small: 2 mN at max_speed 0.01 m/s gives the derived gain
+  // 5 m/s/N; against the dashpots of a cemented pack's top layer that is above the limit
+  // (seed 3 of ucs_small stood still at -0.45 mN for 1.8 s before the gain was capped).
+  Domain d;
+  d.lo = Vec3(0, 0, -0.001);
+  d.hi = Vec3(0.007, 0.007, 0.02);
+  d.periodic = {true, true, false};
+  DemSettings st;
+  st.dt = 4e-6;
+  DemSystem s(d, test::paper_material(0.2, 0.5, 3e5), st);
+  s.add_wall(Wall::plane(Vec3::Zero(), Vec3::UnitZ()));
+  const Index lid = s.add_wall(Wall::plane(Vec3(0, 0, 0.0165), -Vec3::UnitZ()).with_servo({0.5, 0.3, 0.2}));
+  InsertionSpec ins;
+  ins.region = Region::box(Vec3(0, 0, 0), Vec3(0.007, 0.007, 0.016));
+  ins.count = 150;
+  ins.size = SizeDistribution::fixed_diameter(1.36e-3);
+  insert_particles(s, ins);
+  s.run(32000);  // compacted and cemented under 0.5 N (as the test above)
+  const double target = 2e-3, max_speed = 0.01;
+  s.wall(lid).with_servo({target, max_speed, max_speed / target});
+  s.run(40000);
+  double worst = 0;
+  for (int k = 0; k < 200; ++k) {
+    s.step();
+    worst = std::max(worst, std::abs(s.wall(lid).normal_load() - target) / target);
+  }
+  MESSAGE("lid at " << s.wall(lid).origin.z() << " m, load " << s.wall(lid).normal_load() << " N, speed "
+                    << s.wall(lid).velocity.z() << " m/s, kinetic energy " << kinetic_energy(s).total() << " J");
+  MESSAGE("seating servo: contact dashpot " << s.wall(lid).contact_damping << " N s/m, gain in use "
+                                            << s.wall(lid).servo_gain(st.dt) << " m/s/N, worst error " << worst);
+  CHECK(s.wall(lid).contact_damping * max_speed / target > 1.0);
+  CHECK(worst < 0.05);
+}
+
 TEST_CASE("wall force and torque: a resting sphere on an inclined rectangle") {
   DemSettings st;
   st.dt = 1e-6;
