@@ -3,6 +3,7 @@
 // entry of a stage.
 #include "apps/dem_scene.hpp"
 
+#include "apps/peak_memory.hpp"
 #include "apps/plot.hpp"
 #include "apps/text_format.hpp"
 #include "core/error.hpp"
@@ -255,6 +256,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   const StageSpec& s = case_.stages.at(k);
   if (s.fluid.on) return run_fluid_stage(k, ctx);
   const auto wall_start = std::chrono::steady_clock::now();
+  const double cpu_start = process_cpu_s();
   const bool resuming = progress_.active && progress_.stage == static_cast<std::int64_t>(k);
   if (!resuming) begin_stage(k);
   StageProgress& pr = progress_;
@@ -354,6 +356,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   entry["steps"] = n;
   entry["simulated_time_s"] = sys_->time() - t0;
   entry["wall_time_s"] = wall_s;
+  entry["cpu_time_s"] = process_cpu_s() - cpu_start;
   entry["steps_per_s"] = wall_s > 0 ? (n - n_start) / wall_s : 0.0;
   entry["dt_min_s"] = pr.dt_max > 0 ? pr.dt_min : sys_->settings().dt;
   entry["dt_max_s"] = pr.dt_max > 0 ? pr.dt_max : sys_->settings().dt;

@@ -293,6 +293,7 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   const StageSpec& s = case_.stages.at(k);
   Log& log = Log::get();
   const auto wall_start = StageClock::now();
+  const double cpu_start = process_cpu_s();
   StageParts parts;
   const bool resuming = progress_.active && progress_.stage == static_cast<std::int64_t>(k);
   if (!resuming) begin_stage(k);
@@ -449,6 +450,7 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   // what is in none of them as "other".
   const double wall_s = seconds_since(wall_start);
   entry["wall_time_s"] = wall_s;
+  entry["cpu_time_s"] = process_cpu_s() - cpu_start;
   entry["steps_per_s"] = wall_s > 0 ? (n - n_start) / wall_s : 0.0;
   const coupling::StepTimes& st = cs.times();
   nlohmann::json split = {{"solid_fraction", st.solid_fraction}, {"solid_velocity", st.solid_velocity},

@@ -264,6 +264,7 @@ int run_case(const Options& o, int threads) {
     summary["simulated_time_s"] = scene.system().time();
     summary["dt_s"] = scene.dt();
     summary["peak_rss_mib"] = peak_rss_mib();  // so far, checkpoints included
+    summary["cpu_time_s"] = process_cpu_s();   // this process's, like wall_time_s
     ctx.flush_summary();
     log.end_progress();
   };

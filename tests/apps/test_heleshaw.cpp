@@ -124,6 +124,8 @@ TEST_CASE("heleshaw: miniature injection keeps grains in, balances mass, fractur
       CHECK_MESSAGE(split.contains(part), "time_split_s lacks " << part);
     CHECK(s["peak_rss_mib"].get<double>() >= st["peak_rss_mib"].get<double>());
     CHECK(st["peak_rss_mib"].get<double>() > 0);
+    CHECK(st["cpu_time_s"].get<double>() > 0);
+    CHECK(s["cpu_time_s"].get<double>() >= st["cpu_time_s"].get<double>());
     CHECK(fs::exists(dir / "fracture_inject.png"));
     CHECK(fs::exists(dir / "fracture_inject.vti"));
     CHECK(fs::exists(dir / "fluid_slice.pvd"));

@@ -137,6 +137,10 @@ TEST_CASE("ucs: miniature protocol over Ch = 0, 1e5, 3e5 Pa") {
   const nlohmann::json full = compress_stage(out / "run_F0_Ch2");
   CHECK(coarse["ucs_pa"].get<double>() == full["ucs_pa"].get<double>());
   CHECK(coarse["strain_at_peak"].get<double>() == full["strain_at_peak"].get<double>());
+  // The loading's CPU seconds beside its wall seconds (how they compare depends on the
+  // machine's load, so only their presence is asserted).
+  CHECK(full["cpu_time_s"].get<double>() > 0);
+  CHECK(full["wall_time_s"].get<double>() > 0);
   const nlohmann::json stopped = compress("post_peak", "--set stages.4.until.post_peak.drop=0.4");
   CHECK(stopped["end_reason"] == "post-peak drop");
   const double e_peak = stopped["strain_at_peak"].get<double>(), ucs = stopped["ucs_pa"].get<double>();
