@@ -15,4 +15,18 @@ inline constexpr double kLbmCellsPerSecond = 15e6;
 // keeps: the cut's share of the insertion region times this).
 inline constexpr double kCompaction = 2.2;
 
+// How long a stage that ends when the pack is static runs (its expected, not its bounded,
+// duration). Not derivable from the case: these are measured.
+// A cemented pack with no wall far from its target comes to rest (kinetic energy per grain
+// below 1e-12 J) in about this much simulated time, s: ucs_small's cementation 0.13 s, its
+// relaxation after the cut 0.20 s, its seating 0.18-0.34 s, over the seeds of
+// docs/ucs/results.md.
+inline constexpr double kSettleTime = 0.15;
+// Servo walls with far to travel cover it at about max_speed / this (they slow near their
+// target): ucs_small's pistons compact 6.1 mm at max_speed 0.05 m/s in 0.164 s.
+inline constexpr double kServoApproach = 1.3;
+// Packing fraction a compacted pack reaches, for the pistons' travel (random close packing;
+// ucs_small's pistons stop at 0.67 with its polydispersity and overlaps).
+inline constexpr double kCompactedPacking = 0.64;
+
 }  // namespace softsand::app::cost_model

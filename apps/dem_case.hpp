@@ -59,7 +59,7 @@ struct WallControl {
   Vec3 velocity = Vec3::Zero();
   double force = 0;        // servo target (compressive, N)
   double max_speed = 0;    // servo speed limit, m/s
-  double gain = 0;         // servo gain, (m/s)/N; 0: derived from stiffness
+  double gain = 0;         // servo gain, (m/s)/N; 0: max_speed / force (capped: dem/wall.hpp)
   double ramp_time = 0;    // servo: ramp the target from its current value over this time
 };
 

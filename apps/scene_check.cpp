@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 namespace softsand::app {
@@ -33,10 +34,27 @@ std::string DemScene::check_report(int threads) const {
   const int th = threads > 0 ? threads : 2;
   const double speedup = th == 1 ? 1.0 : cost_model::kParallelEfficiency * th;
   const double grains = static_cast<double>(P.size());
-  double total_steps = 0, seconds = 0, grains_after_cut = grains;
+  double total_steps = 0, seconds = 0, expected_seconds = 0, grains_after_cut = grains;
+  // The octagon's pistons travel once, in the first static stage that servos them: from their
+  // inradius to the one that holds the grains at a compacted packing fraction over the
+  // insertion region's height.
+  bool pistons_placed = false;
+  auto piston_travel = [&](const std::string& wall) -> double {
+    const WallSpec* oct = nullptr;
+    for (const WallSpec& w : case_.walls)
+      if (w.name == wall && w.shape && w.shape->name == "octagon") oct = &w;
+    if (!oct || !case_.particles.insert) return 0.0;
+    const RegionSpec& in = case_.particles.insert->region;
+    const double h = in.kind == RegionSpec::Kind::box ? in.hi[oct->axis] - in.lo[oct->axis] : in.to - in.from;
+    double solid = 0;
+    for (double r : P.radius) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    const double area_per_r2 = 8.0 * std::tan(std::numbers::pi / 8.0);  // octagon area / inradius^2
+    if (!(h > 0)) return 0.0;
+    return std::max(0.0, oct->radius - std::sqrt(solid / (cost_model::kCompactedPacking * area_per_r2 * h)));
+  };
   os << "stages:\n";
   for (const StageSpec& s : case_.stages) {
-    double steps = 0;
+    double steps = 0, expected_steps = -1;
     std::string how;
     if (s.until.kind == StageEnd::time) {
       steps = s.until.time / dt_;
@@ -55,7 +73,18 @@ std::string DemScene::check_report(int threads) const {
     } else {
       steps = s.until.max_time / dt_;
       how = "static (at most " + fmt("%g", s.until.max_time) + " s)";
+      double t = cost_model::kSettleTime;
+      if (!pistons_placed)
+        for (const WallControl& c : s.walls) {
+          const double travel = c.motion == dem::WallMotion::servo ? piston_travel(c.wall) : 0.0;
+          if (travel > 0) {
+            t = std::max(t, cost_model::kServoApproach * travel / c.max_speed);
+            pistons_placed = true;
+          }
+        }
+      expected_steps = std::min(steps, t / dt_);
     }
+    if (expected_steps < 0) expected_steps = steps;
     total_steps += steps;
     // Grains left after a cut: the cylinder's share of the grains' region.
     double stage_grains = grains;
@@ -77,16 +106,24 @@ std::string DemScene::check_report(int threads) const {
       stage_grains = grains * std::min(1.0, kept.volume() / all.volume() * cost_model::kCompaction);
     }
     grains_after_cut = std::min(grains_after_cut, stage_grains);
-    const double stage_s = steps * std::min(stage_grains, grains_after_cut) * ns_per_grain_step * 1e-9 / speedup;
-    os << "  " << s.name << ": until " << how << ", up to " << fmt("%.3g", steps) << " steps, about "
-       << fmt("%.3g", std::min(stage_grains, grains_after_cut)) << " grains, up to " << fmt("%.3g", stage_s) << " s\n";
+    const double s_per_step = std::min(stage_grains, grains_after_cut) * ns_per_grain_step * 1e-9 / speedup;
+    const double stage_s = steps * s_per_step, expected_s = expected_steps * s_per_step;
+    os << "  " << s.name << ": until " << how << ", up to " << fmt("%.3g", steps) << " steps";
+    if (expected_steps < steps) os << " (expected " << fmt("%.3g", expected_steps) << ")";
+    os << ", about " << fmt("%.3g", std::min(stage_grains, grains_after_cut)) << " grains, up to "
+       << fmt("%.3g", stage_s) << " s";
+    if (expected_steps < steps) os << " (expected " << fmt("%.3g", expected_s) << " s)";
+    os << "\n";
     seconds += stage_s;
+    expected_seconds += expected_s;
   }
-  os << "rough run time on " << th << " thread(s): up to " << fmt("%.3g", seconds) << " s ("
-     << fmt("%.2g", seconds / 3600) << " h) if every static stage ran to its max_time; static stages usually end "
-     << "far sooner (ucs_small: compaction ~0.2 s, cementation ~0.05 s, relaxation ~0.1 s of simulated time). "
-     << "Cost model: " << ns_per_grain_step << " ns per grain-step on one thread, " << fmt("%.1f", speedup)
-     << "x on " << th << " threads\n";
+  os << "rough run time on " << th << " thread(s): expected " << fmt("%.3g", expected_seconds) << " s ("
+     << fmt("%.2g", expected_seconds / 60) << " min), up to " << fmt("%.3g", seconds) << " s ("
+     << fmt("%.2g", seconds / 3600) << " h) if every static stage ran to its max_time. Expected: a static stage "
+     << "settles in " << cost_model::kSettleTime << " s of simulated time, or its octagon pistons travel to a "
+     << "packing fraction of " << cost_model::kCompactedPacking << " at max_speed / " << cost_model::kServoApproach
+     << " (both measured on ucs_small). Cost model: " << ns_per_grain_step << " ns per grain-step on one thread, "
+     << fmt("%.1f", speedup) << "x on " << th << " threads\n";
   os << fluid_check_report(threads);
   return os.str();
 }

@@ -62,6 +62,24 @@ TEST_CASE("cli: --version, --help and usage errors") {
   CHECK(has(bad.output, "--threads"));
 }
 
+TEST_CASE("cli: check expects the pistons' travel of a measured compaction") {
+  // heleshaw_paper's compaction ran 139,850 steps (0.326 s) before it was static
+  // (/work/runs/hp2, README "softsand check's run time"); ucs_small's 88,450 (0.164 s). The
+  // estimate takes the octagon's travel to a packing fraction of 0.64 at max_speed / 1.3.
+  for (const auto& [name, measured] : {std::pair{"heleshaw_paper.yaml", 139850.0}, std::pair{"ucs_small.yaml", 88450.0}}) {
+    const Result r = run("check " + quote((kSrc / "cases" / name).string()));
+    REQUIRE(r.code == 0);
+    const std::string key = "compact: until static";
+    const std::size_t at = r.output.find(key);
+    REQUIRE(at != std::string::npos);
+    const std::size_t e = r.output.find("(expected ", at);
+    REQUIRE(e != std::string::npos);
+    const double expected = std::stod(r.output.substr(e + 10));
+    MESSAGE(std::string(name) << ": compaction expected in " << expected << " steps, measured " << measured);
+    CHECK(std::abs(expected / measured - 1) < 0.3);
+  }
+}
+
 TEST_CASE("cli: every case in cases/ passes check") {
   int checked = 0;
   for (const auto& e : fs::directory_iterator(kSrc / "cases")) {
