@@ -10,27 +10,46 @@
 TEST_SUITE_BEGIN("unit");
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 using namespace softsand;
 using namespace softsand::dem;
 
-TEST_CASE("servo wall holds its target force within 1% on a static packing" * doctest::test_suite("physics")) {
+namespace {
+
+// 150 loose grains in a column periodic in x and y (7 x 7 mm) between a floor and a servo lid
+// that presses with `lid_force` (at most 0.3 m/s, gain 0.2 m/s/N); dt = 4e-6 s.
+struct LidColumn {
+  std::unique_ptr<DemSystem> sys;
+  Index floor = -1, lid = -1;
+};
+LidColumn lid_column(double cohesion, double lid_force) {
   Domain d;
   d.lo = Vec3(0, 0, -0.001);
   d.hi = Vec3(0.007, 0.007, 0.02);
   d.periodic = {true, true, false};
   DemSettings st;
   st.dt = 4e-6;
-  DemSystem s(d, test::paper_material(0.2, 0.5), st);
-  const Index floor_id = s.add_wall(Wall::plane(Vec3::Zero(), Vec3::UnitZ()));
-  const double target = 0.5;  // N, ~10 kPa on 49 mm^2
-  const Index lid = s.add_wall(Wall::plane(Vec3(0, 0, 0.0165), -Vec3::UnitZ()).with_servo({target, 0.3, 0.2}));
+  LidColumn c;
+  c.sys = std::make_unique<DemSystem>(d, test::paper_material(0.2, 0.5, cohesion), st);
+  c.floor = c.sys->add_wall(Wall::plane(Vec3::Zero(), Vec3::UnitZ()));
+  c.lid = c.sys->add_wall(Wall::plane(Vec3(0, 0, 0.0165), -Vec3::UnitZ()).with_servo({lid_force, 0.3, 0.2}));
   InsertionSpec ins;
   ins.region = Region::box(Vec3(0, 0, 0), Vec3(0.007, 0.007, 0.016));
   ins.count = 150;
   ins.size = SizeDistribution::fixed_diameter(1.36e-3);
-  insert_particles(s, ins);
+  insert_particles(*c.sys, ins);
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("servo wall holds its target force within 1% on a static packing" * doctest::test_suite("physics")) {
+  const double target = 0.5;  // N, ~10 kPa on 49 mm^2
+  LidColumn c = lid_column(0.0, target);
+  DemSystem& s = *c.sys;
+  const Index floor_id = c.floor, lid = c.lid;
   s.run(32000);  // lid travels ~9.5 mm at gain x target = 0.1 m/s, then settles
   double worst = 0, mean_floor = 0;
   for (int k = 0; k < 50; ++k) {
@@ -79,20 +98,9 @@ TEST_CASE("a seating servo (small target, derived gain) brings a cemented pack's
   // The ucs_small seating stage in small: 2 mN at max_speed 0.01 m/s gives the derived gain
   // 5 m/s/N; against the dashpots of a cemented pack's top layer that is above the limit
   // (seed 3 of ucs_small stood still at -0.45 mN for 1.8 s before the gain was capped).
-  Domain d;
-  d.lo = Vec3(0, 0, -0.001);
-  d.hi = Vec3(0.007, 0.007, 0.02);
-  d.periodic = {true, true, false};
-  DemSettings st;
-  st.dt = 4e-6;
-  DemSystem s(d, test::paper_material(0.2, 0.5, 3e5), st);
-  s.add_wall(Wall::plane(Vec3::Zero(), Vec3::UnitZ()));
-  const Index lid = s.add_wall(Wall::plane(Vec3(0, 0, 0.0165), -Vec3::UnitZ()).with_servo({0.5, 0.3, 0.2}));
-  InsertionSpec ins;
-  ins.region = Region::box(Vec3(0, 0, 0), Vec3(0.007, 0.007, 0.016));
-  ins.count = 150;
-  ins.size = SizeDistribution::fixed_diameter(1.36e-3);
-  insert_particles(s, ins);
+  LidColumn c = lid_column(3e5, 0.5);
+  DemSystem& s = *c.sys;
+  const Index lid = c.lid;
   s.run(32000);  // compacted and cemented under 0.5 N (as the test above)
   const double target = 2e-3, max_speed = 0.01;
   s.wall(lid).with_servo({target, max_speed, max_speed / target});
@@ -105,7 +113,7 @@ TEST_CASE("a seating servo (small target, derived gain) brings a cemented pack's
   MESSAGE("lid at " << s.wall(lid).origin.z() << " m, load " << s.wall(lid).normal_load() << " N, speed "
                     << s.wall(lid).velocity.z() << " m/s, kinetic energy " << kinetic_energy(s).total() << " J");
   MESSAGE("seating servo: contact dashpot " << s.wall(lid).contact_damping << " N s/m, gain in use "
-                                            << s.wall(lid).servo_gain(st.dt) << " m/s/N, worst error " << worst);
+                                            << s.wall(lid).servo_gain(s.settings().dt) << " m/s/N, worst error " << worst);
   CHECK(s.wall(lid).contact_damping * max_speed / target > 1.0);
   CHECK(worst < 0.05);
 }
