@@ -95,18 +95,17 @@ void CoupledSystem::lbm_step() {
   // lbm::step with the PSM kernels (psm_stream_collide: the branch-free dense one, the
   // exact per-entry one for cells with two or more entries), then the parity flip.
   const PsmTables tables = map_.tables();
-  const PsmDenseTables dense = map_.dense_tables();
   const bool forced = force_lattice_[0] != 0 || force_lattice_[1] != 0 || force_lattice_[2] != 0;
   if (!lat_->finalized()) lat_->finalize();
   std::visit(
       [&](const auto& base, const auto& solid) {
         using Base = std::decay_t<decltype(base)>;
         using Solid = std::decay_t<decltype(solid)>;
-        const PsmDense<Base, Solid> op{base, dense, solid};
+        const PsmDense<Base, Solid> op{base, tables, solid};
         const Psm<Base, Solid> exact{base, tables, solid};
         const auto go = [&](const auto& force) {
           lbm::apply_boundaries(*lat_, force);
-          psm_stream_collide(*lat_, op, exact, force);
+          psm_stream_collide(*lat_, op, exact, force, map_.force_partials());
           lat_->advance();
         };
         if (forced)
@@ -123,7 +122,7 @@ void CoupledSystem::step() {
   map_.update(dem_->particles(), collision_.tau);       // 1. solid fractions where moved
   times_.solid_fraction += seconds_since(t0);
   t0 = Clock::now();
-  map_.set_solid_velocities(dem_->particles(), units_.dt());  // 2. v + omega x r
+  map_.set_solid_velocities(dem_->particles(), units_.dt());  // 2. v, omega for u_s in the kernel
   times_.solid_velocity += seconds_since(t0);
 
   t0 = Clock::now();

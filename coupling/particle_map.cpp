@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include <Eigen/Geometry>
@@ -16,20 +17,6 @@ namespace {
 // A remap of more than this share of the particles rebuilds every cell (a counting sort,
 // cheaper than sorting the cells of so many covers); both give the same tables.
 constexpr std::size_t full_rebuild_divisor = 4;
-// Entries ahead whose force slots sum_forces prefetches (measured: 6.2 -> 4.8 ms a pass over
-// 314k entries on one thread; the same for the u_s stores of set_solid_velocities gave nothing).
-constexpr std::size_t prefetch_ahead = 8;
-
-// a x b with the rounding written out: each component a single fused a_i b_j - round(a_j b_i)
-// (what GCC's contraction made of Eigen's cross in scalar code), so the bits do not change
-// when the vectoriser pairs the components differently (it does, depending on the layout
-// of the entries).
-inline Vec3 cross_fused(const Vec3& a, double bx, double by, double bz) {
-  return Vec3(std::fma(a.y(), bz, -(a.z() * by)), std::fma(a.z(), bx, -(a.x() * bz)), std::fma(a.x(), by, -(a.y() * bx)));
-}
-inline Vec3 cross_fused(double ax, double ay, double az, const Vec3& b) {
-  return Vec3(std::fma(ay, b.z(), -(az * b.y())), std::fma(az, b.x(), -(ax * b.z())), std::fma(ax, b.y(), -(ay * b.x())));
-}
 }  // namespace
 
 ParticleMap::ParticleMap(const lbm::Lattice& lattice, MapOptions options) : lat_(lattice), opt_(options) {
@@ -75,6 +62,7 @@ Index ParticleMap::update(const dem::ParticleStore& p, double tau) {
     ids_ = p.id;
     x_mapped_.assign(n, Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
     r_mapped_.assign(n, 0.0);
+    partials_.clear();  // they name particles of the old order
   }
   std::vector<char> moved_flag(n, 0);
   const double remap2 = opt_.remap_distance * opt_.remap_distance * opt_.dx * opt_.dx;
@@ -132,7 +120,8 @@ void ParticleMap::clear_tables() {
   // The sentinels of the dense kernel: no entry, two or more entries (psm_collision.hpp).
   block_.assign(2, no_entry);
   free_blocks_.clear();
-  for (auto* v : {&s_b_, &s_usx_, &s_usy_, &s_usz_, &s_fx_, &s_fy_, &s_fz_}) v->assign(2, 0.0);
+  for (auto* v : {&s_b_, &s_rx_, &s_ry_, &s_rz_}) v->assign(2, 0.0);
+  s_particle_.assign(2, 0);  // the resting particle, set by tables()
   s_b_[std::size_t(psm_no_entry_slot)] = psm_no_entry_b;
   s_b_[std::size_t(psm_shared_slot)] = psm_shared_b;
   entry_count_ = shared_count_ = 0;
@@ -141,7 +130,6 @@ void ParticleMap::clear_tables() {
 void ParticleMap::build_tables(double tau) {
   tau_ = tau;
   const std::size_t n = entries_.size();
-  velocity_stale_.assign(n, 1);
   // Counting sort over the covered cells only, the references of a cell in particle order.
   std::vector<Index> cells;
   entry_count_ = 0;
@@ -241,11 +229,13 @@ void ParticleMap::set_cell(Index c) {
     const EntryRef r = ref(e);
     Entry& en = entry(r);
     const Index slot = first_[ci] + e;
-    if (en.slot != slot) {
-      en.slot = slot;
-      velocity_stale_[std::size_t(r.particle)] = 1;
-    }
-    s_b_[std::size_t(slot)] = b * en.eps / sum;
+    const std::size_t k = std::size_t(slot);
+    en.slot = slot;
+    s_b_[k] = b * en.eps / sum;
+    s_particle_[k] = r.particle;
+    s_rx_[k] = en.rx;
+    s_ry_[k] = en.ry;
+    s_rz_[k] = en.rz;
   }
 }
 
@@ -267,10 +257,13 @@ std::int32_t ParticleMap::allocate_block(std::int32_t size) {
 void ParticleMap::resize_slots(std::size_t slots, bool growing) {
   // Reserve exactly, or with a quarter to spare when the slots grow one block at a time (a
   // vector's own doubling would waste up to half of arrays this large).
-  for (auto* v : {&s_b_, &s_usx_, &s_usy_, &s_usz_, &s_fx_, &s_fy_, &s_fz_}) {
-    if (slots > v->capacity()) v->reserve(growing ? slots + slots / 4 : slots);
+  const std::size_t reserve = growing ? slots + slots / 4 : slots;
+  for (auto* v : {&s_b_, &s_rx_, &s_ry_, &s_rz_}) {
+    if (slots > v->capacity()) v->reserve(reserve);
     v->resize(slots, 0.0);
   }
+  if (slots > s_particle_.capacity()) s_particle_.reserve(reserve);
+  s_particle_.resize(slots, 0);
   if (slots > block_.capacity()) block_.reserve(growing ? slots + slots / 4 : slots);
 }
 
@@ -283,75 +276,51 @@ void ParticleMap::release_block(std::int32_t first, std::int32_t size) {
 
 void ParticleMap::set_solid_velocities(const dem::ParticleStore& p, double dt) {
   const double s = dt / opt_.dx;
-  const std::size_t n = entries_.size();
-  if (!velocities_valid_ || dt != dt_set_ || v_set_.size() != n) {
-    velocities_valid_ = false;
-    v_set_.assign(n, Vec3::Zero());
-    w_set_.assign(n, Vec3::Zero());
+  const std::size_t n = p.size();
+  for (auto* v : {&p_vx_, &p_vy_, &p_vz_, &p_wx_, &p_wy_, &p_wz_}) v->assign(n + 1, 0.0);  // [n]: at rest
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 v = p.v[i] * s, w = p.omega[i] * dt;
+    p_vx_[i] = v.x();
+    p_vy_[i] = v.y();
+    p_vz_[i] = v.z();
+    p_wx_[i] = w.x();
+    p_wy_[i] = w.y();
+    p_wz_[i] = w.z();
   }
-  velocity_stale_.resize(n, 1);
-  const bool valid = velocities_valid_;
-  parallel_for(
-      n,
-      [&](std::size_t i) {
-        // The same inputs give the same bits: a particle whose v and omega did not change
-        // (fixed beds) and whose slots stayed keeps what its slots hold.
-        if (valid && !velocity_stale_[i] && std::memcmp(p.v[i].data(), v_set_[i].data(), sizeof(Vec3)) == 0 &&
-            std::memcmp(p.omega[i].data(), w_set_[i].data(), sizeof(Vec3)) == 0)
-          return;
-        v_set_[i] = p.v[i];
-        w_set_[i] = p.omega[i];
-        velocity_stale_[i] = 0;
-        const Vec3 v = p.v[i] * s, w = p.omega[i] * dt;
-        for (const Entry& e : entries_[i]) {
-          const Vec3 u = v + cross_fused(w, e.rx, e.ry, e.rz);
-          const std::size_t slot = std::size_t(e.slot);
-          s_usx_[slot] = u.x();
-          s_usy_[slot] = u.y();
-          s_usz_[slot] = u.z();
-        }
-      },
-      16);
-  dt_set_ = dt;
-  velocities_valid_ = true;
 }
 
 void ParticleMap::sum_forces(double force_scale, std::vector<Vec3>& force, std::vector<Vec3>& torque) const {
   const std::size_t n = entries_.size();
   force.assign(n, Vec3::Zero());
   torque.assign(n, Vec3::Zero());
-  parallel_for(
-      n,
-      [&](std::size_t i) {
-        Vec3 F = Vec3::Zero(), T = Vec3::Zero();
-        const std::vector<Entry>& es = entries_[i];
-        for (std::size_t k = 0; k < es.size(); ++k) {
-          const Entry& e = es[k];
-          if (k + prefetch_ahead < es.size()) {  // the slots are scattered: misses, overlapped
-            const std::size_t ahead = std::size_t(es[k + prefetch_ahead].slot);
-            __builtin_prefetch(&s_fx_[ahead]);
-            __builtin_prefetch(&s_fy_[ahead]);
-            __builtin_prefetch(&s_fz_[ahead]);
-          }
-          const std::size_t slot = std::size_t(e.slot);
-          const Vec3 f(s_fx_[slot], s_fy_[slot], s_fz_[slot]);
-          F += f;
-          T += cross_fused(e.rx, e.ry, e.rz, f);
-        }
-        force[i] = F * force_scale;
-        torque[i] = T * (force_scale * opt_.dx);
-      },
-      16);
+  // Serial, in block order: the rows are few (a block touches the particles of its slab).
+  for (const PsmPartials& b : partials_)
+    for (std::size_t j = 0; j < b.particle.size(); ++j) {
+      const std::size_t i = std::size_t(b.particle[j]);
+      const std::array<double, 6>& a = b.sum[j];
+      force[i] += Vec3(a[0], a[1], a[2]);
+      torque[i] += Vec3(a[3], a[4], a[5]);
+    }
+  const double torque_scale = force_scale * opt_.dx;
+  for (std::size_t i = 0; i < n; ++i) {
+    force[i] *= force_scale;
+    torque[i] *= torque_scale;
+  }
+}
+
+PsmTables ParticleMap::view() const {
+  return {first_.data(), count_.data(), s_b_.data(),  s_particle_.data(), s_rx_.data(),
+          s_ry_.data(),  s_rz_.data(),  p_vx_.data(), p_vy_.data(),       p_vz_.data(),
+          p_wx_.data(),  p_wy_.data(),  p_wz_.data(), entries_.size()};
 }
 
 PsmTables ParticleMap::tables() {
-  return {first_.data(), count_.data(), s_b_.data(),  s_usx_.data(), s_usy_.data(),
-          s_usz_.data(), s_fx_.data(),  s_fy_.data(), s_fz_.data()};
-}
-
-PsmDenseTables ParticleMap::dense_tables() {
-  return {count_.data(), first_.data(), s_b_.data(), s_usx_.data(), s_usy_.data(),
-          s_usz_.data(), s_fx_.data(),  s_fy_.data(), s_fz_.data()};
+  if (p_vx_.size() != entries_.size() + 1)
+    throw std::logic_error("coupling: the particle velocities are not set for the mapped particles");
+  // The sentinels belong to the resting particle (u_s = 0).
+  s_particle_[std::size_t(psm_no_entry_slot)] = s_particle_[std::size_t(psm_shared_slot)] =
+      std::int32_t(entries_.size());
+  return view();
 }
 
 std::vector<double> ParticleMap::cell_solid_fraction(int k0, int k1) const {
@@ -374,18 +343,15 @@ std::vector<double> ParticleMap::cell_solid_fraction(int k0, int k1) const {
 
 std::array<double, 3> ParticleMap::fluid_momentum_gain() const {
   std::array<double, 3> g{0, 0, 0};
-  for (const std::vector<Entry>& es : entries_)
-    for (const Entry& e : es) {
-      const std::size_t k = std::size_t(e.slot);
-      g[0] -= s_fx_[k];
-      g[1] -= s_fy_[k];
-      g[2] -= s_fz_[k];
-    }
+  for (const PsmPartials& b : partials_)
+    for (const std::array<double, 6>& a : b.sum)
+      for (int c = 0; c < 3; ++c) g[std::size_t(c)] -= a[std::size_t(c)];
   return g;
 }
 
 std::vector<ParticleMap::CellView> ParticleMap::kernel_view() const {
   std::vector<CellView> out;
+  const PsmTables t = view();
   for (Index c = 0; c < padded_; ++c) {
     const std::size_t ci = std::size_t(c);
     const std::int32_t m = count_[ci];
@@ -394,12 +360,14 @@ std::vector<ParticleMap::CellView> ParticleMap::kernel_view() const {
     if (m > 1) v.b.push_back(s_b_[std::size_t(psm_shared_slot)]);  // -2: the exact code
     for (std::int32_t e = 0; e < m; ++e) {
       const EntryRef r = block_[std::size_t(first_[ci] + e)];
-      const std::size_t slot = std::size_t(entry(r).slot);
+      const std::int32_t slot = std::int32_t(entry(r).slot);
+      double ux, uy, uz;
+      solid_velocity(t, slot, ux, uy, uz);
       v.particles.push_back(r.particle);
-      v.b.push_back(s_b_[slot]);
-      v.usx.push_back(s_usx_[slot]);
-      v.usy.push_back(s_usy_[slot]);
-      v.usz.push_back(s_usz_[slot]);
+      v.b.push_back(s_b_[std::size_t(slot)]);
+      v.usx.push_back(ux);
+      v.usy.push_back(uy);
+      v.usz.push_back(uz);
     }
     out.push_back(std::move(v));
   }

@@ -15,8 +15,8 @@
 // the same values, is done when most particles were remapped, the particles changed or tau
 // changed). Values depend only on the entries, never on where they are stored, so the
 // incremental tables, a full rebuild and a restart give the kernel the same bits.
-// The kernel's data (B, u_s, force) live in one slot per entry, compact (not one per
-// lattice cell): each covered cell owns the block of slots [first, first + count) of its
+// The kernel's data (B, the particle and the offset r) live in one slot per entry, compact
+// (not one per lattice cell): each covered cell owns the block of slots [first, first + count) of its
 // entries, in particle order (slots 0 and 1 are the dense kernel's sentinels, psm_collision.hpp).
 // Blocks freed by an update are reused by size (deterministic: the update runs serially in
 // cell order). Per padded cell only the count and the first slot are kept.
@@ -25,9 +25,11 @@
 // particle keeps the share B_s = B(eps, tau) eps_s / sum_s eps_s for its force; the sum is
 // taken in particle order.
 //
-// Forces: each entry's force slot is written by the kernel of its cell; a particle sums its
-// own entries in particle-major order (fixed), so the totals are the same bits for any
-// thread count. Torque about the centre: sum of r x F with r the cell-centre offset.
+// Velocities and forces are fused into the kernel (psm_collision.hpp): it computes u_s from
+// the particle arrays (set_solid_velocities: v dt/dx and omega dt per particle) and sums
+// each entry's force and torque r x F (r the cell-centre offset) into the partials of its
+// block of runs; sum_forces adds the blocks' rows in block order (fixed), so the totals are
+// the same bits for any thread count.
 #include <cstdint>
 #include <vector>
 
@@ -53,10 +55,10 @@ struct MapOptions {
 class ParticleMap {
  public:
   // Bytes per padded lattice cell (count, first slot), and per (cell, particle) entry (the
-  // particle-major entry, its slot's 7 kernel doubles and back reference), for `softsand
-  // check`'s memory figure.
+  // particle-major entry, its slot's B and offset, particle and back reference), for
+  // `softsand check`'s memory figure.
   static constexpr std::size_t bytes_per_padded_cell = 2 * sizeof(std::int32_t);
-  static constexpr std::size_t bytes_per_entry = 6 * sizeof(double) + 7 * sizeof(double) + 2 * sizeof(std::int32_t);
+  static constexpr std::size_t bytes_per_entry = 6 * sizeof(double) + 4 * sizeof(double) + 3 * sizeof(std::int32_t);
 
   ParticleMap(const lbm::Lattice& lattice, MapOptions options);
 
@@ -65,15 +67,20 @@ class ParticleMap {
   Index update(const dem::ParticleStore& p, double tau);
   // Forgets the mapped positions: the next update remaps everything.
   void invalidate() { ids_.clear(); }
-  // Solid velocity v + omega x r (lattice units) at each entry's cell centre.
-  // dt, dx: LBM time step and cell size (SI).
+  // The particles' velocities and angular velocities in lattice units (v dt/dx, omega dt),
+  // from which the kernel computes u_s = v + omega x r at each entry's cell centre.
+  // dt: LBM time step (SI). Needed before tables() after every update.
   void set_solid_velocities(const dem::ParticleStore& p, double dt);
-  // Hydrodynamic force and torque on each particle (SI) from the last kernel pass;
-  // force_scale = rho dx^4 / dt^2 (N per lattice force unit).
+  // Hydrodynamic force and torque on each particle (SI) from the last kernel pass (the
+  // blocks' partials added in block order); force_scale = rho dx^4 / dt^2 (N per lattice
+  // force unit).
   void sum_forces(double force_scale, std::vector<Vec3>& force, std::vector<Vec3>& torque) const;
 
-  PsmTables tables();             // per entry, cells with two or more entries
-  PsmDenseTables dense_tables();  // per padded cell, cells with at most one entry
+  // What the kernels read (psm_collision.hpp); throws std::logic_error when the particle
+  // velocities are not those of the mapped particles (set_solid_velocities not called).
+  PsmTables tables();
+  // Where the kernel pass leaves its per-block force partials.
+  std::vector<PsmPartials>& force_partials() { return partials_; }
   const MapOptions& options() const { return opt_; }
   std::size_t entries() const { return entry_count_; }
   // Entries of cells with two or more entries (their per-entry kernel slots).
@@ -113,6 +120,7 @@ class ParticleMap {
   };
   static constexpr EntryRef no_entry{-1, -1};
 
+  PsmTables view() const;  // tables() without the sentinels' particle set
   void map_particle(const Vec3& x, double radius, std::vector<Entry>& out) const;
   void clear_tables();
   void build_tables(double tau);  // every cell from the particle-major entries
@@ -146,13 +154,12 @@ class ParticleMap {
   std::vector<std::vector<std::int32_t>> free_blocks_;
   // kernel slots, [0, block_.size())
   Index padded_ = 0;
-  std::vector<double> s_b_, s_usx_, s_usy_, s_usz_, s_fx_, s_fy_, s_fz_;
-  // inputs of the last set_solid_velocities (a particle whose v, omega and dt are the same
-  // bits and whose slots did not change keeps its slots' u_s)
-  std::vector<Vec3> v_set_, w_set_;
-  std::vector<char> velocity_stale_;  // per particle: its slots changed since
-  double dt_set_ = -1;
-  bool velocities_valid_ = false;
+  std::vector<double> s_b_, s_rx_, s_ry_, s_rz_;
+  std::vector<std::int32_t> s_particle_;
+  // per particle and one at rest (the sentinels'): lattice velocity and angular velocity
+  std::vector<double> p_vx_, p_vy_, p_vz_, p_wx_, p_wy_, p_wz_;
+  // the last kernel pass's force partials, one per block of runs
+  std::vector<PsmPartials> partials_;
 };
 
 }  // namespace softsand::coupling

@@ -29,7 +29,7 @@
 //    vectorises over the x-runs like the pure kernel: B, u_s of the cells with exactly one
 //    entry, gathered per block of 8 cells from their slots (PsmLanes); B < 0 marks a cell
 //    without entries (the base operator's result is selected unchanged). The solid
-//    momentum exchange goes to the lanes, and from there to the entries' force slots.
+//    momentum exchange goes to the lanes, and from there to the block's force partials.
 //  * Psm<Op>, the exact per-entry code for the cells with two or more entries
 //    (overlapping or touching grains; B < -1.5 in the lanes):
 //    psm_stream_collide_run() recomputes those cells of each 8-cell block with it while
@@ -41,11 +41,17 @@
 //    two or more are bitwise unchanged).
 // Per-entry data of Psm<Op> are cell-major (CSR over padded cell indices): entries
 // [first[n], first[n] + count[n]) belong to cell n, in particle-index order (first[n] is
-// only meaningful where count[n] > 0). Both kernels write
-// only the force slots of their own cell, so a parallel stream-collide stays
-// deterministic.
+// only meaningful where count[n] > 0).
+// Fused: the solid velocity of an entry is computed in the kernel from its particle's v and
+// omega (solid_velocity), and the forces and torques are summed per particle in the same
+// pass, into partials per fixed block of runs (PsmPartials): no sweep over the entries
+// before or after the kernel writes or reads per-entry velocities or forces. A block's
+// partials are written only by the task that runs the block, so a parallel stream-collide
+// stays deterministic.
 #include <algorithm>
+#include <array>
 #include <bit>
+#include <cmath>
 #include <type_traits>
 #include <cstdint>
 #include <vector>
@@ -58,39 +64,95 @@
 
 namespace softsand::coupling {
 
-// What the kernel reads and writes, per slot (one per cell-major entry; all arrays owned by
-// ParticleMap).
+// What the kernel reads, per padded cell, per slot (one per cell-major entry) and per
+// particle (all arrays owned by ParticleMap). The solid velocity of a slot is computed in
+// the kernel from its particle and offset (solid_velocity), not read from a per-slot
+// table: the particle arrays are small (they stay in cache) and no separate sweep over the
+// entries writes them. Slots 0 and 1 are sentinels for the dense kernel: B = -1 (no entry)
+// and B = -2 (two or more entries: the exact per-entry code, Psm<Op>), both of the resting
+// particle `particles` with r = 0 (u_s = 0); they are never written.
 struct PsmTables {
-  const std::int32_t* first = nullptr;  // per padded cell: the slot of its first entry
-  const std::int32_t* count = nullptr;  // per padded cell: its number of entries
-  const double* b = nullptr;            // B_s
-  const double* usx = nullptr;          // solid velocity at the cell centre (lattice units)
-  const double* usy = nullptr;
-  const double* usz = nullptr;
-  double* fx = nullptr;                 // force on the particle from this cell and step
-  double* fy = nullptr;
-  double* fz = nullptr;
-};
-
-// What the dense kernel reads: per padded cell its number of entries and first slot (the
-// slot of a single-entry cell), and the slot arrays of PsmTables. Slots 0 and 1 are
-// sentinels: B = -1 (no entry) and B = -2 (two or more entries: the exact per-entry code,
-// Psm<Op>), u_s = 0; they are never written.
-struct PsmDenseTables {
-  const std::int32_t* count = nullptr;
-  const std::int32_t* first = nullptr;
-  const double* b = nullptr;
-  const double* usx = nullptr;
-  const double* usy = nullptr;
-  const double* usz = nullptr;
-  double* fx = nullptr;  // force on the particle from this cell and step
-  double* fy = nullptr;
-  double* fz = nullptr;
+  const std::int32_t* first = nullptr;     // per padded cell: the slot of its first entry
+  const std::int32_t* count = nullptr;     // per padded cell: its number of entries
+  const double* b = nullptr;               // per slot: B_s
+  const std::int32_t* particle = nullptr;  // per slot: its particle
+  const double* rx = nullptr;              // per slot: cell centre - particle centre (cells)
+  const double* ry = nullptr;
+  const double* rz = nullptr;
+  // per particle, [0, particles]: velocity and angular velocity in lattice units (v dt/dx,
+  // omega dt); index `particles` is the resting one of the sentinels
+  const double* vx = nullptr;
+  const double* vy = nullptr;
+  const double* vz = nullptr;
+  const double* wx = nullptr;
+  const double* wy = nullptr;
+  const double* wz = nullptr;
+  std::size_t particles = 0;
 };
 inline constexpr std::int32_t psm_no_entry_slot = 0, psm_shared_slot = 1;
 // The sentinels' B values, and the threshold between them that the kernel tests (halfway, so
 // that no rounding can move a sentinel across it; real B values lie in [0, 1]).
 inline constexpr double psm_no_entry_b = -1.0, psm_shared_b = -2.0, psm_shared_below = -1.5;
+
+// u_s = v + omega x r of slot s (lattice units), each cross-product component one fused
+// a_i b_j - round(a_j b_i): the same bits in the vectorised and the scalar code.
+[[gnu::always_inline]] inline void solid_velocity(const PsmTables& t, std::int32_t s, double& ux, double& uy,
+                                                  double& uz) {
+  const std::size_t p = std::size_t(t.particle[s]);
+  const double rx = t.rx[s], ry = t.ry[s], rz = t.rz[s];
+  const double wx = t.wx[p], wy = t.wy[p], wz = t.wz[p];
+  ux = t.vx[p] + std::fma(wy, rz, -(wz * ry));
+  uy = t.vy[p] + std::fma(wz, rx, -(wx * rz));
+  uz = t.vz[p] + std::fma(wx, ry, -(wy * rx));
+}
+
+// The hydrodynamic force and torque that one block of runs hands to each particle it
+// touches (lattice units; the torque about the particle centre with r in cells), one row
+// per particle in the order the block first reached it. The rows of every block, added in
+// block order, are the particles' totals (ParticleMap::sum_forces): blocks are fixed ranges
+// of runs, so the sums are the same bits for any thread count.
+struct PsmPartials {
+  std::vector<std::int32_t> particle;
+  std::vector<std::array<double, 6>> sum;  // fx fy fz tx ty tz
+};
+
+// Adds entries' forces to one block's partials. row: per particle its row in the partials
+// or -1 (the calling thread's scratch, all -1 again when the sink is destroyed).
+class PsmForceSink {
+ public:
+  PsmForceSink(const PsmTables& t, PsmPartials& out, std::vector<std::int32_t>& row) : t_(t), out_(out), row_(row) {
+    out_.particle.clear();
+    out_.sum.clear();
+  }
+  PsmForceSink(const PsmForceSink&) = delete;
+  PsmForceSink& operator=(const PsmForceSink&) = delete;
+  ~PsmForceSink() {
+    for (const std::int32_t p : out_.particle) row_[std::size_t(p)] = -1;
+  }
+  // Force f on the particle of slot s from its cell; torque r x f.
+  void add(std::int32_t s, double fx, double fy, double fz) {
+    const std::int32_t p = t_.particle[s];
+    std::int32_t& r = row_[std::size_t(p)];
+    if (r < 0) {
+      r = std::int32_t(out_.particle.size());
+      out_.particle.push_back(p);
+      out_.sum.push_back({0, 0, 0, 0, 0, 0});
+    }
+    std::array<double, 6>& a = out_.sum[std::size_t(r)];
+    const double x = t_.rx[s], y = t_.ry[s], z = t_.rz[s];
+    a[0] += fx;
+    a[1] += fy;
+    a[2] += fz;
+    a[3] += std::fma(y, fz, -(z * fy));
+    a[4] += std::fma(z, fx, -(x * fz));
+    a[5] += std::fma(x, fy, -(y * fx));
+  }
+
+ private:
+  const PsmTables& t_;
+  PsmPartials& out_;
+  std::vector<std::int32_t>& row_;
+};
 
 // The dense kernel's inputs and outputs for one block of 8 consecutive cells, gathered from
 // the slots before the block and scattered after it, so that the block's loop reads and
@@ -120,7 +182,7 @@ template <int i>
 template <class Op, class Solid = SolidNebb>
 struct PsmDense {
   Op base;
-  PsmDenseTables t;
+  PsmTables t;
   Solid solid{};
   // The block being computed (psm_stream_collide_run): cell n is lane n - lane0.
   PsmLanes* lanes = nullptr;
@@ -172,6 +234,7 @@ struct Psm {
   Op base;
   PsmTables t;
   Solid solid{};
+  PsmForceSink* sink = nullptr;  // the block's force partials (psm_stream_collide_run)
 
   template <bool Forced>
   [[gnu::always_inline]] void collide(lbm::Cell& c) const {
@@ -185,12 +248,13 @@ struct Psm {
   }
 
   // Adds B_s Omega^s of entry k to c.f (pre-collision f0, fluid equilibrium feq) and
-  // stores minus the momentum it hands to the fluid as the entry's force.
+  // hands minus the momentum it gives the fluid to the sink as the entry's force.
   [[gnu::always_inline]] void solid_part(lbm::Cell& c, const double (&f0)[lbm::Q], const double (&feq)[lbm::Q],
                                           std::int32_t k) const {
     using namespace softsand::lbm;
-    double feqs[Q];
-    equilibrium(c.rho, t.usx[k], t.usy[k], t.usz[k], feqs);
+    double feqs[Q], usx, usy, usz;
+    solid_velocity(t, k, usx, usy, usz);
+    equilibrium(c.rho, usx, usy, usz, feqs);
     const double bs = t.b[k];
     double px = 0, py = 0, pz = 0;
     static_for<Q>([&](auto I) {
@@ -199,9 +263,7 @@ struct Psm {
       c.f[i] += om;
       add_momentum<i>(om, px, py, pz);
     });
-    t.fx[k] = -px;
-    t.fy[k] = -py;
-    t.fz[k] = -pz;
+    sink->add(k, -px, -py, -pz);
   }
 
   template <bool Forced>
@@ -229,40 +291,35 @@ template <class S, class Op, class Solid, class Force>
 }
 
 // lbm::stream_collide_run for the PSM, in place: blocks of 8 cells go through the dense
-// kernel into a local block (the loop vectorises; its B, u_s gathered from the slots into
-// lanes first, its forces scattered to the slots of single-entry cells after), the cells
-// with two or more entries (B < psm_shared_below) are computed again with the exact per-entry code
-// (their input slots are still untouched: the block is stored only after), then the block
-// is stored. [[gnu::flatten]]: the PSM kernel makes the loop body too large for GCC's
-// inlining limits, and the base operators' static_for bodies would become calls (no
-// vectorisation).
+// kernel into a local block (the loop vectorises; its B and u_s gathered into lanes first,
+// u_s computed from the slot's particle and offset, the forces of single-entry cells handed
+// to the sink after), the cells with two or more entries (B < psm_shared_below) are
+// computed again with the exact per-entry code (their input slots are still untouched: the
+// block is stored only after), then the block is stored. [[gnu::flatten]]: the PSM kernel
+// makes the loop body too large for GCC's inlining limits, and the base operators'
+// static_for bodies would become calls (no vectorisation).
 template <class S, class Op, class Solid, class Force>
 [[gnu::flatten]] void psm_stream_collide_run(const lbm::StepSlots<S>& slots, Index begin, Index end,
-                                             const PsmDense<Op, Solid>& dense, const Psm<Op, Solid>& exact,
-                                             const Force& force) {
+                                             const PsmDense<Op, Solid>& dense, const Psm<Op, Solid>& exact_op,
+                                             const Force& force, PsmForceSink& sink) {
   using namespace softsand::lbm;
   const StepSlots<S> k = slots;  // a local copy: the pointers stay in registers
   PsmLanes lanes;
   PsmDense<Op, Solid> op = dense;
   op.lanes = &lanes;
-  const PsmDenseTables& t = dense.t;
+  Psm<Op, Solid> exact = exact_op;
+  exact.sink = &sink;
+  const PsmTables& t = dense.t;
   const auto gather = [&](Index n, int len) {
     for (int l = 0; l < len; ++l) {
       const std::int32_t s = dense.slot(n + l);
       lanes.b[l] = t.b[s];
-      lanes.usx[l] = t.usx[s];
-      lanes.usy[l] = t.usy[s];
-      lanes.usz[l] = t.usz[s];
+      solid_velocity(t, s, lanes.usx[l], lanes.usy[l], lanes.usz[l]);
     }
   };
   const auto scatter = [&](Index n, int len) {
-    for (int l = 0; l < len; ++l) {
-      if (t.count[n + l] != 1) continue;
-      const std::int32_t s = t.first[n + l];
-      t.fx[s] = lanes.fx[l];
-      t.fy[s] = lanes.fy[l];
-      t.fz[s] = lanes.fz[l];
-    }
+    for (int l = 0; l < len; ++l)
+      if (t.count[n + l] == 1) sink.add(t.first[n + l], lanes.fx[l], lanes.fy[l], lanes.fz[l]);
   };
   Index n = begin;
   for (; n + PsmLanes::width <= end; n += PsmLanes::width) {
@@ -320,19 +377,32 @@ template <class S, class Op, class Solid, class Force>
   }
 }
 
-// lbm::stream_collide with psm_stream_collide_run (the same runs, grain and slots), for
-// the lattice's storage (double or float, chosen once per step).
+// lbm::stream_collide with psm_stream_collide_run, for the lattice's storage (double or
+// float, chosen once per step). The runs are split into fixed blocks (of about 8192 cells,
+// the pure kernel's grain), each with its own force partials (partials[block]): which
+// block a cell belongs to never depends on the thread count.
 template <class Op, class Solid, class Force>
 void psm_stream_collide(lbm::Lattice& lat, const PsmDense<Op, Solid>& op, const Psm<Op, Solid>& exact,
-                        const Force& force) {
+                        const Force& force, std::vector<PsmPartials>& partials) {
   using namespace softsand::lbm;
   lat.with_storage([&](auto tag) {
     const StepSlots<typename decltype(tag)::type> slots(lat);
     const std::vector<Run>& runs = lat.runs();
-    const std::size_t grain = std::max<std::size_t>(1, 8192 / std::size_t(std::max(1, lat.size().nx)));
+    const std::size_t per_block = std::max<std::size_t>(1, 8192 / std::size_t(std::max(1, lat.size().nx)));
+    const std::size_t blocks = (runs.size() + per_block - 1) / per_block;
+    partials.resize(blocks);
+    const std::size_t particles = op.t.particles;
     parallel_for(
-        runs.size(),
-        [&](std::size_t r) { psm_stream_collide_run(slots, runs[r].begin, runs[r].end, op, exact, force); }, grain);
+        blocks,
+        [&](std::size_t b) {
+          thread_local std::vector<std::int32_t> row;
+          if (row.size() < particles + 1) row.resize(particles + 1, -1);
+          PsmForceSink sink(op.t, partials[b], row);
+          const std::size_t r_end = std::min(runs.size(), (b + 1) * per_block);
+          for (std::size_t r = b * per_block; r < r_end; ++r)
+            psm_stream_collide_run(slots, runs[r].begin, runs[r].end, op, exact, force, sink);
+        },
+        1);
   });
 }
 
