@@ -26,19 +26,20 @@
 //
 // Two kernels, one result (ParticleMap builds the tables of both):
 //  * PsmDense<Op>, the stream-collide kernel for every cell, branch-free so that it
-//    vectorises over the x-runs like the pure kernel: B, u_s of the cells with exactly one
-//    entry, gathered per block of 8 cells from their slots (PsmLanes); B < 0 marks a cell
+//    vectorises over the x-runs like the pure kernel: B, u_s of the cells with one entry,
+//    gathered per block of 8 cells from their slots (PsmLanes); B < 0 marks a cell
 //    without entries (the base operator's result is selected unchanged). The solid
 //    momentum exchange goes to the lanes, and from there to the block's force partials.
-//  * Psm<Op>, the exact per-entry code for the cells with two or more entries
-//    (overlapping or touching grains; B < -1.5 in the lanes):
+//    Cells with two entries (touching or overlapping grains) have a two-entry variant of
+//    it, run on the blocks that hold one (PsmDense<Op, Solid, 2>).
+//  * Psm<Op>, the exact per-entry code for the cells with three or more entries
+//    (B < -1.5 in the lanes):
 //    psm_stream_collide_run() recomputes those cells of each 8-cell block with it while
 //    their populations are in cache, before the block is stored (in place: the inputs
-//    of a block are overwritten only by its store). For cells with one entry
+//    of a block are overwritten only by its store). For cells with one or two entries
 //    both give the same arithmetic (the same operations in the same order), though not
 //    always the same bits: GCC contracts a*b+c into FMAs differently in the vectorised
-//    loop (1 ulp seen against the former scalar kernel; cells without entries and with
-//    two or more are bitwise unchanged).
+//    loop (1 ulp seen against the former scalar kernel).
 // Per-entry data of Psm<Op> are cell-major (CSR over padded cell indices): entries
 // [first[n], first[n] + count[n]) belong to cell n, in particle-index order (first[n] is
 // only meaningful where count[n] > 0).
@@ -160,7 +161,10 @@ class PsmForceSink {
 // not one per lattice cell).
 struct PsmLanes {
   static constexpr int width = 8;
+  // the first (or only) entry of each lane's cell, and the second of two-entry cells (B = 0,
+  // u_s = 0 in the others)
   double b[width], usx[width], usy[width], usz[width], fx[width], fy[width], fz[width];
+  double b2[width], us2x[width], us2y[width], us2z[width], f2x[width], f2y[width], f2z[width];
 };
 
 // p += c_i om, with the zero components skipped at compile time (0 * om would not fold
@@ -176,11 +180,14 @@ template <int i>
   if constexpr (cz[i] < 0) pz -= om;
 }
 
-// Branch-free PSM for cells with at most one entry: the same operations as Psm<Op> with
-// one entry (f0 + (1 - B)(Op(f) - f0), f0 kept where B >= 1, then + B Omega^s), selected
-// per cell, Op(f) itself where the cell has no entry.
-template <class Op, class Solid = SolidNebb>
+// Branch-free PSM for cells with at most Entries (1 or 2) entries: the same operations as
+// Psm<Op> (f0 + (1 - B)(Op(f) - f0), f0 kept where B >= 1, then + B_1 Omega^s_1
+// (+ B_2 Omega^s_2)), selected per cell, Op(f) itself where the cell has no entry. The
+// two-entry variant runs only on the 8-cell blocks that hold a two-entry cell (its second
+// solid equilibrium would cost every covered cell); in its single-entry lanes B_2 = 0.
+template <class Op, class Solid = SolidNebb, int Entries = 1>
 struct PsmDense {
+  static_assert(Entries == 1 || Entries == 2);
   Op base;
   PsmTables t;
   Solid solid{};
@@ -195,37 +202,54 @@ struct PsmDense {
     return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & m) | (std::bit_cast<std::uint64_t>(b) & ~m));
   }
 
-  // The slot the dense kernel reads for padded cell n.
+  // The slot of the first entry the dense kernel reads for padded cell n (the sentinels for
+  // none and for three or more).
   [[gnu::always_inline]] std::int32_t slot(Index n) const {
     const std::int32_t m = t.count[n];
-    return m == 1 ? t.first[n] : (m == 0 ? psm_no_entry_slot : psm_shared_slot);
+    return m == 1 || m == 2 ? t.first[n] : (m == 0 ? psm_no_entry_slot : psm_shared_slot);
   }
 
   template <bool Forced>
   [[gnu::always_inline]] void collide(lbm::Cell& c) const {
     using namespace softsand::lbm;
     const Index l = c.n - lane0;
-    const double bs = lanes->b[l];
-    double f0[Q], feq[Q], feqs[Q];
+    const double b1 = lanes->b[l];
+    double f0[Q], feq[Q], feqs[Q], feqs2[Entries == 2 ? Q : 1];
     static_for<Q>([&](auto I) { f0[I] = c.f[I]; });
     equilibrium(c.rho, c.ux, c.uy, c.uz, feq);
     equilibrium(c.rho, lanes->usx[l], lanes->usy[l], lanes->usz[l], feqs);
+    double bs = b1, b2 = 0;
+    if constexpr (Entries == 2) {
+      b2 = lanes->b2[l];
+      bs = b1 + b2;  // the exact code's sum (0 + B_1) + B_2, the same bits
+      equilibrium(c.rho, lanes->us2x[l], lanes->us2y[l], lanes->us2z[l], feqs2);
+    }
     base.template collide<Forced>(c);  // c.f = Op(f)
     const double wf = 1.0 - bs;
     const bool fluid_part = bs < 1.0, none = bs < 0.0;
-    double px = 0, py = 0, pz = 0;
+    double px = 0, py = 0, pz = 0, p2x = 0, p2y = 0, p2z = 0;
     static_for<Q>([&](auto I) {
       constexpr int i = I;
       const double blend = f0[i] + wf * (c.f[i] - f0[i]);
       const double fl = select(fluid_part, blend, f0[i]);
-      const double om = bs * solid.template omega<i>(f0, feq, feqs);
-      const double fs = fl + om;
+      const double om = b1 * solid.template omega<i>(f0, feq, feqs);
+      double fs = fl + om;
       add_momentum<i>(om, px, py, pz);
+      if constexpr (Entries == 2) {
+        const double om2 = b2 * solid.template omega<i>(f0, feq, feqs2);
+        fs += om2;
+        add_momentum<i>(om2, p2x, p2y, p2z);
+      }
       c.f[i] = select(none, c.f[i], fs);
     });
     lanes->fx[l] = -px;
     lanes->fy[l] = -py;
     lanes->fz[l] = -pz;
+    if constexpr (Entries == 2) {
+      lanes->f2x[l] = -p2x;
+      lanes->f2y[l] = -p2y;
+      lanes->f2z[l] = -p2z;
+    }
   }
 };
 
@@ -292,12 +316,13 @@ template <class S, class Op, class Solid, class Force>
 
 // lbm::stream_collide_run for the PSM, in place: blocks of 8 cells go through the dense
 // kernel into a local block (the loop vectorises; its B and u_s gathered into lanes first,
-// u_s computed from the slot's particle and offset, the forces of single-entry cells handed
-// to the sink after), the cells with two or more entries (B < psm_shared_below) are
-// computed again with the exact per-entry code (their input slots are still untouched: the
-// block is stored only after), then the block is stored. [[gnu::flatten]]: the PSM kernel
-// makes the loop body too large for GCC's inlining limits, and the base operators'
-// static_for bodies would become calls (no vectorisation).
+// u_s computed from the slot's particle and offset, the forces of the cells with one or two
+// entries handed to the sink after; the two-entry variant where the block has a two-entry
+// cell), the cells with three or more entries (B < psm_shared_below) are computed again with
+// the exact per-entry code (their input slots are still untouched: the block is stored only
+// after), then the block is stored. [[gnu::flatten]]: the PSM kernel makes the loop body
+// too large for GCC's inlining limits, and the base operators' static_for bodies would
+// become calls (no vectorisation).
 template <class S, class Op, class Solid, class Force>
 [[gnu::flatten]] void psm_stream_collide_run(const lbm::StepSlots<S>& slots, Index begin, Index end,
                                              const PsmDense<Op, Solid>& dense, const Psm<Op, Solid>& exact_op,
@@ -305,27 +330,38 @@ template <class S, class Op, class Solid, class Force>
   using namespace softsand::lbm;
   const StepSlots<S> k = slots;  // a local copy: the pointers stay in registers
   PsmLanes lanes;
-  PsmDense<Op, Solid> op = dense;
-  op.lanes = &lanes;
+  PsmDense<Op, Solid, 1> one = dense;
+  one.lanes = &lanes;
+  PsmDense<Op, Solid, 2> two{dense.base, dense.t, dense.solid, &lanes, 0};
   Psm<Op, Solid> exact = exact_op;
   exact.sink = &sink;
   const PsmTables& t = dense.t;
+  // Returns whether a cell of the block has two entries.
   const auto gather = [&](Index n, int len) {
+    bool pairs = false;
     for (int l = 0; l < len; ++l) {
       const std::int32_t s = dense.slot(n + l);
       lanes.b[l] = t.b[s];
       solid_velocity(t, s, lanes.usx[l], lanes.usy[l], lanes.usz[l]);
+      if (t.count[n + l] == 2) {
+        lanes.b2[l] = t.b[s + 1];
+        solid_velocity(t, s + 1, lanes.us2x[l], lanes.us2y[l], lanes.us2z[l]);
+        pairs = true;
+      } else {
+        lanes.b2[l] = lanes.us2x[l] = lanes.us2y[l] = lanes.us2z[l] = 0;
+      }
     }
+    return pairs;
   };
   const auto scatter = [&](Index n, int len) {
-    for (int l = 0; l < len; ++l)
-      if (t.count[n + l] == 1) sink.add(t.first[n + l], lanes.fx[l], lanes.fy[l], lanes.fz[l]);
+    for (int l = 0; l < len; ++l) {
+      const std::int32_t m = t.count[n + l];
+      if (m == 1 || m == 2) sink.add(t.first[n + l], lanes.fx[l], lanes.fy[l], lanes.fz[l]);
+      if (m == 2) sink.add(t.first[n + l] + 1, lanes.f2x[l], lanes.f2y[l], lanes.f2z[l]);
+    }
   };
-  Index n = begin;
-  for (; n + PsmLanes::width <= end; n += PsmLanes::width) {
-    gather(n, PsmLanes::width);
-    op.lane0 = n;
-    double out[Q][PsmLanes::width];
+  // The dense kernel over the 8 cells of a full block into out.
+  const auto dense_block = [&](const auto& op, Index n, double (&out)[Q][PsmLanes::width]) {
     if constexpr (std::is_same_v<S, float>) {
       // Single: the block's inputs decoded into double lanes first, in a loop of their own,
       // so that the collision loop reads doubles as in double precision.
@@ -349,6 +385,18 @@ template <class S, class Op, class Solid, class Force>
         static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
       }
     }
+  };
+  Index n = begin;
+  for (; n + PsmLanes::width <= end; n += PsmLanes::width) {
+    const bool pairs = gather(n, PsmLanes::width);
+    double out[Q][PsmLanes::width];
+    if (pairs) {
+      two.lane0 = n;
+      dense_block(two, n, out);
+    } else {
+      one.lane0 = n;
+      dense_block(one, n, out);
+    }
     scatter(n, PsmLanes::width);
     for (int l = 0; l < PsmLanes::width; ++l) {
       if (!(lanes.b[l] < psm_shared_below)) continue;
@@ -363,14 +411,16 @@ template <class S, class Op, class Solid, class Force>
   }
   if (n < end) {
     const int len = int(end - n);
-    gather(n, len);
-    op.lane0 = n;
+    const bool pairs = gather(n, len);
+    one.lane0 = two.lane0 = n;
     for (int l = 0; l < len; ++l) {
       Cell c;
       if (lanes.b[l] < psm_shared_below)
         psm_exact_cell(k, n + l, exact, force, c);
+      else if (pairs)
+        update_cell(k, n + l, two, force, c);
       else
-        update_cell(k, n + l, op, force, c);
+        update_cell(k, n + l, one, force, c);
       store_cell(k, n + l, c.f);
     }
     scatter(n, len);

@@ -5,6 +5,7 @@ softsand_add_test_exe(test_coupling
   test_psm_variants.cpp
   test_psm_single.cpp
   test_particle_map.cpp
+  test_psm_fused.cpp
   test_verify.cpp
   test_wall_cells.cpp
 )
