@@ -93,7 +93,7 @@ CoupledSystem::CoupledSystem(std::unique_ptr<dem::DemSystem> owned, dem::DemSyst
 
 void CoupledSystem::lbm_step() {
   // lbm::step with the PSM kernels (psm_stream_collide: the branch-free dense one, the
-  // exact per-entry one for cells with two or more entries), then the parity flip.
+  // exact per-entry one for cells with three or more entries), then the parity flip.
   const PsmTables tables = map_.tables();
   const bool forced = force_lattice_[0] != 0 || force_lattice_[1] != 0 || force_lattice_[2] != 0;
   if (!lat_->finalized()) lat_->finalize();

@@ -117,7 +117,7 @@ void ParticleMap::restore(const dem::ParticleStore& p, const std::vector<Vec3>& 
 void ParticleMap::clear_tables() {
   for (const std::vector<Entry>& es : entries_)
     for (const Entry& e : es) count_[std::size_t(e.cell)] = 0;
-  // The sentinels of the dense kernel: no entry, two or more entries (psm_collision.hpp).
+  // The sentinels of the dense kernel: no entry, three or more entries (psm_collision.hpp).
   block_.assign(2, no_entry);
   free_blocks_.clear();
   for (auto* v : {&s_b_, &s_rx_, &s_ry_, &s_rz_}) v->assign(2, 0.0);

@@ -70,8 +70,8 @@ namespace softsand::coupling {
 // the kernel from its particle and offset (solid_velocity), not read from a per-slot
 // table: the particle arrays are small (they stay in cache) and no separate sweep over the
 // entries writes them. Slots 0 and 1 are sentinels for the dense kernel: B = -1 (no entry)
-// and B = -2 (two or more entries: the exact per-entry code, Psm<Op>), both of the resting
-// particle `particles` with r = 0 (u_s = 0); they are never written.
+// and B = -2 (three or more entries: the exact per-entry code, Psm<Op>), both of the
+// resting particle `particles` with r = 0 (u_s = 0); they are never written.
 struct PsmTables {
   const std::int32_t* first = nullptr;     // per padded cell: the slot of its first entry
   const std::int32_t* count = nullptr;     // per padded cell: its number of entries
@@ -130,16 +130,9 @@ class PsmForceSink {
   ~PsmForceSink() {
     for (const std::int32_t p : out_.particle) row_[std::size_t(p)] = -1;
   }
-  // Force f on the particle of slot s from its cell; torque r x f.
-  void add(std::int32_t s, double fx, double fy, double fz) {
-    const std::int32_t p = t_.particle[s];
-    std::int32_t& r = row_[std::size_t(p)];
-    if (r < 0) {
-      r = std::int32_t(out_.particle.size());
-      out_.particle.push_back(p);
-      out_.sum.push_back({0, 0, 0, 0, 0, 0});
-    }
-    std::array<double, 6>& a = out_.sum[std::size_t(r)];
+  // Force f on the particle of slot s from its cell, torque r x f, added to a (fx fy fz tx
+  // ty tz).
+  [[gnu::always_inline]] void accumulate(std::int32_t s, double fx, double fy, double fz, double (&a)[6]) const {
     const double x = t_.rx[s], y = t_.ry[s], z = t_.rz[s];
     a[0] += fx;
     a[1] += fy;
@@ -148,7 +141,24 @@ class PsmForceSink {
     a[4] += std::fma(z, fx, -(x * fz));
     a[5] += std::fma(x, fy, -(y * fx));
   }
-
+  // The same, straight into the particle's row.
+  void add(std::int32_t s, double fx, double fy, double fz) {
+    double a[6] = {0, 0, 0, 0, 0, 0};
+    accumulate(s, fx, fy, fz, a);
+    add_sum(t_.particle[s], a);
+  }
+  // Adds a sum of entries of particle p to its row.
+  void add_sum(std::int32_t p, const double (&a)[6]) {
+    std::int32_t& r = row_[std::size_t(p)];
+    if (r < 0) {
+      r = std::int32_t(out_.particle.size());
+      out_.particle.push_back(p);
+      out_.sum.push_back({0, 0, 0, 0, 0, 0});
+    }
+    std::array<double, 6>& row = out_.sum[std::size_t(r)];
+    for (int c = 0; c < 6; ++c) row[std::size_t(c)] += a[c];
+  }
+  
  private:
   const PsmTables& t_;
   PsmPartials& out_;
@@ -307,7 +317,7 @@ struct Psm {
   }
 };
 
-// The exact per-entry code for cell n (two or more entries) into c: stream, moments, Psm.
+// The exact per-entry code for cell n (three or more entries) into c: stream, moments, Psm.
 template <class S, class Op, class Solid, class Force>
 [[gnu::noinline]] void psm_exact_cell(const lbm::StepSlots<S>& k, Index n, const Psm<Op, Solid>& exact, const Force& force,
                                       lbm::Cell& c) {
@@ -318,7 +328,8 @@ template <class S, class Op, class Solid, class Force>
 // kernel into a local block (the loop vectorises; its B and u_s gathered into lanes first,
 // u_s computed from the slot's particle and offset, the forces of the cells with one or two
 // entries handed to the sink after; the two-entry variant where the block has a two-entry
-// cell), the cells with three or more entries (B < psm_shared_below) are computed again with
+// cell, the base operator alone where no cell has an entry), the cells with three or more
+// entries (B < psm_shared_below) are computed again with
 // the exact per-entry code (their input slots are still untouched: the block is stored only
 // after), then the block is stored. [[gnu::flatten]]: the PSM kernel makes the loop body
 // too large for GCC's inlining limits, and the base operators' static_for bodies would
@@ -336,14 +347,18 @@ template <class S, class Op, class Solid, class Force>
   Psm<Op, Solid> exact = exact_op;
   exact.sink = &sink;
   const PsmTables& t = dense.t;
-  // Returns whether a cell of the block has two entries.
+  // Which variant a block of cells needs: the base operator alone where no cell has an
+  // entry (open fluid), the two-entry one where a cell has two.
+  enum class Kind { fluid, one, pairs };
   const auto gather = [&](Index n, int len) {
-    bool pairs = false;
+    bool pairs = false, empty = true;
     for (int l = 0; l < len; ++l) {
+      const std::int32_t m = t.count[n + l];
       const std::int32_t s = dense.slot(n + l);
       lanes.b[l] = t.b[s];
       solid_velocity(t, s, lanes.usx[l], lanes.usy[l], lanes.usz[l]);
-      if (t.count[n + l] == 2) {
+      empty = empty && m == 0;
+      if (m == 2) {
         lanes.b2[l] = t.b[s + 1];
         solid_velocity(t, s + 1, lanes.us2x[l], lanes.us2y[l], lanes.us2z[l]);
         pairs = true;
@@ -351,13 +366,33 @@ template <class S, class Op, class Solid, class Force>
         lanes.b2[l] = lanes.us2x[l] = lanes.us2y[l] = lanes.us2z[l] = 0;
       }
     }
-    return pairs;
+    return empty ? Kind::fluid : pairs ? Kind::pairs : Kind::one;
+  };
+  // The forces of consecutive entries of one particle (a grain's chord along the run) are
+  // summed here, in registers, and added to its row when the particle changes: one row
+  // update per chord, not per entry (perf: the per-entry row update cost what the separate
+  // force sweep had cost).
+  std::int32_t chord = -1;
+  double chord_sum[6] = {0, 0, 0, 0, 0, 0};
+  const auto flush = [&] {
+    if (chord < 0) return;
+    sink.add_sum(chord, chord_sum);
+    for (double& v : chord_sum) v = 0;
+    chord = -1;
+  };
+  const auto put = [&](std::int32_t s, double fx, double fy, double fz) {
+    const std::int32_t p = t.particle[s];
+    if (p != chord) {
+      flush();
+      chord = p;
+    }
+    sink.accumulate(s, fx, fy, fz, chord_sum);
   };
   const auto scatter = [&](Index n, int len) {
     for (int l = 0; l < len; ++l) {
       const std::int32_t m = t.count[n + l];
-      if (m == 1 || m == 2) sink.add(t.first[n + l], lanes.fx[l], lanes.fy[l], lanes.fz[l]);
-      if (m == 2) sink.add(t.first[n + l] + 1, lanes.f2x[l], lanes.f2y[l], lanes.f2z[l]);
+      if (m == 1 || m == 2) put(t.first[n + l], lanes.fx[l], lanes.fy[l], lanes.fz[l]);
+      if (m == 2) put(t.first[n + l] + 1, lanes.f2x[l], lanes.f2y[l], lanes.f2z[l]);
     }
   };
   // The dense kernel over the 8 cells of a full block into out.
@@ -388,16 +423,15 @@ template <class S, class Op, class Solid, class Force>
   };
   Index n = begin;
   for (; n + PsmLanes::width <= end; n += PsmLanes::width) {
-    const bool pairs = gather(n, PsmLanes::width);
+    const Kind kind = gather(n, PsmLanes::width);
     double out[Q][PsmLanes::width];
-    if (pairs) {
-      two.lane0 = n;
-      dense_block(two, n, out);
-    } else {
-      one.lane0 = n;
-      dense_block(one, n, out);
+    one.lane0 = two.lane0 = n;
+    switch (kind) {
+      case Kind::fluid: dense_block(dense.base, n, out); break;  // no entry: the base operator
+      case Kind::pairs: dense_block(two, n, out); break;
+      case Kind::one: dense_block(one, n, out); break;
     }
-    scatter(n, PsmLanes::width);
+    if (kind != Kind::fluid) scatter(n, PsmLanes::width);
     for (int l = 0; l < PsmLanes::width; ++l) {
       if (!(lanes.b[l] < psm_shared_below)) continue;
       Cell c;
@@ -411,13 +445,13 @@ template <class S, class Op, class Solid, class Force>
   }
   if (n < end) {
     const int len = int(end - n);
-    const bool pairs = gather(n, len);
+    const Kind kind = gather(n, len);
     one.lane0 = two.lane0 = n;
     for (int l = 0; l < len; ++l) {
       Cell c;
       if (lanes.b[l] < psm_shared_below)
         psm_exact_cell(k, n + l, exact, force, c);
-      else if (pairs)
+      else if (kind == Kind::pairs)
         update_cell(k, n + l, two, force, c);
       else
         update_cell(k, n + l, one, force, c);
@@ -425,6 +459,7 @@ template <class S, class Op, class Solid, class Force>
     }
     scatter(n, len);
   }
+  flush();
 }
 
 // lbm::stream_collide with psm_stream_collide_run, for the lattice's storage (double or
