@@ -6,6 +6,7 @@ TEST_SUITE_BEGIN("unit");
 
 #include <cmath>
 #include <random>
+#include <tbb/global_control.h>
 
 #include "coupling/particle_map.hpp"
 #include "coupling/psm_collision.hpp"
@@ -17,13 +18,13 @@ using namespace softsand::coupling;
 
 namespace {
 
-// 24 x 20 x 16 cells, periodic in x and y, walls at z; 40 overlapping grains of radius
-// 1.5-3 cells (cells shared by two and by three or more), moving and spinning, in a
-// sheared flow; the same bits every time it is built.
+// nx x ny x nz cells (default 24 x 20 x 16), periodic in x and y, walls at z; `grains`
+// overlapping grains of radius 1.5-3 cells (cells shared by two and by three or more),
+// moving and spinning, in a sheared flow; the same bits every time it is built.
 struct Scene {
-  lbm::Lattice lat{{24, 20, 16}};
+  lbm::Lattice lat;
   dem::ParticleStore p;
-  Scene() {
+  explicit Scene(int nx = 24, int ny = 20, int nz = 16, int grains = 40) : lat({nx, ny, nz}) {
     lat.set_face(lbm::Face::z_min, lbm::solid_flag);
     lat.set_face(lbm::Face::z_max, lbm::solid_flag);
     lat.set_equilibrium([](int, int, int k) { return 1.0 + 1e-3 * std::sin(0.4 * k); },
@@ -33,9 +34,9 @@ struct Scene {
                         });
     lat.finalize();
     std::mt19937 rng(5);
-    std::uniform_real_distribution<double> ux(0, 24), uy(0, 20), uz(2, 14), ur(1.5, 3);
+    std::uniform_real_distribution<double> ux(0, nx), uy(0, ny), uz(2, nz - 2), ur(1.5, 3);
     std::normal_distribution<double> g(0, 0.01);
-    for (int i = 0; i < 40; ++i) {
+    for (int i = 0; i < grains; ++i) {
       p.add(i, 0, Vec3(ux(rng), uy(rng), uz(rng)), ur(rng), 2500);
       p.v.back() = Vec3(g(rng), g(rng), g(rng));
       p.omega.back() = Vec3(g(rng), g(rng), g(rng));
@@ -124,6 +125,36 @@ TEST_CASE("fused PSM pass - one- and two-entry cells and the force sums match th
   CHECK(fmax > 1e-6);
   CHECK(fdiff <= 1e-12 * fmax);
   CHECK(tdiff <= 1e-12 * tmax);
+}
+
+TEST_CASE("fused PSM pass - the same bits for 1 and 2 threads over several blocks of runs") {
+  const double tau = 0.8;
+  const lbm::Trt op(tau, 3.0 / 16.0);
+  const lbm::NoForce none;
+  const auto run = [&](int threads) {
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    Scene s(16, 48, 48, 400);  // 2,304 runs of 16 cells: 5 blocks of 512 runs
+    ParticleMap map(s.lat, options());
+    map.update(s.p, tau);
+    map.set_solid_velocities(s.p, 1.0);
+    std::vector<Vec3> force, torque;
+    for (int step = 0; step < 3; ++step) {
+      const PsmTables t = map.tables();
+      lbm::apply_boundaries(s.lat, none);
+      psm_stream_collide(s.lat, PsmDense<lbm::Trt>{op, t}, Psm<lbm::Trt>{op, t}, none, map.force_partials());
+      s.lat.advance();
+      map.sum_forces(1.0, force, torque);
+    }
+    int pairs = 0;
+    for (const auto& v : map.kernel_view()) pairs += v.particles.size() == 2;
+    return std::make_tuple(s.lat.save_populations(), force, torque, map.force_partials().size(), pairs);
+  };
+  const auto a = run(1), b = run(2);
+  CHECK(std::get<3>(a) == 5);
+  CHECK(std::get<4>(a) > 500);
+  CHECK(std::get<0>(a) == std::get<0>(b));
+  CHECK(std::get<1>(a) == std::get<1>(b));
+  CHECK(std::get<2>(a) == std::get<2>(b));
 }
 
 TEST_SUITE_END();
