@@ -26,6 +26,7 @@ add_library(softsand_app STATIC
   runner.cpp
   run_folder.cpp
   restart_check.cpp
+  export.cpp
   bench.cpp
   plot.cpp
   sweep.cpp

@@ -92,6 +92,18 @@ overhead against the pure LBM step on the same lattice.
 (a multiple of 20,000; e.g. 5e5), with fewer timed steps for the same work per run.
 --json prints the figures as one JSON object.
 )";
+  if (topic == "export")
+    return R"(usage: softsand export CASE.yaml --restart CHECKPOINT.h5 --out FILE.data [--overwrite] [--set key=value ...]
+
+Writes the grains of a checkpoint of CASE as a LIGGGHTS data file (atom_style granular:
+1-based ids and types, diameters, densities, positions, velocities, angular velocities, at
+17 digits), and its walls beside it as FILE.walls.in, a LIGGGHTS include file: each wall's
+shape, point, normal and velocity as comments, and for a flat wall across a world axis
+`variable wall_<name> equal <coordinate>`. The checkpoint is checked against the case as for
+`run --restart`. Contact history (tangential springs) is not exported. Existing files are
+refused unless --overwrite. Example (docs/ucs/liggghts/README.md):
+  softsand export runs/ucs_small/case.resolved.yaml --restart runs/ucs_small/checkpoint_seat.h5 --out core.data
+)";
   if (topic == "keys")
     return R"(usage: softsand keys CASE.yaml [CASE.yaml ...]
 
@@ -109,6 +121,7 @@ commands:
   verify [--quick]   error against run time, observed orders, stability envelope
   bench dem|lbm|coupled  timed benchmarks against peers and physical limits
   keys CASE.yaml...  print the case-file key reference
+  export CASE.yaml --restart CK.h5 --out FILE.data  a checkpoint's grains and walls for LIGGGHTS
   --version          program version and git commit
   --help             this text; `softsand <command> --help` for one command
 
@@ -140,7 +153,7 @@ Options parse_command_line(int argc, char** argv) {
     return o;
   }
   if (first != "run" && first != "check" && first != "bench" && first != "keys" && first != "sweep" &&
-      first != "verify")
+      first != "verify" && first != "export")
     throw InputError("unknown command '" + first + "'; try softsand --help");
   o.command = first;
   ++i;
@@ -203,7 +216,7 @@ Options parse_command_line(int argc, char** argv) {
       o.positional.push_back(a);
     }
   }
-  if (o.command == "run" || o.command == "check" || o.command == "sweep") {
+  if (o.command == "run" || o.command == "check" || o.command == "sweep" || o.command == "export") {
     if (o.positional.size() != 1)
       throw InputError("softsand " + o.command + " needs exactly one case file; see softsand " + o.command + " --help");
     o.case_file = o.positional[0];

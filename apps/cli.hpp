@@ -7,7 +7,7 @@
 namespace softsand::app {
 
 struct Options {
-  std::string command;  // run, check, bench, sweep, keys, help, version
+  std::string command;  // run, check, bench, sweep, keys, export, help, version
   std::string case_file;
   std::string out_dir;  // empty: runs/<case name>, first free suffix
   std::string restart;

@@ -2,6 +2,7 @@
 // maps every error category to its documented exit code.
 #include "apps/bench.hpp"
 #include "apps/cli.hpp"
+#include "apps/export.hpp"
 #include "apps/runner.hpp"
 #include "apps/sweep.hpp"
 #include "apps/verify.hpp"
@@ -38,6 +39,7 @@ int dispatch(const app::Options& o) {
   if (o.command == "sweep") return app::run_sweep(o, threads);
   if (o.command == "verify") return app::run_verify(o, threads);
   if (o.command == "bench") return app::run_bench(o);
+  if (o.command == "export") return app::export_checkpoint(o);
   return 2;
 }
 
