@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <numbers>
 
 namespace softsand::app {
 
@@ -242,6 +243,15 @@ void DemScene::begin_stage(std::size_t k) {
       pr.h0 = hi - lo;
     }
     pr.entry["reference_height_m"] = pr.h0;
+    // The stress area: the cut cylinder's cross-section; for a sample no stage cut (grains read
+    // from a file, say) the grains' own, pi R^2 with R their radius about the loading axis (as
+    // the CSV's sample_radius_m). Without it the axial stress and the UCS would read 0.
+    if (stress_area_ > 0) {
+      pr.entry["stress_area_from"] = "cut";
+    } else {
+      stress_area_ = std::numbers::pi * std::pow(sample_radius(sys_->wall(pr.strain_wall).normal), 2);
+      pr.entry["stress_area_from"] = "sample radius";
+    }
     pr.entry["stress_area_m2"] = stress_area_;
     // Bonds already broken before the loading (unloading, the cut): the loading's own
     // damage is the difference.

@@ -5,13 +5,18 @@
 #include "dem/particle_io.hpp"
 #include "dem/state_io.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <doctest/doctest.h>
 // ctest label (tests/CMakeLists.txt): end-to-end runs of the softsand program.
 TEST_SUITE_BEGIN("apps");
 
 #include "cli_test_util.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -86,6 +91,34 @@ TEST_CASE("export: a checkpoint's grains round-trip bit for bit through the LIGG
   CHECK(wall_variable(w, "top") == doctest::Approx(0.008).epsilon(0.05));
   CHECK(std::isnan(wall_variable(w, "pistons")));
   CHECK(has(w, "# wall pistons (id 2): rectangle"));
+
+  // A loading of the exported grains (no stage cuts them): the stress area is the grains' own
+  // cross-section, so the axial stress is the plate's force over it, not 0.
+  {
+    std::ofstream c(dir / "out" / "load.yaml");
+    c << "name: load\nmaterials:\n  - {density: 2650 kg/m^3, young: 1e7 Pa, poisson: 0.15, friction: 0.7, "
+         "restitution: 0.055}\n"
+      << "domain: {lo: [-10 mm, -10 mm, -2 mm], hi: [10 mm, 10 mm, 12 mm], periodic: {x: false, y: false, z: false}}\n"
+      << "particles: {file: mini.data}\nwalls:\n  - {name: bottom, plane: {point: [0, 0, 0], normal: [0, 0, 1]}}\n"
+      << "  - {name: top, plane: {point: [0, 0, " << wall_variable(w, "top") << "], normal: [0, 0, -1]}}\n"
+      << "time: {mode: auto}\nstages:\n  - name: compress\n    strain_wall: top\n    walls:\n      - {wall: top, velocity: [0, 0, -10 mm/s]}\n"
+      << "    until: {strain: 0.01}\n    checkpoint: false\n";
+  }
+  const auto load = run("run " + quote((dir / "out" / "load.yaml").string()) + " --threads 2 --out " +
+                        quote((dir / "load").string()));
+  REQUIRE_MESSAGE(load.code == 0, load.output);
+  const nlohmann::json st = nlohmann::json::parse(slurp(dir / "load" / "summary.json"))["stages"][0];
+  CHECK(st["stress_area_from"] == "sample radius");
+  const double area = st["stress_area_m2"];
+  // Interrupted in its compaction, the mini's loose pack is still ~10 mm across (radius).
+  CHECK(area > 3.14159 * 0.004 * 0.004);
+  CHECK(area < 3.14159 * 0.012 * 0.012);
+  const std::string curve = slurp(dir / "load" / "stress_strain.csv");
+  const std::size_t last = curve.rfind('\n', curve.size() - 2) + 1;
+  double t = 0, strain = 0, stress = 0, force = 0;
+  REQUIRE(std::sscanf(curve.c_str() + last, "%lf,%lf,%lf,%lf", &t, &strain, &stress, &force) == 4);
+  CHECK(std::abs(force) > 0);  // the loose grains touch the plate
+  CHECK(stress == doctest::Approx(force / area).epsilon(1e-8));  // the CSV's 10 digits
 
   // Earlier output is never overwritten without --overwrite.
   const std::string before = slurp(data);
