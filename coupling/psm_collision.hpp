@@ -224,15 +224,19 @@ struct PsmDense {
     using namespace softsand::lbm;
     const Index l = c.n - lane0;
     const double b1 = lanes->b[l];
-    double f0[Q], feq[Q], feqs[Q], feqs2[Entries == 2 ? Q : 1];
+    double f0[Q], om1[Q], om2[Entries == 2 ? Q : 1];
     static_for<Q>([&](auto I) { f0[I] = c.f[I]; });
-    equilibrium(c.rho, c.ux, c.uy, c.uz, feq);
-    equilibrium(c.rho, lanes->usx[l], lanes->usy[l], lanes->usz[l], feqs);
+    EquilibriumParts fl, so;
+    equilibrium_parts(c.rho, c.ux, c.uy, c.uz, fl);
+    equilibrium_parts(c.rho, lanes->usx[l], lanes->usy[l], lanes->usz[l], so);
+    solid_omegas(solid, f0, fl, so, om1);
     double bs = b1, b2 = 0;
     if constexpr (Entries == 2) {
       b2 = lanes->b2[l];
       bs = b1 + b2;  // the exact code's sum (0 + B_1) + B_2, the same bits
-      equilibrium(c.rho, lanes->us2x[l], lanes->us2y[l], lanes->us2z[l], feqs2);
+      EquilibriumParts so2;
+      equilibrium_parts(c.rho, lanes->us2x[l], lanes->us2y[l], lanes->us2z[l], so2);
+      solid_omegas(solid, f0, fl, so2, om2);
     }
     base.template collide<Forced>(c);  // c.f = Op(f)
     const double wf = 1.0 - bs;
@@ -241,14 +245,14 @@ struct PsmDense {
     static_for<Q>([&](auto I) {
       constexpr int i = I;
       const double blend = f0[i] + wf * (c.f[i] - f0[i]);
-      const double fl = select(fluid_part, blend, f0[i]);
-      const double om = b1 * solid.template omega<i>(f0, feq, feqs);
-      double fs = fl + om;
+      const double fl_i = select(fluid_part, blend, f0[i]);
+      const double om = b1 * om1[i];
+      double fs = fl_i + om;
       add_momentum<i>(om, px, py, pz);
       if constexpr (Entries == 2) {
-        const double om2 = b2 * solid.template omega<i>(f0, feq, feqs2);
-        fs += om2;
-        add_momentum<i>(om2, p2x, p2y, p2z);
+        const double om_2 = b2 * om2[i];
+        fs += om_2;
+        add_momentum<i>(om_2, p2x, p2y, p2z);
       }
       c.f[i] = select(none, c.f[i], fs);
     });
@@ -281,19 +285,21 @@ struct Psm {
     partial<Forced>(c, b, e);
   }
 
-  // Adds B_s Omega^s of entry k to c.f (pre-collision f0, fluid equilibrium feq) and
+  // Adds B_s Omega^s of entry k to c.f (pre-collision f0, fluid equilibrium parts fl) and
   // hands minus the momentum it gives the fluid to the sink as the entry's force.
-  [[gnu::always_inline]] void solid_part(lbm::Cell& c, const double (&f0)[lbm::Q], const double (&feq)[lbm::Q],
+  [[gnu::always_inline]] void solid_part(lbm::Cell& c, const double (&f0)[lbm::Q], const EquilibriumParts& fl,
                                           std::int32_t k) const {
     using namespace softsand::lbm;
-    double feqs[Q], usx, usy, usz;
+    double usx, usy, usz, om_s[Q];
     solid_velocity(t, k, usx, usy, usz);
-    equilibrium(c.rho, usx, usy, usz, feqs);
+    EquilibriumParts so;
+    equilibrium_parts(c.rho, usx, usy, usz, so);
+    solid_omegas(solid, f0, fl, so, om_s);
     const double bs = t.b[k];
     double px = 0, py = 0, pz = 0;
     static_for<Q>([&](auto I) {
       constexpr int i = I;
-      const double om = bs * solid.template omega<i>(f0, feq, feqs);
+      const double om = bs * om_s[i];
       c.f[i] += om;
       add_momentum<i>(om, px, py, pz);
     });
@@ -303,9 +309,10 @@ struct Psm {
   template <bool Forced>
   [[gnu::noinline]] void partial(lbm::Cell& c, std::int32_t b, std::int32_t e) const {
     using namespace softsand::lbm;
-    double f0[Q], feq[Q];
+    double f0[Q];
     static_for<Q>([&](auto I) { f0[I] = c.f[I]; });
-    equilibrium(c.rho, c.ux, c.uy, c.uz, feq);
+    EquilibriumParts fl;
+    equilibrium_parts(c.rho, c.ux, c.uy, c.uz, fl);
     double btot = 0;
     for (std::int32_t k = b; k < e; ++k) btot += t.b[k];
     if (btot < 1.0) {  // fully covered cells (B = 1) skip the fluid collision: its weight is 0
@@ -313,7 +320,7 @@ struct Psm {
       const double wf = 1.0 - btot;
       static_for<Q>([&](auto I) { c.f[I] = f0[I] + wf * (c.f[I] - f0[I]); });
     }
-    for (std::int32_t k = b; k < e; ++k) solid_part(c, f0, feq, k);
+    for (std::int32_t k = b; k < e; ++k) solid_part(c, f0, fl, k);
   }
 };
 

@@ -16,7 +16,6 @@
 // Each conserves mass (sum_i Omega_i^s = 0: feq and feqs share rho), so the momentum the
 // particle hands over is sum_i c_i B_s Omega_i^s for any of them and the exchange stays
 // balanced to round-off. With TRT, tau in SC2 is tau_plus (the viscous rate).
-// SC1 keeps the exact expression of the original kernel (the default's bits are unchanged).
 //
 // Measured (docs/verify/psm_variants.md): on fixed spheres SC3 has the smallest drag error
 // at 6-8 cells per diameter (-8% at 8 cells, c = 0.343, tau = 1, against SC1's -29%), SC2
@@ -40,32 +39,101 @@ inline const char* to_string(SolidCollision s) {
   }
 }
 
+// An equilibrium f^eq(rho, u) split over the pairs of opposite directions (i, o = i + 9),
+// i = 1..9, for the solid collisions:
+//   f_i^eq = w_i rho + even_i + odd_i,   f_o^eq = w_i rho + even_i - odd_i,
+//   even_i = w_i rho (9/2 (c_i.u)^2 - 3/2 u^2),   odd_i = 3 w_i rho c_i.u,
+// and the rest direction f_0^eq = w_0 rho + even_0. Every Omega^s is a difference of
+// populations and equilibria of one density, so the w_i rho terms cancel exactly and are
+// never formed; one c_i.u serves both directions of a pair, and the fluid's parts are the
+// same expressions as the base operator's (the compiler shares them with Trt).
+struct EquilibriumParts {
+  double rho;
+  double even[10];
+  double odd[10];  // odd[0] is unused (the rest velocity is 0)
+};
+
+[[gnu::always_inline]] inline void equilibrium_parts(double rho, double ux, double uy, double uz,
+                                                     EquilibriumParts& e) {
+  using lbm::w;
+  const double usq = 1.5 * (ux * ux + uy * uy + uz * uz);
+  e.rho = rho;
+  e.even[0] = w[0] * rho * -usq;
+  e.odd[0] = 0.0;
+  lbm::static_for<9>([&](auto I) {
+    constexpr int i = I + 1;
+    const double cu = lbm::cdot<i>(ux, uy, uz);
+    e.even[i] = w[i] * rho * (4.5 * cu * cu - usq);
+    e.odd[i] = w[i] * rho * 3.0 * cu;
+  });
+}
+
+// Each policy gives Omega^s of the rest direction (rest) and of a pair i, o = i + 9
+// (pair<i>, i = 1..9) from the pre-collision populations f and the equilibrium parts of the
+// fluid (fl, at u) and of the solid (so, at u_s); the formulas above, rearranged on the parts.
 struct SolidNebb {
+  // Omega_i = (f_o - f_i) + (even_s - even) + (odd_s + odd), Omega_o = (f_i - f_o) +
+  // (even_s - even) - (odd_s + odd)
   template <int i>
-  [[gnu::always_inline]] double omega(const double (&f)[lbm::Q], const double (&feq)[lbm::Q],
-                                      const double (&feqs)[lbm::Q]) const {
+  [[gnu::always_inline]] void pair(const double (&f)[lbm::Q], const EquilibriumParts& fl, const EquilibriumParts& so,
+                                   double& om_i, double& om_o) const {
     constexpr int o = lbm::opposite(i);
-    return (f[o] - feq[o]) - (f[i] - feqs[i]);
+    const double g = f[o] - f[i], d = so.even[i] - fl.even[i], s = so.odd[i] + fl.odd[i];
+    om_i = (g + d) + s;
+    om_o = (d - g) - s;
+  }
+  [[gnu::always_inline]] double rest(const double (&)[lbm::Q], const EquilibriumParts& fl,
+                                     const EquilibriumParts& so) const {
+    return so.even[0] - fl.even[0];
   }
 };
 
 struct SolidSuperposition {
   double keep = 0;  // 1 - 1/tau: the share of the fluid's non-equilibrium kept by a collision
+  // with n_i = f_i - w_i rho: Omega_i = (even_s + odd_s - n_i) + keep (n_i - even - odd)
   template <int i>
-  [[gnu::always_inline]] double omega(const double (&f)[lbm::Q], const double (&feq)[lbm::Q],
-                                      const double (&feqs)[lbm::Q]) const {
-    return (feqs[i] - f[i]) + keep * (f[i] - feq[i]);
+  [[gnu::always_inline]] void pair(const double (&f)[lbm::Q], const EquilibriumParts& fl, const EquilibriumParts& so,
+                                   double& om_i, double& om_o) const {
+    constexpr int o = lbm::opposite(i);
+    const double wr = lbm::w[i] * fl.rho;
+    const double ni = f[i] - wr, no = f[o] - wr;
+    om_i = ((so.even[i] + so.odd[i]) - ni) + keep * (ni - (fl.even[i] + fl.odd[i]));
+    om_o = ((so.even[i] - so.odd[i]) - no) + keep * (no - (fl.even[i] - fl.odd[i]));
+  }
+  [[gnu::always_inline]] double rest(const double (&f)[lbm::Q], const EquilibriumParts& fl,
+                                     const EquilibriumParts& so) const {
+    const double n0 = f[0] - lbm::w[0] * fl.rho;
+    return (so.even[0] - n0) + keep * (n0 - fl.even[0]);
   }
 };
 
 struct SolidEquilibriumBounceBack {
+  // Omega_i = (f_o - f_i) + 2 odd_s, Omega_o = (f_i - f_o) - 2 odd_s
   template <int i>
-  [[gnu::always_inline]] double omega(const double (&f)[lbm::Q], const double (&)[lbm::Q],
-                                      const double (&feqs)[lbm::Q]) const {
+  [[gnu::always_inline]] void pair(const double (&f)[lbm::Q], const EquilibriumParts&, const EquilibriumParts& so,
+                                   double& om_i, double& om_o) const {
     constexpr int o = lbm::opposite(i);
-    return (f[o] - feqs[o]) - (f[i] - feqs[i]);
+    const double g = f[o] - f[i], s = 2.0 * so.odd[i];
+    om_i = g + s;
+    om_o = -g - s;
+  }
+  [[gnu::always_inline]] double rest(const double (&)[lbm::Q], const EquilibriumParts&,
+                                     const EquilibriumParts&) const {
+    return 0.0;
   }
 };
+
+// Omega^s of every direction into om (the kernels' order: rest, then the pairs).
+template <class Solid>
+[[gnu::always_inline]] inline void solid_omegas(const Solid& solid, const double (&f)[lbm::Q],
+                                                const EquilibriumParts& fl, const EquilibriumParts& so,
+                                                double (&om)[lbm::Q]) {
+  om[0] = solid.rest(f, fl, so);
+  lbm::static_for<9>([&](auto I) {
+    constexpr int i = I + 1;
+    solid.template pair<i>(f, fl, so, om[i], om[lbm::opposite(i)]);
+  });
+}
 
 using SolidPolicy = std::variant<SolidNebb, SolidSuperposition, SolidEquilibriumBounceBack>;
 

@@ -26,17 +26,39 @@ namespace {
 constexpr SolidCollision all_solids[] = {SolidCollision::nonequilibrium_bounce_back, SolidCollision::superposition,
                                          SolidCollision::solid_equilibrium_bounce_back};
 
-// Omega^s of every direction for policy p.
+// Omega^s of every direction for policy p, from the parts of the equilibria at (rho, u) and
+// (rho, u_s), as the kernels compute it.
 template <class P>
-std::array<double, lbm::Q> omegas(const P& p, const double (&f)[lbm::Q], const double (&feq)[lbm::Q],
-                                  const double (&feqs)[lbm::Q]) {
+std::array<double, lbm::Q> omegas(const P& p, const double (&f)[lbm::Q], double rho, const Vec3& u, const Vec3& us) {
+  EquilibriumParts fl, so;
+  equilibrium_parts(rho, u.x(), u.y(), u.z(), fl);
+  equilibrium_parts(rho, us.x(), us.y(), us.z(), so);
+  double om[lbm::Q];
+  solid_omegas(p, f, fl, so, om);
+  std::array<double, lbm::Q> out{};
+  for (int i = 0; i < lbm::Q; ++i) out[std::size_t(i)] = om[i];
+  return out;
+}
+
+// The same from the full equilibria, as the formulas of psm_solid_collision.hpp read.
+std::array<double, lbm::Q> textbook_omegas(SolidCollision sc, double tau, const double (&f)[lbm::Q],
+                                           const double (&feq)[lbm::Q], const double (&feqs)[lbm::Q]) {
   std::array<double, lbm::Q> om{};
-  lbm::static_for<lbm::Q>([&](auto I) { om[I] = p.template omega<I>(f, feq, feqs); });
+  for (int i = 0; i < lbm::Q; ++i) {
+    const int o = lbm::opposite(i);
+    double v = 0;
+    switch (sc) {
+      case SolidCollision::nonequilibrium_bounce_back: v = (f[o] - feq[o]) - (f[i] - feqs[i]); break;
+      case SolidCollision::superposition: v = (feqs[i] - f[i]) + (1 - 1 / tau) * (f[i] - feq[i]); break;
+      case SolidCollision::solid_equilibrium_bounce_back: v = (f[o] - feqs[o]) - (f[i] - feqs[i]); break;
+    }
+    om[std::size_t(i)] = v;
+  }
   return om;
 }
 }  // namespace
 
-TEST_CASE("solid collisions conserve mass and vanish on the solid's equilibrium") {
+TEST_CASE("solid collisions conserve mass, are their formulas, and vanish on the solid's equilibrium") {
   std::mt19937 gen(7);
   std::uniform_real_distribution<double> u(-0.02, 0.02), noise(-1e-3, 1e-3);
   for (SolidCollision sc : all_solids) {
@@ -46,14 +68,12 @@ TEST_CASE("solid collisions conserve mass and vanish on the solid's equilibrium"
       const double ux = u(gen), uy = u(gen), uz = u(gen), sx = u(gen), sy = u(gen), sz = u(gen);
       double f[lbm::Q], feq[lbm::Q], feqs[lbm::Q];
       lbm::equilibrium(rho, ux, uy, uz, feq);
-      lbm::equilibrium(rho, sx, sy, sz, feqs);
       for (int i = 0; i < lbm::Q; ++i) f[i] = feq[i] + 0.05 * feq[i] * noise(gen) * 1e3;
       // the moments of f are not (rho, u) exactly, as in the kernel the density is f's own
       double rf = 0;
       for (double x : f) rf += x;
-      lbm::equilibrium(rf, ux, uy, uz, feq);
-      lbm::equilibrium(rf, sx, sy, sz, feqs);
-      const auto om = std::visit([&](const auto& p) { return omegas(p, f, feq, feqs); }, policy);
+      const Vec3 uf(ux, uy, uz), usolid(sx, sy, sz);
+      const auto om = std::visit([&](const auto& p) { return omegas(p, f, rf, uf, usolid); }, policy);
       double mass = 0, scale = 0;
       for (double x : om) {
         mass += x;
@@ -62,11 +82,17 @@ TEST_CASE("solid collisions conserve mass and vanish on the solid's equilibrium"
       INFO(std::string(to_string(sc)));
       CHECK(scale > 0);
       CHECK(std::abs(mass) <= 1e-14 * rf);  // round-off of sums of O(rho) terms
-      // at rest relative to the solid and in its equilibrium: nothing to exchange
+      // the kernels' form on the equilibrium parts is the formula on the full equilibria
+      lbm::equilibrium(rf, ux, uy, uz, feq);
+      lbm::equilibrium(rf, sx, sy, sz, feqs);
+      const auto ref = textbook_omegas(sc, 0.8, f, feq, feqs);
+      for (int i = 0; i < lbm::Q; ++i) CHECK(std::abs(om[std::size_t(i)] - ref[std::size_t(i)]) <= 1e-15 * rf);
+      // at rest relative to the solid and in its equilibrium: nothing to exchange, up to the
+      // round-off of the full equilibrium e_i (an ulp of w_i rho <= 1/3 is 5.6e-17)
       double e[lbm::Q];
       lbm::equilibrium(rho, sx, sy, sz, e);
-      const auto zero = std::visit([&](const auto& p) { return omegas(p, e, e, e); }, policy);
-      for (double x : zero) CHECK(std::abs(x) <= 1e-17);
+      const auto zero = std::visit([&](const auto& p) { return omegas(p, e, rho, usolid, usolid); }, policy);
+      for (double x : zero) CHECK(std::abs(x) <= 1.2e-16 * rho);
     }
   }
   // superposition at tau = 1 keeps none of the fluid's non-equilibrium: Omega = feq(u_s) - f
