@@ -258,4 +258,36 @@ std::string CoupledSystem::report() const {
   return t.str();
 }
 
+void CoupledSystem::check_fluid() const {
+  lbm::WatchdogReport rep = solver_->scan();
+  if (rep.ok) return;
+  // The fluid solver sees populations only; what the coupling knows about the cell tells a
+  // drift in covered cells or at a boundary from a blow-up of the open flow.
+  const lbm::Lattice& lat = *lat_;
+  const Index n = lat.index(rep.i, rep.j, rep.k);
+  const ParticleMap::Coverage c = map_.coverage(n);
+  std::ostringstream m;
+  m << rep.message << ". The cell ";
+  if (c.grains > 0)
+    m << "is covered by " << c.grains << (c.grains == 1 ? " grain" : " grains") << " (solid fraction "
+      << c.solid_fraction << ")";
+  else
+    m << "is open fluid (no grain covers it)";
+  std::vector<std::string> borders;
+  for (int q = 1; q < lbm::Q; ++q) {
+    const lbm::Flag f = lat.flag_at(n + lat.offset(q));
+    if (f == lbm::fluid_flag) continue;
+    const std::string& name = lat.boundary(f).name;
+    if (std::find(borders.begin(), borders.end(), name) == borders.end()) borders.push_back(name);
+  }
+  if (borders.empty()) {
+    m << " and borders no boundary";
+  } else {
+    m << " and borders the boundary";
+    for (std::size_t b = 0; b < borders.size(); ++b) m << (b == 0 ? " '" : ", '") << borders[b] << "'";
+  }
+  rep.message = m.str();
+  throw lbm::WatchdogError(std::move(rep));
+}
+
 }  // namespace softsand::coupling

@@ -92,8 +92,9 @@ class CoupledSystem {
   // steps coupled steps with the LBM watchdog every `check_every` steps and at the end.
   void run(Index steps, Index check_every = 100);
   Index steps_done() const { return steps_; }
-  // The LBM watchdog scan now; throws InstabilityError (cell, step, likely cause).
-  void check_fluid() const { solver_->check(); }
+  // The LBM watchdog scan now; throws lbm::WatchdogError (cell, step, likely cause), its
+  // message followed by what covers and borders the cell (grains, boundaries).
+  void check_fluid() const;
   const StepTimes& times() const { return times_; }
   void reset_times() { times_ = {}; }
 

@@ -340,6 +340,18 @@ std::vector<double> ParticleMap::cell_solid_fraction(int k0, int k1) const {
   return out;
 }
 
+ParticleMap::Coverage ParticleMap::coverage(Index n) const {
+  Coverage c;
+  for (const std::vector<Entry>& es : entries_)  // particle order, as B's sums
+    for (const Entry& e : es)
+      if (e.cell == n) {
+        ++c.grains;
+        c.solid_fraction += e.eps;
+      }
+  c.solid_fraction = std::min(1.0, c.solid_fraction);
+  return c;
+}
+
 std::array<double, 3> ParticleMap::fluid_momentum_gain() const {
   std::array<double, 3> g{0, 0, 0};
   for (const PsmPartials& b : partials_)

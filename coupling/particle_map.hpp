@@ -89,6 +89,13 @@ class ParticleMap {
   std::vector<double> cell_solid_fraction() const { return cell_solid_fraction(0, lat_.size().nz); }
   // The same over the layers [k0, k1) only (the same bits as those layers of the whole).
   std::vector<double> cell_solid_fraction(int k0, int k1) const;
+  // What covers padded cell n: the grains with an entry there and their capped solid
+  // fraction (a scan of all entries: for reports, not for loops).
+  struct Coverage {
+    int grains = 0;
+    double solid_fraction = 0;
+  };
+  Coverage coverage(Index n) const;
   // Positions (SI) at which particles were last mapped (checkpoint), and their restore:
   // the entries are recomputed from them, so a restart reproduces the tables bitwise.
   const std::vector<Vec3>& mapped_positions() const { return x_mapped_; }

@@ -95,6 +95,14 @@ WatchdogReport Solver::scan() const {
       << " operator does not damp its ghost modes there; use the " << ghost_damping_collision().name
       << " operator, a larger tau (larger dt at fixed dx, or coarser dx), or a lower driving pressure";
     rep.suggested_collision = ghost_damping_collision().kind;
+  } else if (finite && rep.speed < 0.01 * std::sqrt(cs2) * std::abs(rep.rho - 1.0)) {
+    // A density wave of amplitude d rho carries a speed of about c_s d rho: a density this far
+    // off with the fluid nearly at rest is no wave and no under-resolved flow, but mass
+    // piling up or draining in place.
+    m << "the density drifted with the fluid nearly at rest there (a wave of that amplitude would move at Mach "
+      << std::abs(rep.rho - 1.0) << "): a mass source or sink at this cell, not the flow's resolution (a finer dx "
+         "or a larger tau will not cure it); look at what borders the cell: a boundary, or the grains that "
+         "cover it in a coupled run";
   } else if (finite && rep.speed > 0.3) {
     m << "the flow reached Mach " << rep.speed / std::sqrt(cs2)
       << " (> 0.5 is not representable); reduce the time step dt (velocity in lattice units"

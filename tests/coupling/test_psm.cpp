@@ -195,3 +195,34 @@ TEST_CASE("coupled report names both time steps and the resolution - frozen part
   CHECK(sys.dem().particles().x[0] == x0);
   CHECK(sys.hydro_force()[0].x() < 0);  // moving sphere in fluid at rest: drag opposes v
 }
+
+TEST_CASE("a density drift at rest is reported as one, with the grains that cover the cell") {
+  // A grain of radius 3 cells in a periodic 20^3 box; after one step a cell's density is set
+  // 0.55 off while the fluid stays at rest: the watchdog must not blame the resolution, and
+  // the coupled report names what covers the cell.
+  const auto drifted = [](int i, int j, int k) {
+    CoupledSystem sys = make_cube(20, {{Vec3(10.0, 10.0, 10.0), 3.0}});
+    sys.step();
+    sys.lattice().set_equilibrium([&](int a, int b, int c) { return a == i && b == j && c == k ? 0.45 : 1.0; },
+                                  [](int, int, int) { return std::array<double, 3>{0, 0, 0}; });
+    std::string msg;
+    try {
+      sys.check_fluid();
+    } catch (const lbm::WatchdogError& e) {
+      msg = e.what();
+      CHECK(e.report().i == i);
+      CHECK(e.report().j == j);
+      CHECK(e.report().k == k);
+    }
+    return msg;
+  };
+  const std::string inside = drifted(10, 10, 10), open = drifted(0, 0, 0);
+  INFO(inside);
+  INFO(open);
+  CHECK(inside.find("nearly at rest") != std::string::npos);
+  CHECK(inside.find("Reynolds") == std::string::npos);
+  CHECK(inside.find("is covered by 1 grain (solid fraction 1)") != std::string::npos);
+  CHECK(inside.find("borders no boundary") != std::string::npos);
+  CHECK(open.find("nearly at rest") != std::string::npos);
+  CHECK(open.find("is open fluid") != std::string::npos);
+}
