@@ -167,6 +167,8 @@ std::size_t last_stage_to_run(const Options& o, const DemCase& c) {
 
 int run_case(const Options& o, int threads) {
   const auto wall_start = std::chrono::steady_clock::now();
+  // CPU seconds are counted from here, as the wall time: a sweep runs many cases in one process.
+  const double cpu_start = process_cpu_s();
   install_interrupt_handlers();
   std::optional<SetupPhase> setup(std::in_place);  // until the first step, a signal exits at once (130)
   LoadedCase c = load_case(o);
@@ -264,7 +266,7 @@ int run_case(const Options& o, int threads) {
     summary["simulated_time_s"] = scene.system().time();
     summary["dt_s"] = scene.dt();
     summary["peak_rss_mib"] = peak_rss_mib();  // so far, checkpoints included
-    summary["cpu_time_s"] = process_cpu_s();   // this process's, like wall_time_s
+    summary["cpu_time_s"] = process_cpu_s() - cpu_start;  // this run's, like wall_time_s
     ctx.flush_summary();
     log.end_progress();
   };

@@ -170,6 +170,15 @@ TEST_CASE("sweep: the miniature fracture sweep shares its preparation, resumes a
   CHECK(fs::exists(out / "fracture_area_cells_vs_p_over_sigma.png"));
   const nlohmann::json j = nlohmann::json::parse(slurp(out / "sweep.json"));
   CHECK(j["runs"].size() == 2);
+  // Each run's CPU time is its own, not that of the sweep's process so far (the second
+  // injection ran after the first in the same process): its injection stage's CPU time plus
+  // at most 2 threads' worth of the rest of its wall time (set-up, checkpoint, outputs).
+  const nlohmann::json second = nlohmann::json::parse(slurp(out / "inject_Ch0_p1" / "summary.json"));
+  const nlohmann::json& inject = second["stages"].back();
+  REQUIRE(inject["name"] == "inject");
+  const double cpu = second["cpu_time_s"], rest_wall = second["wall_time_s"].get<double>() - inject["wall_time_s"].get<double>();
+  CHECK(cpu >= inject["cpu_time_s"].get<double>());
+  CHECK(cpu <= inject["cpu_time_s"].get<double>() + 2 * rest_wall + 0.2);
 }
 
 TEST_SUITE_END();
