@@ -172,6 +172,12 @@ std::optional<FluidSpec> load_fluid_spec(ConfigNode& root, const Vec3& domain_lo
                         : sc == "solid_equilibrium_bounce_back" ? coupling::SolidCollision::solid_equilibrium_bounce_back
                                                                 : coupling::SolidCollision::nonequilibrium_bounce_back;
   }
+  s.relax_fully_covered =
+      f.choice("fully_covered", {"relax_stress", "solid_collision"}, "relax_stress",
+               "cells inside a grain (B = 1): their stress decays 2% a step, so that their density follows the "
+               "fluid around the grain (coupling/psm_solid_collision.hpp), or solid_collision in them too (the "
+               "published operator; a spinning grain or one cutting a plate then drifts their density)") ==
+      "relax_stress";
   s.samples = int(f.integer("samples", 6, Range::closed(1, 32), "solid-fraction sub-samples per axis in cut cells"));
   s.remap_distance = f.number("remap_distance", 0.05, Range::closed(0.0, 0.5),
                               "a grain's cell cover is recomputed once it has moved this far (cells) since it "

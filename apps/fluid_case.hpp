@@ -56,6 +56,7 @@ struct FluidSpec {
   double dt = 0;           // s
   coupling::Weighting weighting = coupling::Weighting::noble_torczynski;
   coupling::SolidCollision solid_collision = coupling::SolidCollision::nonequilibrium_bounce_back;
+  bool relax_fully_covered = true;  // fully_covered: relax_stress (CouplingOptions)
   int samples = 6;
   double remap_distance = 0.05;  // cells a grain moves before its cover is recomputed
   int dem_substeps = 0;    // 0: the smallest N with dt_lbm / N <= the scene's DEM step

@@ -104,6 +104,7 @@ FluidStage::FluidStage(const FluidSpec& spec, const FluidPlan& plan, dem::DemSys
   opt.remap_distance = spec.remap_distance;
   opt.weighting = spec.weighting;
   opt.solid_collision = spec.solid_collision;
+  opt.relax_fully_covered = spec.relax_fully_covered;
   opt.precision = spec.precision;
   opt.dem_substeps = plan.subcycling.substeps;
   const lbm::CollisionParams cp{spec.collision, plan.units.tau(), spec.trt_lambda};

@@ -101,8 +101,9 @@ void CoupledSystem::lbm_step() {
       [&](const auto& base, const auto& solid) {
         using Base = std::decay_t<decltype(base)>;
         using Solid = std::decay_t<decltype(solid)>;
-        const PsmDense<Base, Solid> op{base, tables, solid};
-        const Psm<Base, Solid> exact{base, tables, solid};
+        const double from = opt_.relax_fully_covered ? psm_interior_b : psm_interior_off;
+        const PsmDense<Base, Solid> op{.base = base, .t = tables, .solid = solid, .interior_from = from};
+        const Psm<Base, Solid> exact{.base = base, .t = tables, .solid = solid, .interior_from = from};
         const auto go = [&](const auto& force) {
           lbm::apply_boundaries(*lat_, force);
           psm_stream_collide(*lat_, op, exact, force, map_.force_partials());
@@ -252,6 +253,7 @@ std::string CoupledSystem::report() const {
   t << sub_.text;
   t << "coupling: PSM (Noble-Torczynski) around " << lbm::to_string(collision_.kind) << ", tau = " << collision_.tau
     << ", weighting " << to_string(opt_.weighting) << ", solid collision " << to_string(opt_.solid_collision)
+    << (opt_.relax_fully_covered ? " (fully covered cells: stress relaxed)" : " (in every cell)")
     << ", solid fraction sampled " << opt_.samples << "^3 per cut cell\n";
   t << "coupling: lattice " << lat_->size().nx << " x " << lat_->size().ny << " x " << lat_->size().nz
     << ", dx = " << units_.dx() << " m; no lubrication correction (gaps below one cell under-resolved)\n";

@@ -40,6 +40,10 @@ struct CouplingOptions {
   int samples = 6;             // solid-fraction sub-grid per axis (solid_fraction.hpp)
   Weighting weighting = Weighting::noble_torczynski;
   SolidCollision solid_collision = SolidCollision::nonequilibrium_bounce_back;  // psm_solid_collision.hpp
+  // Fully covered cells (B = 1) take SolidFullyCovered (their stress decays, so a grain's
+  // interior follows the surrounding pressure) instead of solid_collision; false: the
+  // published operator in every cell.
+  bool relax_fully_covered = true;
   double remap_distance = 0;   // cells; see MapOptions
   int dem_substeps = 0;        // DEM steps per LBM step; 0: choose from the two time steps
   bool freeze_particles = false;  // fixed beds and drag tests: no DEM steps, forces still summed

@@ -11,6 +11,8 @@
 //                 u_s = v + omega x r at the cell centre of particle s (the default;
 //                 the Solid policy, psm_solid_collision.hpp, selects one of three)
 //   B = sum_s B_s = B(eps, tau), eps = min(1, sum_s eps_s), B_s = B eps_s / sum eps.
+// In fully covered cells (B = 1) Omega^s is SolidFullyCovered (psm_solid_collision.hpp:
+// the policy's momentum exchange, the stress decayed) unless the coupling keeps the policy.
 //
 // Momentum handed to the fluid by particle s in this cell and step (lattice units):
 //   dP_s = B_s sum_i c_i Omega_i^s ;   force on particle s: F_s = -dP_s (per time step).
@@ -94,6 +96,11 @@ inline constexpr std::int32_t psm_no_entry_slot = 0, psm_shared_slot = 1;
 // The sentinels' B values, and the threshold between them that the kernel tests (halfway, so
 // that no rounding can move a sentinel across it; real B values lie in [0, 1]).
 inline constexpr double psm_no_entry_b = -1.0, psm_shared_b = -2.0, psm_shared_below = -1.5;
+// Cells with B at or above psm_interior_b are fully covered (the interior of a grain; the
+// margin absorbs the rounding of B_1 + B_2 in a shared cell, while a cut cell's B stays below
+// 0.96 at 6 samples per axis) and take SolidFullyCovered instead of the policy when the
+// coupling relaxes them; psm_interior_off as the threshold keeps the policy everywhere.
+inline constexpr double psm_interior_b = 1.0 - 1e-12, psm_interior_off = 2.0;
 
 // u_s = v + omega x r of slot s (lattice units), each cross-product component one fused
 // a_i b_j - round(a_j b_i): the same bits in the vectorised and the scalar code.
@@ -204,13 +211,10 @@ struct PsmDense {
   // The block being computed (psm_stream_collide_run): cell n is lane n - lane0.
   PsmLanes* lanes = nullptr;
   Index lane0 = 0;
+  SolidFullyCovered interior{};
+  double interior_from = psm_interior_b;  // psm_interior_off: the policy in every cell
 
-  // a if c else b, on the bits: a ternary becomes a branch in GCC's IR, and with trapping
-  // math the arithmetic sunk into it is not if-converted back (the loop would not vectorise).
-  [[gnu::always_inline]] static double select(bool c, double a, double b) {
-    const std::uint64_t m = std::uint64_t(0) - std::uint64_t(c);
-    return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & m) | (std::bit_cast<std::uint64_t>(b) & ~m));
-  }
+  [[gnu::always_inline]] static double select(bool c, double a, double b) { return bit_select(c, a, b); }
 
   // The slot of the first entry the dense kernel reads for padded cell n (the sentinels for
   // none and for three or more).
@@ -229,14 +233,17 @@ struct PsmDense {
     EquilibriumParts fl, so;
     equilibrium_parts(c.rho, c.ux, c.uy, c.uz, fl);
     equilibrium_parts(c.rho, lanes->usx[l], lanes->usy[l], lanes->usz[l], so);
-    solid_omegas(solid, f0, fl, so, om1);
     double bs = b1, b2 = 0;
     if constexpr (Entries == 2) {
       b2 = lanes->b2[l];
       bs = b1 + b2;  // the exact code's sum (0 + B_1) + B_2, the same bits
+    }
+    const bool full = bs >= interior_from;
+    solid_omegas(solid, interior, full, f0, fl, so, om1);
+    if constexpr (Entries == 2) {
       EquilibriumParts so2;
       equilibrium_parts(c.rho, lanes->us2x[l], lanes->us2y[l], lanes->us2z[l], so2);
-      solid_omegas(solid, f0, fl, so2, om2);
+      solid_omegas(solid, interior, full, f0, fl, so2, om2);
     }
     base.template collide<Forced>(c);  // c.f = Op(f)
     const double wf = 1.0 - bs;
@@ -273,6 +280,8 @@ struct Psm {
   PsmTables t;
   Solid solid{};
   PsmForceSink* sink = nullptr;  // the block's force partials (psm_stream_collide_run)
+  SolidFullyCovered interior{};
+  double interior_from = psm_interior_b;  // as in PsmDense
 
   template <bool Forced>
   [[gnu::always_inline]] void collide(lbm::Cell& c) const {
@@ -285,16 +294,17 @@ struct Psm {
     partial<Forced>(c, b, e);
   }
 
-  // Adds B_s Omega^s of entry k to c.f (pre-collision f0, fluid equilibrium parts fl) and
-  // hands minus the momentum it gives the fluid to the sink as the entry's force.
+  // Adds B_s Omega^s of entry k to c.f (pre-collision f0, fluid equilibrium parts fl; the
+  // fully covered cell's Omega^s if full) and hands minus the momentum it gives the fluid to
+  // the sink as the entry's force.
   [[gnu::always_inline]] void solid_part(lbm::Cell& c, const double (&f0)[lbm::Q], const EquilibriumParts& fl,
-                                          std::int32_t k) const {
+                                          std::int32_t k, bool full) const {
     using namespace softsand::lbm;
     double usx, usy, usz, om_s[Q];
     solid_velocity(t, k, usx, usy, usz);
     EquilibriumParts so;
     equilibrium_parts(c.rho, usx, usy, usz, so);
-    solid_omegas(solid, f0, fl, so, om_s);
+    solid_omegas(solid, interior, full, f0, fl, so, om_s);
     const double bs = t.b[k];
     double px = 0, py = 0, pz = 0;
     static_for<Q>([&](auto I) {
@@ -320,7 +330,8 @@ struct Psm {
       const double wf = 1.0 - btot;
       static_for<Q>([&](auto I) { c.f[I] = f0[I] + wf * (c.f[I] - f0[I]); });
     }
-    for (std::int32_t k = b; k < e; ++k) solid_part(c, f0, fl, k);
+    const bool full = btot >= interior_from;
+    for (std::int32_t k = b; k < e; ++k) solid_part(c, f0, fl, k, full);
   }
 };
 
@@ -350,7 +361,7 @@ template <class S, class Op, class Solid, class Force>
   PsmLanes lanes;
   PsmDense<Op, Solid, 1> one = dense;
   one.lanes = &lanes;
-  PsmDense<Op, Solid, 2> two{dense.base, dense.t, dense.solid, &lanes, 0};
+  PsmDense<Op, Solid, 2> two{dense.base, dense.t, dense.solid, &lanes, 0, dense.interior, dense.interior_from};
   Psm<Op, Solid> exact = exact_op;
   exact.sink = &sink;
   const PsmTables& t = dense.t;

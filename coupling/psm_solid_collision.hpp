@@ -23,6 +23,8 @@
 // enters both terms), and with the explicit force update a light grain diverges: ten
 // Cate's sphere (density ratio 1.16) is stopped by the DEM watchdog within 600 steps at
 // 8 cells per diameter, where SC1 settles. Hence SC1 stays the default.
+#include <bit>
+#include <cstdint>
 #include <variant>
 
 #include "lbm/d3q19.hpp"
@@ -123,6 +125,44 @@ struct SolidEquilibriumBounceBack {
   }
 };
 
+// The solid collision of a fully covered cell (B = 1, inside a grain), used there in place of
+// the policy when the coupling relaxes such cells (CouplingOptions::relax_fully_covered):
+//   Omega_i = [feqs_i + keep e_i] - f_i,   e_i = (fneq_i + fneq_o) / 2, fneq = f - feq,
+// i.e. the solid's equilibrium plus the even (stress) part of the non-equilibrium, decayed by
+// keep per step; the odd part is dropped. Why: SC1 and SC3 return the whole non-equilibrium
+// reversed (f_i <- feqs_i + fneq_o), so a grain's interior keeps any stress it is given and,
+// with it, any density change: the fluid there has no pressure response. Sources of second
+// order in the solid velocity (a spinning grain: ~(omega dt)^2 a step), a grain that cuts a
+// no-slip plate (its u_s has a normal component there, and a flow past it is amplified
+// tenfold in its cells), then accumulate without bound, and in heleshaw_paper the density of
+// such cells ran away (docs/heleshaw/results.md). With the stress decaying at 2% a step the
+// interior follows the surrounding pressure (tests/coupling/test_psm_interior.cpp), the
+// momentum exchange of the step is that of the policy (the post-collision momentum is
+// rho u_s in both: the even part carries none), and mass is conserved (sum_i e_i = 0).
+// keep = 0.98 is the largest measured to bound the drift in those tests; the Zick & Homsy
+// and ten Cate figures of `softsand verify --quick` move by less than 1 point of drag error
+// (docs/verify/psm_variants.md).
+struct SolidFullyCovered {
+  double keep = 0.98;
+  // with n = f - w rho and the fluid's parts: e_i = (n_i + n_o) / 2 - even_i,
+  // Omega_i = (even_s + keep e) + odd_s - n_i, Omega_o = (even_s + keep e) - odd_s - n_o
+  template <int i>
+  [[gnu::always_inline]] void pair(const double (&f)[lbm::Q], const EquilibriumParts& fl, const EquilibriumParts& so,
+                                   double& om_i, double& om_o) const {
+    constexpr int o = lbm::opposite(i);
+    const double wr = lbm::w[i] * fl.rho;
+    const double ni = f[i] - wr, no = f[o] - wr;
+    const double even = so.even[i] + keep * (0.5 * (ni + no) - fl.even[i]);
+    om_i = (even + so.odd[i]) - ni;
+    om_o = (even - so.odd[i]) - no;
+  }
+  [[gnu::always_inline]] double rest(const double (&f)[lbm::Q], const EquilibriumParts& fl,
+                                     const EquilibriumParts& so) const {
+    const double n0 = f[0] - lbm::w[0] * fl.rho;
+    return (so.even[0] + keep * (n0 - fl.even[0])) - n0;
+  }
+};
+
 // Omega^s of every direction into om (the kernels' order: rest, then the pairs).
 template <class Solid>
 [[gnu::always_inline]] inline void solid_omegas(const Solid& solid, const double (&f)[lbm::Q],
@@ -132,6 +172,48 @@ template <class Solid>
   lbm::static_for<9>([&](auto I) {
     constexpr int i = I + 1;
     solid.template pair<i>(f, fl, so, om[i], om[lbm::opposite(i)]);
+  });
+}
+
+// a if c else b, on the bits: a ternary becomes a branch in GCC's IR, and with trapping
+// math the arithmetic sunk into it is not if-converted back (a loop would not vectorise).
+[[gnu::always_inline]] inline double bit_select(bool c, double a, double b) {
+  const std::uint64_t m = std::uint64_t(0) - std::uint64_t(c);
+  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & m) | (std::bit_cast<std::uint64_t>(b) & ~m));
+}
+
+// Omega^s of a cell that may be fully covered: the policy's where it is not, SolidFullyCovered
+// where it is (full), branch-free. In general both are computed and one is selected.
+template <class Solid>
+[[gnu::always_inline]] inline void solid_omegas(const Solid& solid, const SolidFullyCovered& interior, bool full,
+                                                const double (&f)[lbm::Q], const EquilibriumParts& fl,
+                                                const EquilibriumParts& so, double (&om)[lbm::Q]) {
+  double in[lbm::Q];
+  solid_omegas(solid, f, fl, so, om);
+  solid_omegas(interior, f, fl, so, in);
+  lbm::static_for<lbm::Q>([&](auto I) { om[I] = bit_select(full, in[I], om[I]); });
+}
+
+// The default policy (SC1) takes the fully covered rule as a correction of its own Omega,
+// which costs about half of computing both: with E = (n_i + n_o) / 2 - even_i (the even
+// non-equilibrium e_i) and A = (n_i - n_o) / 2 - odd_i (the odd one),
+//   Omega_full - Omega_SC1 = (keep - 1) E + A for i, (keep - 1) E - A for o,
+// and (keep - 1)(n_0 - even_0) for the rest direction; both factors are 0 where not full.
+[[gnu::always_inline]] inline void solid_omegas(const SolidNebb&, const SolidFullyCovered& interior, bool full,
+                                                const double (&f)[lbm::Q], const EquilibriumParts& fl,
+                                                const EquilibriumParts& so, double (&om)[lbm::Q]) {
+  using lbm::w;
+  const double me = bit_select(full, interior.keep - 1.0, 0.0), ma = bit_select(full, 1.0, 0.0);
+  const double n0 = f[0] - w[0] * fl.rho;
+  om[0] = (so.even[0] - fl.even[0]) + me * (n0 - fl.even[0]);
+  lbm::static_for<9>([&](auto I) {
+    constexpr int i = I + 1, o = lbm::opposite(i);
+    const double g = f[o] - f[i], d = so.even[i] - fl.even[i], s = so.odd[i] + fl.odd[i];
+    const double e = 0.5 * ((f[i] + f[o]) - 2.0 * w[i] * fl.rho) - fl.even[i];
+    const double a = -0.5 * g - fl.odd[i];
+    const double pe = me * e, pa = ma * a;
+    om[i] = ((g + d) + s) + (pe + pa);
+    om[o] = ((d - g) - s) + (pe - pa);
   });
 }
 

@@ -8,6 +8,7 @@ softsand_add_test_exe(test_coupling
   test_psm_fused.cpp
   test_verify.cpp
   test_wall_cells.cpp
+  test_psm_interior.cpp
 )
 target_link_libraries(test_coupling PRIVATE softsand_coupling softsand_studies)
 

@@ -89,14 +89,18 @@ TEST_CASE("fused PSM pass - one- and two-entry cells and the force sums match th
   }
 
   // the scene has cells of every kind
-  int pairs = 0, more = 0;
+  int pairs = 0, more = 0, full = 0;
   for (const auto& v : map_a.kernel_view()) {
     pairs += v.particles.size() == 2;
     more += v.particles.size() > 2;
+    double b = 0;
+    for (const double bs : v.b) b += bs;
+    full += b >= psm_interior_b;  // fully covered: SolidFullyCovered in both kernels
   }
-  MESSAGE("cells with two entries ", pairs, ", with three or more ", more);
+  MESSAGE("cells with two entries ", pairs, ", with three or more ", more, ", fully covered ", full);
   CHECK(pairs > 20);
   CHECK(more > 0);
+  CHECK(full > 0);
 
   // Populations: the same arithmetic, not always the same bits (FMA contraction differs
   // between the vectorised and the scalar loop).
