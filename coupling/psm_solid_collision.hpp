@@ -139,9 +139,8 @@ struct SolidEquilibriumBounceBack {
 // interior follows the surrounding pressure (tests/coupling/test_psm_interior.cpp), the
 // momentum exchange of the step is that of the policy (the post-collision momentum is
 // rho u_s in both: the even part carries none), and mass is conserved (sum_i e_i = 0).
-// keep = 0.98 is the largest measured to bound the drift in those tests; the Zick & Homsy
-// and ten Cate figures of `softsand verify --quick` move by less than 1 point of drag error
-// (docs/verify/psm_variants.md).
+// keep = 0.98 is the largest of those tried (0.98, 0.95, 0.9, 0.8) and bounds the drift in
+// those tests; the drag on Zick & Homsy's arrays moves by at most 0.5 points (coupling/README.md).
 struct SolidFullyCovered {
   double keep = 0.98;
   // with n = f - w rho and the fluid's parts: e_i = (n_i + n_o) / 2 - even_i,
