@@ -70,6 +70,15 @@ struct EquilibriumParts {
   });
 }
 
+// The populations of the pair (i, o = i + 9) less their rest-state weight w_i rho (which
+// cancels in every Omega^s), for the policies that need them one by one.
+template <int i>
+[[gnu::always_inline]] inline void deviations(const double (&f)[lbm::Q], double rho, double& ni, double& no) {
+  const double wr = lbm::w[i] * rho;
+  ni = f[i] - wr;
+  no = f[lbm::opposite(i)] - wr;
+}
+
 // Each policy gives Omega^s of the rest direction (rest) and of a pair i, o = i + 9
 // (pair<i>, i = 1..9) from the pre-collision populations f and the equilibrium parts of the
 // fluid (fl, at u) and of the solid (so, at u_s); the formulas above, rearranged on the parts.
@@ -96,9 +105,8 @@ struct SolidSuperposition {
   template <int i>
   [[gnu::always_inline]] void pair(const double (&f)[lbm::Q], const EquilibriumParts& fl, const EquilibriumParts& so,
                                    double& om_i, double& om_o) const {
-    constexpr int o = lbm::opposite(i);
-    const double wr = lbm::w[i] * fl.rho;
-    const double ni = f[i] - wr, no = f[o] - wr;
+    double ni, no;
+    deviations<i>(f, fl.rho, ni, no);
     om_i = ((so.even[i] + so.odd[i]) - ni) + keep * (ni - (fl.even[i] + fl.odd[i]));
     om_o = ((so.even[i] - so.odd[i]) - no) + keep * (no - (fl.even[i] - fl.odd[i]));
   }
@@ -148,9 +156,8 @@ struct SolidFullyCovered {
   template <int i>
   [[gnu::always_inline]] void pair(const double (&f)[lbm::Q], const EquilibriumParts& fl, const EquilibriumParts& so,
                                    double& om_i, double& om_o) const {
-    constexpr int o = lbm::opposite(i);
-    const double wr = lbm::w[i] * fl.rho;
-    const double ni = f[i] - wr, no = f[o] - wr;
+    double ni, no;
+    deviations<i>(f, fl.rho, ni, no);
     const double even = so.even[i] + keep * (0.5 * (ni + no) - fl.even[i]);
     om_i = (even + so.odd[i]) - ni;
     om_o = (even - so.odd[i]) - no;

@@ -9,10 +9,11 @@ TEST_SUITE_BEGIN("unit");
 
 #include <algorithm>
 
-#include "coupling/coupled_system.hpp"
+#include "coupling_test_util.hpp"
 
 using namespace softsand;
 using namespace softsand::coupling;
+using namespace softsand::coupling::test;
 
 namespace {
 
@@ -32,27 +33,12 @@ struct PressureRange {
 };
 
 PressureRange run(const Channel& ch, bool relax, int steps) {
-  constexpr int nx = 24, ny = 16, nz = 8;
-  const double dx = 1e-4, tau = 0.6;
-  const lbm::LbmUnits units = lbm::LbmUnits::from_tau(dx, tau, 1e-5, 1000);
-  dem::Domain dom;
-  dom.lo = Vec3(-dx, 0, -dx);
-  dom.hi = Vec3((nx + 1) * dx, ny * dx, (nz + 1) * dx);
-  dom.periodic = {false, true, false};
-  dem::DemSettings ds;
-  ds.gravity = false;
-  ds.skin = 0.1 * dx;
-  dem::Material m;
-  m.density = 2650;
-  dem::DemSystem dem(dom, dem::MaterialTable({m}), ds);
-  dem.add_particle(-1, 0, ch.x * dx, 3.2 * dx, ch.v, ch.omega);
-  lbm::CollisionParams cp;
-  cp.kind = lbm::CollisionKind::trt;
-  cp.tau = tau;
   CouplingOptions opt;
   opt.freeze_particles = true;  // v and omega act on the fluid; the grain stays where it is
   opt.relax_fully_covered = relax;
-  CoupledSystem sys(std::move(dem), {nx, ny, nz}, units, cp, opt);
+  CoupledSystem sys = make_box({24, 16, 8}, {false, true, false}, {{ch.x, 3.2, ch.v, ch.omega}}, opt,
+                               lbm::CollisionKind::trt, 0.6, false, 2650);
+  const lbm::LbmUnits& units = sys.units();
   lbm::Lattice& lat = sys.lattice();
   lat.set_face(lbm::Face::z_min, 1);
   lat.set_face(lbm::Face::z_max, 1);
@@ -63,7 +49,6 @@ PressureRange run(const Channel& ch, bool relax, int steps) {
     lat.set_face(lbm::Face::x_min, 1);
     lat.set_face(lbm::Face::x_max, 1);
   }
-  lat.set_equilibrium(1.0, {0, 0, 0});
   sys.geometry_changed();
   sys.run(steps, 0);
   const std::vector<double> eps = sys.solid_fraction(), p = sys.pressure();
