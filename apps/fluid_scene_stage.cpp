@@ -381,6 +381,7 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   CoupledStepper stepper(fl, *sys_, s.name, t0, t_end - t0, parts.watchdog);
   Index& n = pr.steps;
   const Index n_start = n;
+  const Index remapped_start = cs.remapped_total(), rebuilds_start = cs.map().full_rebuilds();
   parts.setup = seconds_since(wall_start);
   const std::string reason = run_stage_loop(s.name, n, resuming, stepper, recorders, ends);
   const auto t_end_measures = StageClock::now();
@@ -466,6 +467,9 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   entry["peak_rss_mib"] = peak_rss_mib();  // before the stage's checkpoint (the run's peak: top level)
   entry["psm_entries"] = cs.map().entries();
   entry["psm_shared_entries"] = cs.map().shared_entries();
+  // what the stage's solid-fraction time went on
+  entry["psm_remapped_per_step"] = n > n_start ? double(cs.remapped_total() - remapped_start) / double(n - n_start) : 0.0;
+  entry["psm_full_rebuilds"] = cs.map().full_rebuilds() - rebuilds_start;
   log.info("stage " + s.name + ": " + std::to_string(n) + " coupled steps (" + fmt("%.4g", sys_->time() - t0) +
            " s simulated, " + fmt("%.1f", wall_s) + " s wall), inflow " + fmt("%.4g", q_in) + " m^3/s at " +
            fmt("%.4g", p_in) + " Pa");

@@ -120,7 +120,7 @@ void CoupledSystem::lbm_step() {
 
 void CoupledSystem::step() {
   auto t0 = Clock::now();
-  map_.update(dem_->particles(), collision_.tau);       // 1. solid fractions where moved
+  remapped_ += map_.update(dem_->particles(), collision_.tau);  // 1. solid fractions where moved
   times_.solid_fraction += seconds_since(t0);
   t0 = Clock::now();
   map_.set_solid_velocities(dem_->particles(), units_.dt());  // 2. v, omega for u_s in the kernel

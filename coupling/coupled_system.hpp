@@ -100,6 +100,9 @@ class CoupledSystem {
   // message followed by what covers and borders the cell (grains, boundaries).
   void check_fluid() const;
   const StepTimes& times() const { return times_; }
+  // Particles remapped by the solid-fraction updates of all steps so far (what the
+  // solid-fraction time is spent on; the map's full_rebuilds() counts the costly updates).
+  Index remapped_total() const { return remapped_; }
   void reset_times() { times_ = {}; }
 
   // Hydrodynamic force and torque on each particle from the last LBM step (SI, particle
@@ -145,7 +148,7 @@ class CoupledSystem {
   std::array<double, 3> force_lattice_{0, 0, 0};
   SubcyclingReport sub_;
   std::vector<Vec3> force_, torque_;
-  Index steps_ = 0;
+  Index steps_ = 0, remapped_ = 0;
   StepTimes times_;
 };
 

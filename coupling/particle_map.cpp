@@ -87,6 +87,7 @@ Index ParticleMap::update(const dem::ParticleStore& p, double tau) {
     entries_.resize(n);
     for (std::size_t j = 0; j < moved.size(); ++j) entries_[std::size_t(moved[j])].swap(fresh[j]);
     build_tables(tau);
+    ++full_rebuilds_;
   } else {
     std::vector<Index> old_cells;
     for (std::size_t j = 0; j < moved.size(); ++j) {

@@ -83,6 +83,9 @@ class ParticleMap {
   std::vector<PsmPartials>& force_partials() { return partials_; }
   const MapOptions& options() const { return opt_; }
   std::size_t entries() const { return entry_count_; }
+  // Updates that rebuilt every cell's table (most particles remapped, new particles, a new
+  // tau) since construction: the costly case of update().
+  Index full_rebuilds() const { return full_rebuilds_; }
   // Entries of cells with two or more entries (their per-entry kernel slots).
   std::size_t shared_entries() const { return shared_count_; }
   // Capped solid fraction of every interior cell, layout x fastest then y then z.
@@ -152,6 +155,7 @@ class ParticleMap {
   std::vector<double> r_mapped_;
   std::vector<std::vector<Entry>> entries_;  // per particle, cover order
   std::size_t entry_count_ = 0, shared_count_ = 0;
+  Index full_rebuilds_ = 0;
   // cell-major, per padded cell
   std::vector<std::int32_t> count_;  // entries (0: none)
   std::vector<std::int32_t> first_;  // one or more: the block of slots [first, first + count)

@@ -122,6 +122,11 @@ TEST_CASE("heleshaw: miniature injection keeps grains in, balances mass, fractur
     CHECK(std::abs(measured + split["other"].get<double>() - wall) <= 1e-9 * wall);
     for (const char* part : {"lbm", "solid_fraction", "solid_velocity", "records", "watchdog", "output", "setup"})
       CHECK_MESSAGE(split.contains(part), "time_split_s lacks " << part);
+    // What the solid-fraction time went on: grains remapped (they move in the injection)
+    // and the updates that rebuilt every cell's table.
+    CHECK(st["psm_remapped_per_step"].get<double>() > 0);
+    CHECK(st["psm_remapped_per_step"].get<double>() <= double(before.grains));
+    CHECK(st["psm_full_rebuilds"].get<long>() <= st["coupled_steps"].get<long>());
     CHECK(s["peak_rss_mib"].get<double>() >= st["peak_rss_mib"].get<double>());
     CHECK(st["peak_rss_mib"].get<double>() > 0);
     CHECK(st["cpu_time_s"].get<double>() > 0);
