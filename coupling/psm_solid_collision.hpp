@@ -205,21 +205,20 @@ template <class Solid>
 // non-equilibrium e_i) and A = (n_i - n_o) / 2 - odd_i (the odd one),
 //   Omega_full - Omega_SC1 = (keep - 1) E + A for i, (keep - 1) E - A for o,
 // and (keep - 1)(n_0 - even_0) for the rest direction; both factors are 0 where not full.
-[[gnu::always_inline]] inline void solid_omegas(const SolidNebb&, const SolidFullyCovered& interior, bool full,
+[[gnu::always_inline]] inline void solid_omegas(const SolidNebb& solid, const SolidFullyCovered& interior, bool full,
                                                 const double (&f)[lbm::Q], const EquilibriumParts& fl,
                                                 const EquilibriumParts& so, double (&om)[lbm::Q]) {
   using lbm::w;
+  solid_omegas(solid, f, fl, so, om);
   const double me = bit_select(full, interior.keep - 1.0, 0.0), ma = bit_select(full, 1.0, 0.0);
-  const double n0 = f[0] - w[0] * fl.rho;
-  om[0] = (so.even[0] - fl.even[0]) + me * (n0 - fl.even[0]);
+  om[0] += me * ((f[0] - w[0] * fl.rho) - fl.even[0]);
   lbm::static_for<9>([&](auto I) {
     constexpr int i = I + 1, o = lbm::opposite(i);
-    const double g = f[o] - f[i], d = so.even[i] - fl.even[i], s = so.odd[i] + fl.odd[i];
     const double e = 0.5 * ((f[i] + f[o]) - 2.0 * w[i] * fl.rho) - fl.even[i];
-    const double a = -0.5 * g - fl.odd[i];
+    const double a = 0.5 * (f[i] - f[o]) - fl.odd[i];
     const double pe = me * e, pa = ma * a;
-    om[i] = ((g + d) + s) + (pe + pa);
-    om[o] = ((d - g) - s) + (pe - pa);
+    om[i] += pe + pa;
+    om[o] += pe - pa;
   });
 }
 
