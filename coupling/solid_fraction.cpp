@@ -80,7 +80,8 @@ void sphere_cover(const std::array<double, 3>& p, double r, const GridShape& gri
           }
           // Every sub-point tested, without branches: the earlier walk in from both ends of
           // each x line tested fewer points but mispredicted its exits (perf: 38% of a
-          // heleshaw_paper step in this function; the same counts, 4x faster here).
+          // heleshaw_paper step in this function). The same counts, 2.5x faster: 31 ->
+          // 12.4 us per grain of that case.
           const int count = ns == 6 ? count_inside<6>(sx.data(), sy.data(), sz.data(), r2)
                                     : count_inside(ns, sx.data(), sy.data(), sz.data(), r2);
           if (count == 0) continue;
