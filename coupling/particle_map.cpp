@@ -16,6 +16,30 @@ namespace {
 // A remap of more than this share of the particles rebuilds every cell (a counting sort,
 // cheaper than sorting the cells of so many covers); both give the same tables.
 constexpr std::size_t full_rebuild_divisor = 4;
+
+// The index each particle of `now` had in `before` (both lists of unique ids), if `now` is a
+// reordering of `before` (the DEM sorts its particles by cell at every neighbour-list
+// rebuild); false otherwise (particles added or lost).
+bool old_indices(const std::vector<Index>& before, const std::vector<Index>& now, std::vector<std::int32_t>& old) {
+  if (before.size() != now.size()) return false;
+  std::vector<std::pair<Index, std::int32_t>> by_id(before.size());
+  for (std::size_t i = 0; i < before.size(); ++i) by_id[i] = {before[i], std::int32_t(i)};
+  std::sort(by_id.begin(), by_id.end());
+  old.resize(now.size());
+  for (std::size_t i = 0; i < now.size(); ++i) {
+    const auto it = std::lower_bound(by_id.begin(), by_id.end(), std::pair<Index, std::int32_t>{now[i], -1});
+    if (it == by_id.end() || it->first != now[i]) return false;
+    old[i] = it->second;
+  }
+  return true;
+}
+
+template <class T>
+void reorder(std::vector<T>& v, const std::vector<std::int32_t>& old) {
+  std::vector<T> out(old.size());
+  for (std::size_t i = 0; i < old.size(); ++i) out[i] = std::move(v[std::size_t(old[i])]);
+  v.swap(out);
+}
 }  // namespace
 
 ParticleMap::ParticleMap(const lbm::Lattice& lattice, MapOptions options) : lat_(lattice), opt_(options) {
@@ -56,8 +80,24 @@ Index ParticleMap::update(const dem::ParticleStore& p, double tau) {
       grid_.periodic[a] = lat_.periodic(a);
       periodic_changed = true;
     }
+  // Reordered particles (the same set): their covers follow them to their new indices and
+  // only the tables are rebuilt (their entries are kept in particle order). Remapping all of
+  // them cost most of heleshaw_paper's solid-fraction time (coupling/README.md).
+  bool reordered = false;
+  if (ids_ != p.id && !periodic_changed && entries_.size() == n) {
+    std::vector<std::int32_t> old;
+    if (old_indices(ids_, p.id, old)) {
+      clear_tables();  // the cells of the covers as they are, before they move to new indices
+      reorder(x_mapped_, old);
+      reorder(r_mapped_, old);
+      reorder(entries_, old);
+      ids_ = p.id;
+      partials_.clear();  // they name particles of the old order
+      reordered = true;
+    }
+  }
   const bool new_particles = ids_ != p.id || periodic_changed || entries_.size() != n;
-  if (new_particles) {  // new, reordered or deleted particles: map all again
+  if (new_particles) {  // new or deleted particles: map all again
     ids_ = p.id;
     x_mapped_.assign(n, Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
     r_mapped_.assign(n, 0.0);
@@ -72,7 +112,7 @@ Index ParticleMap::update(const dem::ParticleStore& p, double tau) {
   std::vector<std::int32_t> moved;
   for (std::size_t i = 0; i < n; ++i)
     if (moved_flag[i]) moved.push_back(std::int32_t(i));
-  if (moved.empty() && !new_particles && tau == tau_) return 0;
+  if (moved.empty() && !new_particles && !reordered && tau == tau_) return 0;
 
   std::vector<std::vector<Entry>> fresh(moved.size());
   parallel_for(
@@ -82,8 +122,8 @@ Index ParticleMap::update(const dem::ParticleStore& p, double tau) {
     x_mapped_[std::size_t(i)] = p.x[std::size_t(i)];
     r_mapped_[std::size_t(i)] = p.radius[std::size_t(i)];
   }
-  if (new_particles || tau != tau_ || moved.size() * full_rebuild_divisor > n) {
-    clear_tables();
+  if (new_particles || reordered || tau != tau_ || moved.size() * full_rebuild_divisor > n) {
+    if (!reordered) clear_tables();  // (a reorder cleared them above)
     entries_.resize(n);
     for (std::size_t j = 0; j < moved.size(); ++j) entries_[std::size_t(moved[j])].swap(fresh[j]);
     build_tables(tau);

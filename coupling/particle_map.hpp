@@ -5,8 +5,9 @@
 // Two views of the same (cell, particle) entries:
 //  * particle-major: each particle's entries, in the cell order of its cover; recomputed
 //    only for particles whose position changed since they were last mapped (bitwise, or by
-//    more than MapOptions::remap_distance), all of them after the DEM reordered or deleted
-//    particles;
+//    more than MapOptions::remap_distance), all of them after the DEM added or deleted
+//    particles; a reorder of the same particles (the DEM's sort by cell) moves their covers
+//    with them and rebuilds only the tables;
 //  * cell-major: per padded cell its number of entries, and who they are (the one entry of
 //    a single-entry cell; a block of back references for cells with two or more, in
 //    particle order).
@@ -83,8 +84,8 @@ class ParticleMap {
   std::vector<PsmPartials>& force_partials() { return partials_; }
   const MapOptions& options() const { return opt_; }
   std::size_t entries() const { return entry_count_; }
-  // Updates that rebuilt every cell's table (most particles remapped, new particles, a new
-  // tau) since construction: the costly case of update().
+  // Updates that rebuilt every cell's table (most particles remapped, new or reordered
+  // particles, a new tau) since construction: the costly case of update().
   Index full_rebuilds() const { return full_rebuilds_; }
   // Entries of cells with two or more entries (their per-entry kernel slots).
   std::size_t shared_entries() const { return shared_count_; }

@@ -110,6 +110,35 @@ TEST_CASE("particle map - a remap distance skips grains that moved less - 0 rema
   CHECK(lagging.mapped_positions()[3] == s.p.x[3]);
 }
 
+TEST_CASE("particle map - a reorder of the same grains (the DEM's sort by cell) keeps their covers, remaps none") {
+  Scene s;
+  ParticleMap m(s.lat, options(0.1));
+  m.update(s.p, 0.8);
+  s.p.x[5] += Vec3(0.05, 0, 0);  // below the remap distance: its cover lags, and must keep lagging
+  CHECK(m.update(s.p, 0.8) == 0);
+  const Index rebuilds = m.full_rebuilds();
+  std::vector<std::int32_t> order(s.p.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = std::int32_t((7 * i + 3) % order.size());
+  s.p.permute(order);
+  CHECK(m.update(s.p, 0.8) == 0);  // nothing moved: nothing remapped, the covers follow the grains
+  CHECK(m.full_rebuilds() == rebuilds + 1);  // the tables are rebuilt in the new order
+  std::mt19937 rng(5);
+  random_velocities(s.p, rng);
+  m.set_solid_velocities(s.p, 1.0);
+  // The same tables as a map built from the positions the covers were mapped at, in the new order.
+  dem::ParticleStore at_mapped = s.p;
+  at_mapped.x = m.mapped_positions();
+  ParticleMap fresh(s.lat, options(0.1));
+  fresh.update(at_mapped, 0.8);
+  fresh.set_solid_velocities(s.p, 1.0);
+  CHECK(m.entries() == fresh.entries());
+  CHECK(m.cell_solid_fraction() == fresh.cell_solid_fraction());
+  CHECK(m.kernel_view() == fresh.kernel_view());
+  // the grain that had moved a little is still mapped where it was
+  for (std::size_t i = 0; i < s.p.size(); ++i)
+    if (s.p.id[i] == 5) CHECK(m.mapped_positions()[i] != s.p.x[i]);
+}
+
 TEST_CASE("coupled run with a remap distance - the same bits for 1 and 2 threads and after a restart") {
   // 40 grains in a box with a driven flow: they drift, a few at a time pass the remap
   // distance, so the tables are updated cell by cell.
