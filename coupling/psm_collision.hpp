@@ -53,7 +53,6 @@
 // stays deterministic.
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 #include <type_traits>
 #include <cstdint>
@@ -214,8 +213,6 @@ struct PsmDense {
   SolidFullyCovered interior{};
   double interior_from = psm_interior_b;  // psm_interior_off: the policy in every cell
 
-  [[gnu::always_inline]] static double select(bool c, double a, double b) { return bit_select(c, a, b); }
-
   // The slot of the first entry the dense kernel reads for padded cell n (the sentinels for
   // none and for three or more).
   [[gnu::always_inline]] std::int32_t slot(Index n) const {
@@ -252,7 +249,7 @@ struct PsmDense {
     static_for<Q>([&](auto I) {
       constexpr int i = I;
       const double blend = f0[i] + wf * (c.f[i] - f0[i]);
-      const double fl_i = select(fluid_part, blend, f0[i]);
+      const double fl_i = bit_select(fluid_part, blend, f0[i]);
       const double om = b1 * om1[i];
       double fs = fl_i + om;
       add_momentum<i>(om, px, py, pz);
@@ -261,7 +258,7 @@ struct PsmDense {
         fs += om_2;
         add_momentum<i>(om_2, p2x, p2y, p2z);
       }
-      c.f[i] = select(none, c.f[i], fs);
+      c.f[i] = bit_select(none, c.f[i], fs);
     });
     lanes->fx[l] = -px;
     lanes->fy[l] = -py;
