@@ -81,19 +81,17 @@ Index ParticleMap::update(const dem::ParticleStore& p, double tau) {
       periodic_changed = true;
     }
   // Reordered particles (the same set): their covers follow them to their new indices and
-  // only the tables are rebuilt (their entries are kept in particle order). Remapping all of
-  // them cost most of heleshaw_paper's solid-fraction time (coupling/README.md).
-  bool reordered = false;
+  // the tables are relabelled in place. Remapping all of them cost most of heleshaw_paper's
+  // solid-fraction time, and rebuilding every table most of the rest (coupling/README.md).
   if (ids_ != p.id && !periodic_changed && entries_.size() == n) {
     std::vector<std::int32_t> old;
     if (old_indices(ids_, p.id, old)) {
-      clear_tables();  // the cells of the covers as they are, before they move to new indices
       reorder(x_mapped_, old);
       reorder(r_mapped_, old);
       reorder(entries_, old);
+      relabel_tables();
       ids_ = p.id;
       partials_.clear();  // they name particles of the old order
-      reordered = true;
     }
   }
   const bool new_particles = ids_ != p.id || periodic_changed || entries_.size() != n;
@@ -112,7 +110,7 @@ Index ParticleMap::update(const dem::ParticleStore& p, double tau) {
   std::vector<std::int32_t> moved;
   for (std::size_t i = 0; i < n; ++i)
     if (moved_flag[i]) moved.push_back(std::int32_t(i));
-  if (moved.empty() && !new_particles && !reordered && tau == tau_) return 0;
+  if (moved.empty() && !new_particles && tau == tau_) return 0;
 
   std::vector<std::vector<Entry>> fresh(moved.size());
   parallel_for(
@@ -122,8 +120,8 @@ Index ParticleMap::update(const dem::ParticleStore& p, double tau) {
     x_mapped_[std::size_t(i)] = p.x[std::size_t(i)];
     r_mapped_[std::size_t(i)] = p.radius[std::size_t(i)];
   }
-  if (new_particles || reordered || tau != tau_ || moved.size() * full_rebuild_divisor > n) {
-    if (!reordered) clear_tables();  // (a reorder cleared them above)
+  if (new_particles || tau != tau_ || moved.size() * full_rebuild_divisor > n) {
+    clear_tables();
     entries_.resize(n);
     for (std::size_t j = 0; j < moved.size(); ++j) entries_[std::size_t(moved[j])].swap(fresh[j]);
     build_tables(tau);
@@ -198,6 +196,28 @@ void ParticleMap::build_tables(double tau) {
     }
   for (const Index c : cells) {
     first_[std::size_t(c)] -= count_[std::size_t(c)];
+    set_cell(c);
+  }
+}
+
+void ParticleMap::relabel_tables() {
+  // The slots stay where they are; only the particle they name changes. A cell of one entry
+  // needs nothing more. A shared cell's block is put back in particle order and its B
+  // recomputed (the eps sum is taken in particle order, so it may change in the last bit).
+  std::vector<Index> shared;
+  for (std::size_t i = 0; i < entries_.size(); ++i)
+    for (std::size_t k = 0; k < entries_[i].size(); ++k) {
+      const Entry& e = entries_[i][k];
+      const std::size_t slot = std::size_t(e.slot);
+      block_[slot] = {std::int32_t(i), std::int32_t(k)};
+      s_particle_[slot] = std::int32_t(i);
+      const std::size_t c = std::size_t(e.cell);
+      if (count_[c] > 1 && e.slot == first_[c]) shared.push_back(e.cell);
+    }
+  for (const Index c : shared) {
+    const auto first = block_.begin() + first_[std::size_t(c)];
+    std::sort(first, first + count_[std::size_t(c)],
+              [](const EntryRef& a, const EntryRef& b) { return a.particle < b.particle; });
     set_cell(c);
   }
 }

@@ -7,7 +7,7 @@
 //    only for particles whose position changed since they were last mapped (bitwise, or by
 //    more than MapOptions::remap_distance), all of them after the DEM added or deleted
 //    particles; a reorder of the same particles (the DEM's sort by cell) moves their covers
-//    with them and rebuilds only the tables;
+//    with them and relabels the tables in place (no remap, no rebuild);
 //  * cell-major: per padded cell its number of entries, and who they are (the one entry of
 //    a single-entry cell; a block of back references for cells with two or more, in
 //    particle order).
@@ -84,7 +84,7 @@ class ParticleMap {
   std::vector<PsmPartials>& force_partials() { return partials_; }
   const MapOptions& options() const { return opt_; }
   std::size_t entries() const { return entry_count_; }
-  // Updates that rebuilt every cell's table (most particles remapped, new or reordered
+  // Updates that rebuilt every cell's table (most particles remapped, new or deleted
   // particles, a new tau) since construction: the costly case of update().
   Index full_rebuilds() const { return full_rebuilds_; }
   // Entries of cells with two or more entries (their per-entry kernel slots).
@@ -138,6 +138,9 @@ class ParticleMap {
   // Recomputes the cells covered by the particles `moved` (ascending) before (`old_cells`)
   // and now.
   void update_cells(const std::vector<std::int32_t>& moved, std::vector<Index> old_cells);
+  // After entries_ were reordered to the particles' new indices: the slots' particle
+  // references follow them, and shared cells are put back in particle order.
+  void relabel_tables();
   // Writes B and the slots of one cell from its references (count_, owner_ or its block).
   void set_cell(Index cell);
   std::int32_t allocate_block(std::int32_t size);

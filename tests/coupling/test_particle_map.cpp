@@ -4,7 +4,9 @@
 #include <doctest/doctest.h>
 TEST_SUITE_BEGIN("unit");
 
+#include <algorithm>
 #include <filesystem>
+#include <numeric>
 #include <random>
 #include <string>
 #include <tbb/global_control.h>
@@ -50,6 +52,22 @@ void random_velocities(dem::ParticleStore& p, std::mt19937& rng) {
   }
 }
 
+// The tables `m` keeps against those of a map built afresh (exact remap) for the scene's
+// grains as they are: bitwise, cell by cell. The velocities must have been set on `m`.
+void check_same_as_fresh_map(const ParticleMap& m, const Scene& s) {
+  ParticleMap full(s.lat, options());
+  full.update(s.p, 0.8);
+  full.set_solid_velocities(s.p, 1.0);
+  REQUIRE(m.entries() == full.entries());
+  CHECK(m.shared_entries() == full.shared_entries());
+  CHECK(m.cell_solid_fraction() == full.cell_solid_fraction());
+  const auto a = m.kernel_view(), b = full.kernel_view();
+  REQUIRE(a.size() == b.size());
+  int differing = 0;
+  for (std::size_t c = 0; c < a.size(); ++c) differing += !(a[c] == b[c]);
+  CHECK(differing == 0);
+}
+
 }  // namespace
 
 TEST_CASE("particle map - updating the cells of moved grains gives the tables of a full rebuild") {
@@ -79,17 +97,7 @@ TEST_CASE("particle map - updating the cells of moved grains gives the tables of
     random_velocities(s.p, rng);
     inc.set_solid_velocities(s.p, 1.0);
 
-    ParticleMap full(s.lat, options());
-    full.update(s.p, 0.8);
-    full.set_solid_velocities(s.p, 1.0);
-    REQUIRE(inc.entries() == full.entries());
-    CHECK(inc.shared_entries() == full.shared_entries());
-    CHECK(inc.cell_solid_fraction() == full.cell_solid_fraction());
-    const auto a = inc.kernel_view(), b = full.kernel_view();
-    REQUIRE(a.size() == b.size());
-    int differing = 0;
-    for (std::size_t c = 0; c < a.size(); ++c) differing += !(a[c] == b[c]);
-    CHECK(differing == 0);
+    check_same_as_fresh_map(inc, s);
   }
   CHECK(inc.shared_entries() > 0);  // the scene has cells shared by two grains
   CHECK(inc.update(s.p, 0.8) == 0);  // nothing moved: nothing remapped
@@ -121,7 +129,7 @@ TEST_CASE("particle map - a reorder of the same grains (the DEM's sort by cell) 
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = std::int32_t((7 * i + 3) % order.size());
   s.p.permute(order);
   CHECK(m.update(s.p, 0.8) == 0);  // nothing moved: nothing remapped, the covers follow the grains
-  CHECK(m.full_rebuilds() == rebuilds + 1);  // the tables are rebuilt in the new order
+  CHECK(m.full_rebuilds() == rebuilds);  // the tables are relabelled in place, not rebuilt
   std::mt19937 rng(5);
   random_velocities(s.p, rng);
   m.set_solid_velocities(s.p, 1.0);
@@ -193,3 +201,34 @@ TEST_CASE("coupled run with a remap distance - the same bits for 1 and 2 threads
 }
 
 TEST_SUITE_END();
+
+TEST_CASE("particle map - reorders with grains moving between them give the tables of a full rebuild") {
+  // As the DEM does it: a sort by cell at a list rebuild, some grains moved since the last
+  // update; the relabelled, incrementally updated tables equal a fresh map's, every round.
+  Scene s;
+  ParticleMap inc(s.lat, options());
+  inc.update(s.p, 0.8);
+  std::mt19937 rng(17);
+  std::normal_distribution<double> step(0, 0.3);
+  std::uniform_int_distribution<int> pick(0, 39);
+  for (int round = 0; round < 12; ++round) {
+    for (int m = 0; m < 3; ++m) {
+      Vec3& x = s.p.x[std::size_t(pick(rng))];
+      x += Vec3(step(rng), step(rng), step(rng));
+      x.x() = std::fmod(x.x() + 24, 24.0);
+      x.y() = std::fmod(x.y() + 20, 20.0);
+      x.z() = std::clamp(x.z(), 1.0, 15.0);
+    }
+    std::vector<std::int32_t> order(s.p.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    s.p.permute(order);
+    const Index remapped = inc.update(s.p, 0.8);
+    CHECK(remapped >= 1);
+    CHECK(remapped <= 3);
+    random_velocities(s.p, rng);
+    inc.set_solid_velocities(s.p, 1.0);
+    check_same_as_fresh_map(inc, s);
+  }
+  CHECK(inc.full_rebuilds() == 1);  // only the first mapping
+}
