@@ -267,6 +267,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   if (s.fluid.on) return run_fluid_stage(k, ctx);
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start = process_cpu_s();
+  const Index rebuilds_start = sys_->rebuild_count();
   const bool resuming = progress_.active && progress_.stage == static_cast<std::int64_t>(k);
   if (!resuming) begin_stage(k);
   StageProgress& pr = progress_;
@@ -368,6 +369,7 @@ nlohmann::json DemScene::run_stage(std::size_t k, RunContext& ctx) {
   entry["wall_time_s"] = wall_s;
   entry["cpu_time_s"] = process_cpu_s() - cpu_start;
   entry["steps_per_s"] = wall_s > 0 ? (n - n_start) / wall_s : 0.0;
+  entry["dem_list_rebuilds"] = sys_->rebuild_count() - rebuilds_start;
   entry["dt_min_s"] = pr.dt_max > 0 ? pr.dt_min : sys_->settings().dt;
   entry["dt_max_s"] = pr.dt_max > 0 ? pr.dt_max : sys_->settings().dt;
   entry["measurements"] = measure();

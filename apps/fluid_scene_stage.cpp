@@ -382,6 +382,7 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   Index& n = pr.steps;
   const Index n_start = n;
   const Index remapped_start = cs.remapped_total(), rebuilds_start = cs.map().full_rebuilds();
+  const Index lists_start = sys_->rebuild_count();
   parts.setup = seconds_since(wall_start);
   const std::string reason = run_stage_loop(s.name, n, resuming, stepper, recorders, ends);
   const auto t_end_measures = StageClock::now();
@@ -470,6 +471,7 @@ nlohmann::json DemScene::run_fluid_stage(std::size_t k, RunContext& ctx) {
   // what the stage's solid-fraction time went on
   entry["psm_remapped_per_step"] = n > n_start ? double(cs.remapped_total() - remapped_start) / double(n - n_start) : 0.0;
   entry["psm_full_rebuilds"] = cs.map().full_rebuilds() - rebuilds_start;
+  entry["dem_list_rebuilds"] = sys_->rebuild_count() - lists_start;
   log.info("stage " + s.name + ": " + std::to_string(n) + " coupled steps (" + fmt("%.4g", sys_->time() - t0) +
            " s simulated, " + fmt("%.1f", wall_s) + " s wall), inflow " + fmt("%.4g", q_in) + " m^3/s at " +
            fmt("%.4g", p_in) + " Pa");

@@ -127,6 +127,7 @@ TEST_CASE("heleshaw: miniature injection keeps grains in, balances mass, fractur
     CHECK(st["psm_remapped_per_step"].get<double>() > 0);
     CHECK(st["psm_remapped_per_step"].get<double>() <= double(before.grains));
     CHECK(st["psm_full_rebuilds"].get<long>() <= st["coupled_steps"].get<long>());
+    CHECK(st["dem_list_rebuilds"].get<long>() <= st["coupled_steps"].get<long>() * st["dem_substeps"].get<long>());
     CHECK(s["peak_rss_mib"].get<double>() >= st["peak_rss_mib"].get<double>());
     CHECK(st["peak_rss_mib"].get<double>() > 0);
     CHECK(st["cpu_time_s"].get<double>() > 0);

@@ -79,6 +79,9 @@ TEST_CASE("restart: interrupts at a static end and at a time end continue bit fo
   const long long compact_steps = rs["stages"][0]["steps"], unload_steps = rs["stages"][2]["steps"];
   REQUIRE(rs["stages"][0]["end_reason"] == "static");
   REQUIRE(rs["stages"][2]["end_reason"] == "time reached");
+  // A loose pack compacting moves its grains by many skins: its lists are rebuilt, at most once a step.
+  CHECK(rs["stages"][0]["dem_list_rebuilds"].get<long long>() > 0);
+  CHECK(rs["stages"][0]["dem_list_rebuilds"].get<long long>() <= compact_steps);
 
   struct Cut {
     std::string name, where;
