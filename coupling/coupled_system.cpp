@@ -88,7 +88,7 @@ CoupledSystem::CoupledSystem(std::unique_ptr<dem::DemSystem> owned, dem::DemSyst
   }
   sub_ = plan_subcycling(in);
   dem_->set_time_step(sub_.dt_dem);
-  dem_->particles_mut().enable_external_forces();
+  dem_->enable_external_forces();
 }
 
 void CoupledSystem::lbm_step() {
@@ -133,10 +133,7 @@ void CoupledSystem::step() {
   t0 = Clock::now();                                   // 4. forces to the DEM
   const double scale = units_.rho() * std::pow(units_.dx(), 4) / (units_.dt() * units_.dt());
   map_.sum_forces(scale, force_, torque_);
-  dem::ParticleStore& p = dem_->particles_mut();
-  p.enable_external_forces();
-  p.ext_f = force_;
-  p.ext_torque = torque_;
+  dem_->set_external_forces(force_, torque_);  // (no neighbour rebuild: the grains did not move)
   times_.forces += seconds_since(t0);
 
   t0 = Clock::now();                                   // 5. DEM sub-steps, forces held
@@ -235,16 +232,13 @@ void CoupledSystem::restore(const Checkpoint& cp) {
   steps_ = cp.scalar_int("coupling.steps");
   solver_->set_steps_done(cp.scalar_int("coupling.lbm_steps"));
   dem_->set_state(get_dem_state(cp, "dem."));
-  dem::ParticleStore& p = dem_->particles_mut();
-  p.enable_external_forces();
   const auto ef = unflat(cp.reals("coupling.ext_f")), et = unflat(cp.reals("coupling.ext_torque"));
-  if (ef.size() != p.size() || et.size() != p.size())
+  if (ef.size() != dem_->particles().size() || et.size() != dem_->particles().size())
     throw InputError("coupling checkpoint: external forces do not match the particles");
-  p.ext_f = ef;
-  p.ext_torque = et;
+  dem_->set_external_forces(ef, et);  // as set_state left the lists: no rebuild, as in the run that wrote it
   force_ = unflat(cp.reals("coupling.hydro_force"));
   torque_ = unflat(cp.reals("coupling.hydro_torque"));
-  map_.restore(p, unflat(cp.reals("coupling.mapped_positions")), collision_.tau);
+  map_.restore(dem_->particles(), unflat(cp.reals("coupling.mapped_positions")), collision_.tau);
 }
 
 std::string CoupledSystem::report() const {

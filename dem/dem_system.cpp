@@ -6,6 +6,7 @@
 #include "dem/contact/hertz_history_x4.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <cstddef>
 #include <atomic>
 #include <cmath>
@@ -163,6 +164,14 @@ void DemSystem::set_materials(const MaterialTable& m) {
       throw InputError("dem: new material table lacks type " + std::to_string(store_.type[i]));
   materials_ = m;
   forces_valid_ = false;
+}
+
+void DemSystem::set_external_forces(const std::vector<Vec3>& force, const std::vector<Vec3>& torque) {
+  if (force.size() != store_.size() || torque.size() != store_.size())
+    throw std::logic_error("dem: external forces for " + std::to_string(force.size()) + " / " +
+                           std::to_string(torque.size()) + " particles, the system has " + std::to_string(store_.size()));
+  store_.ext_f = force;
+  store_.ext_torque = torque;
 }
 
 void DemSystem::set_time_step(Real dt) {

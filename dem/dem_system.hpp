@@ -141,6 +141,12 @@ class DemSystem {
     id_set_valid_ = false;  // the caller may change ids
     return store_;
   }
+  // External force and torque per particle, in particle order (the fluid's, held over the
+  // sub-steps of a coupled step); sizes must match the particles. Unlike particles_mut(),
+  // this asks for no neighbour rebuild: a rebuild per coupled step had cost more than the
+  // DEM's own sub-steps (coupling/README.md).
+  void enable_external_forces() { store_.enable_external_forces(); }
+  void set_external_forces(const std::vector<Vec3>& force, const std::vector<Vec3>& torque);
   // Deletes particles inside (or outside) a region; returns their ids. History of the
   // remaining contacts survives; the remaining particles' forces are kept (no re-setup).
   std::vector<Index> delete_particles(const Region& region, bool delete_inside);

@@ -85,6 +85,19 @@ TEST_CASE("Galilean check: a sphere moving with the fluid feels no force") {
   CHECK(worst < 1e-10);
 }
 
+TEST_CASE("a coupled step hands the fluid's forces to the DEM without a neighbour rebuild") {
+  // Grains at rest in fluid at rest do not move: after the first step's build the DEM has
+  // no reason to rebuild its lists. (Setting the forces through particles_mut() asked for a
+  // rebuild every coupled step: a resort and a list build per step, most of the DEM's time
+  // in heleshaw_paper.)
+  CoupledSystem sys = make_cube(20, {{Vec3(5.2, 6.1, 7.3), 2.5}, {Vec3(13.4, 12.2, 11.7), 3.1}});
+  sys.step();
+  const Index after_first = sys.dem().rebuild_count();
+  for (int s = 0; s < 30; ++s) sys.step();
+  CHECK(sys.dem().rebuild_count() == after_first);
+  CHECK(sys.dem().particles().ext_f.size() == 2);  // the forces did arrive
+}
+
 TEST_CASE("momentum balance: force on the particles = minus the momentum the fluid gains") {
   // Two overlapping (cemented) spheres and a third, moving and spinning in fluid at rest.
   std::vector<Sphere> sp = {{Vec3(6.2, 7.0, 8.0), 2.6, Vec3(0.02, 0, 0), Vec3(0, 0, 50)},
