@@ -7,10 +7,12 @@ namespace softsand::app::cost_model {
 inline constexpr double kDemNsPerGrainStep = 150.0;
 // Speed-up per thread (1.8x on 2 threads).
 inline constexpr double kParallelEfficiency = 0.9;
-// Lattice cells (boundary cells included) updated per second per thread with PSM, from the
-// CPU time of cases/heleshaw_small.yaml (53 ms of CPU per coupled step on 819k cells, 1,500
-// grains, 3 DEM sub-steps).
-inline constexpr double kLbmCellsPerSecond = 15e6;
+// Lattice cells (boundary cells included) updated per second per thread with PSM, the
+// solid-fraction update and the force hand-over included: cases/heleshaw_paper.yaml's
+// injection on 2 threads (2.1M cells, 5,800 grains, about half the cells covered) spent
+// 42.9-49.4 ms a coupled step outside the DEM (two full runs, commits 2eb34f2 and d47e0cd,
+// the first with the solid-fraction time of the second), i.e. 23.6-27.5e6 cells/s per thread.
+inline constexpr double kLbmCellsPerSecond = 25e6;
 // An inserted loose pack ends about this much denser after compaction (the grains a cut
 // keeps: the cut's share of the insertion region times this).
 inline constexpr double kCompaction = 2.2;
