@@ -200,8 +200,6 @@ TEST_CASE("coupled run with a remap distance - the same bits for 1 and 2 threads
   CHECK(exact.lattice().save_populations() != std::get<1>(a));
 }
 
-TEST_SUITE_END();
-
 TEST_CASE("particle map - reorders with grains moving between them give the tables of a full rebuild") {
   // As the DEM does it: a sort by cell at a list rebuild, some grains moved since the last
   // update; the relabelled, incrementally updated tables equal a fresh map's, every round.
@@ -232,3 +230,5 @@ TEST_CASE("particle map - reorders with grains moving between them give the tabl
   }
   CHECK(inc.full_rebuilds() == 1);  // only the first mapping
 }
+
+TEST_SUITE_END();
