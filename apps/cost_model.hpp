@@ -2,9 +2,12 @@
 // The cost model of `softsand check`'s run-time estimate, measured on this machine kind.
 namespace softsand::app::cost_model {
 
-// One DEM grain-step of a dense cohesive pack on one thread, ns (`softsand bench dem`:
-// about 7e6 grain-steps/s on one core).
-inline constexpr double kDemNsPerGrainStep = 150.0;
+// One DEM grain-step of a UCS protocol on one thread, ns: ucs_small, seeds 1-3, binary
+// 6202a3b, 1 thread each (docs/ucs/results.md): 91-97 ns of CPU per grain-step with either
+// time step (e.g. 4.0e9 grain-steps in 390 s adaptive, 7.1e9 in 650 s automatic). The dense
+// periodic pack of `softsand bench dem` costs more (about 140 ns on a quiet core): its every
+// grain has ~4.7 touching contacts, where the compaction's loose pack has few.
+inline constexpr double kDemNsPerGrainStep = 100.0;
 // Speed-up per thread (1.8x on 2 threads).
 inline constexpr double kParallelEfficiency = 0.9;
 // Lattice cells (boundary cells included) updated per second per thread with PSM, the

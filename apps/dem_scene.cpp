@@ -66,33 +66,27 @@ void DemScene::create_system() {
   }
 }
 
-double DemScene::expected_overlap_ratio() const {
-  // The contact stiffness grows with the overlap (Hertz: with its square root), so the stable
-  // time step falls as the overlaps deepen. Two things deepen them: cohesion pulls a contact
-  // to the overlap where the normal force equals Ch A (Hertz: delta / R* ~ (3 pi Ch / (2 Y*))^2
-  // = 0.076 for the paper's Y = 1e7 Pa and Ch = 3e5 Pa), and the confining stress p of servo
-  // walls adds a force of about p d^2 per contact. A step sized for 1% overlaps blew up at
-  // both (seen: ucs_small at Ch = 3e5 Pa, and the miniature sample at 30-65 kPa). The
-  // estimate is the law's equilibrium overlap (dem::equilibrium_overlap) under p d^2 and the
-  // largest cohesion of any stage for two mean grains, with a margin of 1.5.
-  if (case_.time.expected_overlap > 0) return case_.time.expected_overlap;
-  double ch = 0, p = 0;
-  for (const StageSpec& st : case_.stages) {
-    if (st.cohesion_pp) ch = std::max(ch, *st.cohesion_pp);
-    for (const WallControl& c : st.walls) {
-      if (c.motion != dem::WallMotion::servo) continue;
-      for (const WallSpec& w : case_.walls) {
-        if (w.name != c.wall) continue;
-        const double area = w.shape->servo_face_area(w);
-        if (area > 0) p = std::max(p, c.force / area);
-      }
+double DemScene::servo_stress(const StageSpec& st) const {
+  double p = 0;
+  for (const WallControl& c : st.walls) {
+    if (c.motion != dem::WallMotion::servo) continue;
+    for (const WallSpec& w : case_.walls) {
+      if (w.name != c.wall) continue;
+      const double area = w.shape->servo_face_area(w);
+      if (area > 0) p = std::max(p, c.force / area);
     }
   }
-  double r = 0;
-  if (case_.particles.insert) r = 0.5 * case_.particles.insert->diameter.mean;
-  else if (sys_) r = dem::radius_stats(sys_->particles().radius).mean;
-  double ratio = 0.01;
-  if (r <= 0) return ratio;
+  return p;
+}
+
+double DemScene::mean_grain_radius() const {
+  if (case_.particles.insert) return 0.5 * case_.particles.insert->diameter.mean;
+  if (sys_) return dem::radius_stats(sys_->particles().radius).mean;
+  return 0;
+}
+
+double DemScene::equilibrium_overlap(double ch, double p, double r) const {
+  double overlap = 0;
   if (case_.contact.normal == 0) {
     // Hertz: the small-overlap lens A = 2 pi R* d, kept as it was so that the automatic step
     // of existing cases stays bit for bit (dem::equilibrium_overlap's exact lens moves it by
@@ -120,9 +114,9 @@ double DemScene::expected_overlap_ratio() const {
         const double mid = 0.5 * (lo + hi);
         (excess(mid) < 0 ? lo : hi) = mid;
       }
-      ratio = std::max(ratio, 1.5 * hi / r);
+      overlap = std::max(overlap, hi);
     }
-    return std::min(ratio, 0.3);
+    return overlap;
   }
   for (std::size_t t = 0; t < materials_.num_types(); ++t) {
     dem::PairCoeffs c = materials_.pp(t, t);
@@ -137,9 +131,43 @@ double DemScene::expected_overlap_ratio() const {
                     ch, p, materials_.material(t).young, dem::describe(case_.contact).c_str());
       throw InputError(buf);
     }
-    ratio = std::max(ratio, 1.5 * *d / r);
+    overlap = std::max(overlap, *d);
   }
-  return std::min(ratio, 0.3);
+  return overlap;
+}
+
+double DemScene::expected_overlap_ratio() const {
+  // The contact stiffness grows with the overlap (Hertz: with its square root), so the stable
+  // time step falls as the overlaps deepen. Two things deepen them: cohesion pulls a contact
+  // to the overlap where the normal force equals Ch A (Hertz: delta / R* ~ (3 pi Ch / (2 Y*))^2
+  // = 0.076 for the paper's Y = 1e7 Pa and Ch = 3e5 Pa), and the confining stress p of servo
+  // walls adds a force of about p d^2 per contact. A step sized for 1% overlaps blew up at
+  // both (seen: ucs_small at Ch = 3e5 Pa, and the miniature sample at 30-65 kPa). The
+  // estimate is the law's equilibrium overlap under p d^2 and the largest cohesion of any
+  // stage for two mean grains, with a margin of 1.5.
+  if (case_.time.expected_overlap > 0) return case_.time.expected_overlap;
+  double ch = 0, p = 0;
+  for (const StageSpec& st : case_.stages) {
+    if (st.cohesion_pp) ch = std::max(ch, *st.cohesion_pp);
+    p = std::max(p, servo_stress(st));
+  }
+  const double r = mean_grain_radius();
+  if (r <= 0) return 0.01;
+  return std::min(std::max(0.01, 1.5 * equilibrium_overlap(ch, p, r) / r), 0.3);
+}
+
+double DemScene::expected_adaptive_step(const StageSpec& st, double ch) const {
+  // The adaptive step follows the contacts as they are: a stage's typical contact is at the
+  // equilibrium of its own cohesion and servo stress (no margin: the step is re-taken from the
+  // actual contacts as they deepen), for which the same damped multi-contact limit as the
+  // automatic step's holds. Measured on ucs_small (seeds 1-3, docs/ucs/results.md): the
+  // steps of each stage within 20%, and 0.93-1.05 of the run's total.
+  const double r = mean_grain_radius();
+  if (!adaptive_ || r <= 0) return dt_;
+  dem::TimeStepOptions opt = step_options_;
+  opt.overlap_ratio = std::max(0.01, equilibrium_overlap(ch, servo_stress(st), r) / r);
+  const double dt = dem::recommend_time_step(materials_, step_radii_.first, step_radii_.second, opt).recommended;
+  return std::clamp(dt, dt_, adaptive_->options().dt_max);
 }
 
 void DemScene::build() {
@@ -172,8 +200,10 @@ void DemScene::build() {
   dem::TimeStepOptions opt;
   opt.impact_speed = case_.time.impact_speed;
   opt.safety = 0.7 * case_.time.safety;
-  opt.overlap_ratio = expected_overlap_ratio();
   opt.contact = case_.contact;
+  step_options_ = opt;
+  step_radii_ = {r_min, r_mean};
+  opt.overlap_ratio = expected_overlap_ratio();
   dem::TimeStepReport rep = dem::recommend_time_step(materials_, r_min, r_mean, opt);
   std::string warning;
   if (case_.time.mode == "fixed") {
@@ -206,7 +236,8 @@ void DemScene::build() {
                   "x per update; expected range " + fmt("%.4g", dt_) + " - " + fmt("%.4g", ao.dt_max) + " s (" +
                   fmt("%.3f", dt_ / rep.rayleigh) + " - " + fmt("%.3f", ao.dt_max / rep.rayleigh) +
                   " t_R; the upper end is the Hertz contact time at the impact speed / 20). The step counts below "
-                  "are at the starting step (an upper bound).";
+                  "are at each stage's expected step: " + fmt("%.3g", ao.safety) + " x the limit at the overlap of "
+                  "its cohesion and servo stress, within that range.";
   }
   if (!warning.empty()) dt_report_ += "\n" + warning;  // check_time_step's text starts with "warning: "
 }

@@ -94,6 +94,13 @@ class DemScene {
   std::vector<double> stage_pressures() const;
   void write_fluid_vtk(RunContext& ctx);
   double expected_overlap_ratio() const;  // typical overlap / mean radius, for the time step
+  double servo_stress(const StageSpec& st) const;  // Pa, the largest of the stage's servo walls
+  double mean_grain_radius() const;                // m, inserted or loaded (0: none yet)
+  // m, the contact law's equilibrium overlap of two grains of radius r under cohesion ch and
+  // a confining stress p (a force p (2r)^2); InputError if no overlap below r balances them.
+  double equilibrium_overlap(double ch, double p, double r) const;
+  // s, the step `check` expects of time.mode adaptive in stage st with cohesion ch in effect.
+  double expected_adaptive_step(const StageSpec& st, double ch) const;
   void apply_stage_settings(const StageSpec& s, nlohmann::json& entry);
   void apply_cohesion(std::optional<double> pp, std::optional<double> pw);
   void begin_stage(std::size_t k);
@@ -104,6 +111,8 @@ class DemScene {
   std::map<std::string, std::vector<Index>> walls_by_name_;
   double dt_ = 0;  // the step of fixed and auto mode; adaptive mode: the starting step
   std::string dt_report_;
+  dem::TimeStepOptions step_options_;        // the time step's options (overlap aside)
+  std::pair<double, double> step_radii_;     // m, smallest and mean radius it was sized for
   std::optional<dem::AdaptiveTimeStep> adaptive_;  // time.mode adaptive
   double stress_area_ = 0;  // m^2, cross-section of the last cylinder cut
   double cut_radius_ = 0;   // m, that cylinder (0: no cut yet)

@@ -34,7 +34,7 @@ std::string DemScene::check_report(int threads) const {
   const int th = threads > 0 ? threads : 2;
   const double speedup = th == 1 ? 1.0 : cost_model::kParallelEfficiency * th;
   const double grains = static_cast<double>(P.size());
-  double total_steps = 0, seconds = 0, expected_seconds = 0, grains_after_cut = grains;
+  double total_steps = 0, expected_total_steps = 0, seconds = 0, expected_seconds = 0, grains_after_cut = grains;
   // The octagon's pistons travel once, in the first static stage that servos them: from their
   // inradius to the one that holds the grains at a compacted packing fraction over the
   // insertion region's height.
@@ -53,11 +53,15 @@ std::string DemScene::check_report(int threads) const {
     return std::max(0.0, oct->radius - std::sqrt(solid / (cost_model::kCompactedPacking * area_per_r2 * h)));
   };
   os << "stages:\n";
+  double ch = 0;  // the grains' cohesion in effect (a stage's setting holds until the next one)
+  for (std::size_t t = 0; t < materials_.num_types(); ++t) ch = std::max(ch, materials_.pp(t, t).cohesion);
   for (const StageSpec& s : case_.stages) {
     double steps = 0, expected_steps = -1;
     std::string how;
+    if (s.cohesion_pp) ch = *s.cohesion_pp;
+    const double dt = expected_adaptive_step(s, ch);  // in fixed and auto mode the step itself
     if (s.until.kind == StageEnd::time) {
-      steps = s.until.time / dt_;
+      steps = s.until.time / dt;
       how = "time " + fmt("%g", s.until.time) + " s";
     } else if (s.until.kind == StageEnd::strain) {
       double v = 0;
@@ -68,24 +72,32 @@ std::string DemScene::check_report(int threads) const {
         for (const WallSpec& b : case_.walls)
           if (a.shape->infinite_plane && b.shape->infinite_plane && a.normal.normalized().dot(b.normal.normalized()) < -0.999)
             h = std::max(h, std::fabs((a.point - b.point).dot(a.normal.normalized())));
-      steps = (v > 0 && h > 0) ? s.until.strain * h / v / dt_ : s.until.max_time / dt_;
+      steps = (v > 0 && h > 0) ? s.until.strain * h / v / dt : s.until.max_time / dt;
       how = "strain " + fmt("%g", s.until.strain) + (v > 0 ? " at " + fmt("%g", v) + " m/s" : "");
     } else {
-      steps = s.until.max_time / dt_;
+      steps = s.until.max_time / dt;
       how = "static (at most " + fmt("%g", s.until.max_time) + " s)";
       double t = cost_model::kSettleTime;
+      bool travelling = false;
       if (!pistons_placed)
         for (const WallControl& c : s.walls) {
           const double travel = c.motion == dem::WallMotion::servo ? piston_travel(c.wall) : 0.0;
           if (travel > 0) {
-            t = std::max(t, cost_model::kServoApproach * travel / c.max_speed);
+            const double approach = cost_model::kServoApproach * travel / c.max_speed;
+            travelling = approach > t;
+            t = std::max(t, approach);
             pistons_placed = true;
           }
         }
-      expected_steps = std::min(steps, t / dt_);
+      // While the pistons travel the pack is loose and the adaptive step stays at its upper
+      // end (ucs_small: 37-40k compaction steps measured, 29.5k at the upper end, 65k at the
+      // step of the pistons' final stress).
+      const double dt_expected = adaptive_ && travelling ? adaptive_->options().dt_max : dt;
+      expected_steps = std::min(steps, t / dt_expected);
     }
     if (expected_steps < 0) expected_steps = steps;
     total_steps += steps;
+    expected_total_steps += expected_steps;
     // Grains left after a cut: the cylinder's share of the grains' region.
     double stage_grains = grains;
     if (s.keep_inside && s.keep_inside->kind == RegionSpec::Kind::cylinder && case_.particles.insert) {
@@ -109,6 +121,7 @@ std::string DemScene::check_report(int threads) const {
     const double s_per_step = std::min(stage_grains, grains_after_cut) * ns_per_grain_step * 1e-9 / speedup;
     const double stage_s = steps * s_per_step, expected_s = expected_steps * s_per_step;
     os << "  " << s.name << ": until " << how << ", up to " << fmt("%.3g", steps) << " steps";
+    if (adaptive_) os << " at dt " << fmt("%.3g", dt) << " s";
     if (expected_steps < steps) os << " (expected " << fmt("%.3g", expected_steps) << ")";
     os << ", about " << fmt("%.3g", std::min(stage_grains, grains_after_cut)) << " grains, up to "
        << fmt("%.3g", stage_s) << " s";
@@ -117,6 +130,8 @@ std::string DemScene::check_report(int threads) const {
     seconds += stage_s;
     expected_seconds += expected_s;
   }
+  os << "steps: expected " << fmt("%.3g", expected_total_steps) << " in all, up to " << fmt("%.3g", total_steps)
+     << "\n";
   os << "rough run time on " << th << " thread(s): expected " << fmt("%.3g", expected_seconds) << " s ("
      << fmt("%.2g", expected_seconds / 60) << " min), up to " << fmt("%.3g", seconds) << " s ("
      << fmt("%.2g", seconds / 3600) << " h) if every static stage ran to its max_time. Expected: a static stage "

@@ -18,7 +18,7 @@ walls:
   - {name: bottom, plane: {point: [0, 0, 0], normal: [0, 0, 1]}}
   - {name: top, plane: {point: [0, 0, 100 mm], normal: [0, 0, -1]}}
   - {name: pistons, octagon: {inradius: 87.4 mm, from: 0, to: 100 mm}}
-time: {mode: auto}
+time: {mode: adaptive}  # the step from the current contacts, as cases/ucs_small.yaml
 stages:
   - name: compact
     cohesion: 0 Pa

@@ -34,11 +34,15 @@ walls:
   # as the initial gap let grains squeeze out between their top edges and the plate (seen on
   # the miniature: 300 of 400 grains lost, the rest crushed past the overlap watchdog).
   - {name: pistons, octagon: {inradius: 18.4 mm, from: -2 mm, to: 66 mm}}
-# expected_overlap pins the automatic step to the one of 40 mm pistons (the estimate takes the
-# piston height as the loaded height). Watchdog at 60% overlap (default 40%): at the highest
-# scaled F_lat (65 kPa) with Ch = 5e5 Pa the static Hertz + SJKR equilibrium reaches 55%
-# (miniature, same at half the step): deep, but the model's physics, not an instability.
-time: {mode: auto, expected_overlap: 0.2242, max_overlap_ratio: 0.6}
+# The adaptive step (dem/README.md): every 50 steps 0.7 x the stability limit of the current
+# contacts. Against the automatic step it takes 1.8x fewer steps and moves the UCS by less than
+# the scatter between seeds (three seeds each, here and on the miniature's sweep:
+# docs/ucs/results.md); `time.mode: auto` gives the fixed automatic step of the whole run.
+# expected_overlap pins the starting (automatic) step to the one of 40 mm pistons (the estimate
+# takes the piston height as the loaded height). Watchdog at 60% overlap (default 40%): at the
+# highest scaled F_lat (65 kPa) with Ch = 5e5 Pa the static Hertz + SJKR equilibrium reaches
+# 55% (miniature, same at half the step): deep, but the model's physics, not an instability.
+time: {mode: adaptive, expected_overlap: 0.2242, max_overlap_ratio: 0.6}
 stages:
   - name: compact          # (a) cohesionless grains pushed by 8 force-controlled pistons
     cohesion: 0 Pa

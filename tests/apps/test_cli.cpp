@@ -64,9 +64,11 @@ TEST_CASE("cli: --version, --help and usage errors") {
 
 TEST_CASE("cli: check expects the pistons' travel of a measured compaction") {
   // heleshaw_paper's compaction ran 139,850 steps (0.326 s) before it was static
-  // (/work/runs/hp2, README "softsand check's run time"); ucs_small's 88,450 (0.164 s). The
-  // estimate takes the octagon's travel to a packing fraction of 0.64 at max_speed / 1.3.
-  for (const auto& [name, measured] : {std::pair{"heleshaw_paper.yaml", 139850.0}, std::pair{"ucs_small.yaml", 88450.0}}) {
+  // (/work/runs/hp2, README "softsand check's run time"); ucs_small's 88,450 (0.164 s) at the
+  // automatic step, 36,800-39,850 with its adaptive one (seeds 1-3, docs/ucs/results.md). The
+  // estimate takes the octagon's travel to a packing fraction of 0.64 at max_speed / 1.3, in
+  // adaptive mode at the step's upper end (the pack is loose while the pistons travel).
+  for (const auto& [name, measured] : {std::pair{"heleshaw_paper.yaml", 139850.0}, std::pair{"ucs_small.yaml", 37967.0}}) {
     const Result r = run("check " + quote((kSrc / "cases" / name).string()));
     REQUIRE(r.code == 0);
     const std::string key = "compact: until static";
@@ -77,6 +79,21 @@ TEST_CASE("cli: check expects the pistons' travel of a measured compaction") {
     const double expected = std::stod(r.output.substr(e + 10));
     MESSAGE(std::string(name) << ": compaction expected in " << expected << " steps, measured " << measured);
     CHECK(std::abs(expected / measured - 1) < 0.3);
+  }
+}
+
+TEST_CASE("cli: check's step count for ucs_small's adaptive step is that of the measured runs") {
+  // ucs_small (time.mode adaptive) ran 552,990 / 519,273 / 580,587 steps over seeds 1-3
+  // (docs/ucs/results.md); 986,709 / 1,028,540 / 971,493 with `time.mode: auto`. check takes
+  // each stage at the step of its own cohesion and servo stress.
+  for (const auto& [mode, measured] : {std::pair{"adaptive", 550950.0}, std::pair{"auto", 995581.0}}) {
+    const Result r = run("check " + quote((kSrc / "cases" / "ucs_small.yaml").string()) + " --set time.mode=" + mode);
+    REQUIRE(r.code == 0);
+    const std::size_t at = r.output.find("steps: expected ");
+    REQUIRE(at != std::string::npos);
+    const double expected = std::stod(r.output.substr(at + 16));
+    MESSAGE(std::string(mode) << ": " << expected << " steps expected, " << measured << " measured");
+    CHECK(std::abs(expected / measured - 1) < 0.15);
   }
 }
 
