@@ -70,7 +70,7 @@ bool write_png_plot(const fs::path& png, const PlotSpec& spec, std::string* why)
   std::string script = "set terminal pngcairo size 960,640 noenhanced font 'Sans,12'\n";
   script += "set output " + gq(tmp_png.string()) + "\n";
   script += "set title " + gq(spec.title) + "\nset xlabel " + gq(spec.xlabel) + "\nset ylabel " + gq(spec.ylabel) + "\n";
-  script += "set grid\nset key top left box opaque\n";
+  script += "set grid\nset key " + spec.key + " box opaque\n";
   if (spec.logx) script += "set logscale x\n";
   if (spec.logy) script += "set logscale y\n";
   script += "plot ";

@@ -17,6 +17,7 @@ struct PlotSpec {
   std::string title, xlabel, ylabel;
   bool logx = false, logy = false;
   std::vector<PlotSeries> series;
+  std::string key = "top left";  // where gnuplot puts the legend ("below": under the frame)
 };
 
 // Returns false and fills `why` when no plot could be made.

@@ -332,6 +332,7 @@ int run_sweep(const Options& o, int threads) {
 
   PlotSpec p1{"UCS against cohesion", "cohesion energy density Ch (kPa)", "UCS (kPa)", false, false, {}};
   PlotSpec p2{"UCS against Ch Phi_c, in the paper's units", "Ch Phi_c (MPa)", "UCS (MPa)", true, true, {}};
+  p2.key = "below";  // the points span the whole frame, corner to corner
   for (std::size_t fi = 0; fi < s.forces.size(); ++fi) {
     PlotSeries a{"F_lat = " + fmt(s.forces[fi]) + " N", {}, {}, "linespoints"};
     PlotSeries b = a;

@@ -2,12 +2,11 @@
 # ~6,000 grains in the core): the paper's cohesions and its lateral forces 33, 166, 333 N scaled
 # by the piston area as in ucs_small (166 N -> 14 N) to 2.8, 14, 28 N. One compaction per
 # F_lat is shared by its five cementations (shared_stages: 1).
-# Run time (measured at --threads 1 on 2 cores shared with another job): 16-18 min per point
-# (the compression at the paper's 2.5 mm/s to 6% strain, 0.96 s of simulated time, is most
-# of it), 27 min for a sample that flows in (b), plus ~3 min per compaction, so the full 15
-# points take about 4-5 h.
-# A subset that fits ~100 minutes: cases/ucs_sweep_small_mid.yaml (F_lat = 14 N). Results of
-# the runs made so far: docs/ucs/results.md.
+# Run time with the adaptive step (ucs_small's default; measured at --threads 1, two workers on
+# 2 cores): 3-14 min of CPU per point (181-844 s; the weak packs that flow in (b) take longest),
+# 1-3 min per compaction, about 2.0 core-hours for all 15 points (docs/ucs/results.md, "all 15
+# points"). With `--set time.mode=auto` it was 4-5 h.
+# A subset: cases/ucs_sweep_small_mid.yaml (F_lat = 14 N).
 # Run: softsand sweep cases/ucs_sweep_small.yaml [--threads N]
 name: ucs_sweep_small
 case: ucs_small.yaml

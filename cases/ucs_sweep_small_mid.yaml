@@ -1,4 +1,5 @@
-# Subset of cases/ucs_sweep_small.yaml that fits about 100 minutes on one thread: the middle
+# Subset of cases/ucs_sweep_small.yaml (about 100 minutes on one thread with the automatic step,
+# about 25 with the adaptive one, ucs_small's default): the middle
 # lateral force (the paper's 166 N, 14 N here, as in ucs_small) and Ch = 3e5, 5e5, 1e5 Pa (in
 # that order, so that the weakest sample, which may flow in stage (b), comes last). One shared
 # compaction. Results: docs/ucs/results.md.
