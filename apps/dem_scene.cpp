@@ -160,8 +160,9 @@ double DemScene::expected_adaptive_step(const StageSpec& st, double ch) const {
   // The adaptive step follows the contacts as they are: a stage's typical contact is at the
   // equilibrium of its own cohesion and servo stress (no margin: the step is re-taken from the
   // actual contacts as they deepen), for which the same damped multi-contact limit as the
-  // automatic step's holds. Measured on ucs_small (seeds 1-3, docs/ucs/results.md): the
-  // steps of each stage within 20%, and 0.93-1.05 of the run's total.
+  // automatic step's holds. Measured on ucs_small (seeds 1-3, docs/ucs/results.md): the run's
+  // total within 10% (571k expected, 519-581k run); a single static stage by up to 40% either
+  // way, as its settling time varies between seeds.
   const double r = mean_grain_radius();
   if (!adaptive_ || r <= 0) return dt_;
   dem::TimeStepOptions opt = step_options_;

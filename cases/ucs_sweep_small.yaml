@@ -4,7 +4,7 @@
 # F_lat is shared by its five cementations (shared_stages: 1).
 # Run time with the adaptive step (ucs_small's default; measured at --threads 1, two workers on
 # 2 cores): 3-14 min of CPU per point (181-844 s; the weak packs that flow in (b) take longest),
-# 1-3 min per compaction, about 2.0 core-hours for all 15 points (docs/ucs/results.md, "all 15
+# 0.5-2.5 min per compaction, about 2.0 core-hours for all 15 points (docs/ucs/results.md, "all 15
 # points"). With `--set time.mode=auto` it was 4-5 h.
 # A subset: cases/ucs_sweep_small_mid.yaml (F_lat = 14 N).
 # Run: softsand sweep cases/ucs_sweep_small.yaml [--threads N]
