@@ -163,8 +163,9 @@ double DemScene::expected_adaptive_step(const StageSpec& st, double ch) const {
   // automatic step's holds. Measured on ucs_small (seeds 1-3, docs/ucs/results.md): the run's
   // total within 10% (571k expected, 519-581k run); a single static stage by up to 40% either
   // way, as its settling time varies between seeds.
+  if (!adaptive_) return dt_;
   const double r = mean_grain_radius();
-  if (!adaptive_ || r <= 0) return dt_;
+  if (r <= 0) return dt_;
   dem::TimeStepOptions opt = step_options_;
   opt.overlap_ratio = std::max(0.01, equilibrium_overlap(ch, servo_stress(st), r) / r);
   const double dt = dem::recommend_time_step(materials_, step_radii_.first, step_radii_.second, opt).recommended;
