@@ -40,9 +40,14 @@ stages:
     walls:
       - {wall: top, fixed: true}
     until: {static: {kinetic_energy_per_grain: 1e-12 J}, max_time: 3 s}
+  - name: seat      # the top plate released to a seating load, as in cases/ucs_small.yaml: 10 mN
+    walls:          # is 5 Pa on this core. Delete this stage for the paper's protocol (loading
+                    # straight from the fixed plate); core's checkpoint starts either.
+      - {wall: top, servo: {force: 10 mN, max_speed: 0.01 m/s}}
+    until: {static: {kinetic_energy_per_grain: 1e-12 J}, max_time: 2 s}
   - name: compress
     strain_wall: top
     walls:
       - {wall: top, velocity: [0, 0, -2.5 mm/s]}
     vtk_every: 0.2 s
-    until: {strain: 0.06}
+    until: {strain: 0.06, post_peak: {drop: 0.4, after_strain: 0.01}}
