@@ -67,9 +67,30 @@ void ParticleMap::map_particle(const Vec3& x, double radius, std::vector<Entry>&
   sphere_cover({p.x(), p.y(), p.z()}, radius / opt_.dx, grid_, opt_.samples, cover);
   out.clear();
   out.reserve(cover.size());  // exact: a vector's doubling would waste up to half
+  const double pc[3] = {p.x(), p.y(), p.z()};
   for (const CellCover& c : cover)
-    if (lat_.flag(c.ijk[0], c.ijk[1], c.ijk[2]) == lbm::fluid_flag)
-      out.push_back({lat_.index(c.ijk[0], c.ijk[1], c.ijk[2]), -1, c.eps, c.rx, c.ry, c.rz});
+    if (lat_.flag(c.ijk[0], c.ijk[1], c.ijk[2]) == lbm::fluid_flag) {
+      // The unwrapped cell the cover reached (r = i + 1/2 - p) and its periodic image.
+      const double r[3] = {c.rx, c.ry, c.rz};
+      std::array<std::int8_t, 3> image{0, 0, 0};
+      for (int a = 0; a < 3; ++a) {
+        const long unwrapped = std::lround(r[a] + pc[a] - 0.5);
+        image[std::size_t(a)] = std::int8_t((unwrapped - c.ijk[std::size_t(a)]) / grid_.n[std::size_t(a)]);
+      }
+      out.push_back({std::int32_t(lat_.index(c.ijk[0], c.ijk[1], c.ijk[2])), -1, c.eps, image});
+    }
+}
+
+std::array<double, 3> ParticleMap::offset(const Entry& e, std::int32_t particle) const {
+  // As map_particle and sphere_cover: p in cells, r = (unwrapped i) + 0.5 - p.
+  const Vec3 p = (x_mapped_[std::size_t(particle)] - opt_.origin) / opt_.dx;
+  const std::array<int, 3> c = lat_.coords(e.cell);
+  std::array<double, 3> r;
+  for (int a = 0; a < 3; ++a) {
+    const int i = c[std::size_t(a)] + int(e.image[std::size_t(a)]) * grid_.n[std::size_t(a)];
+    r[std::size_t(a)] = i + 0.5 - p[a];
+  }
+  return r;
 }
 
 Index ParticleMap::update(const dem::ParticleStore& p, double tau) {
@@ -290,12 +311,13 @@ void ParticleMap::set_cell(Index c) {
     Entry& en = entry(r);
     const Index slot = first_[ci] + e;
     const std::size_t k = std::size_t(slot);
-    en.slot = slot;
+    en.slot = std::int32_t(slot);
     s_b_[k] = b * en.eps / sum;
     s_particle_[k] = r.particle;
-    s_rx_[k] = en.rx;
-    s_ry_[k] = en.ry;
-    s_rz_[k] = en.rz;
+    const std::array<double, 3> off = offset(en, r.particle);
+    s_rx_[k] = off[0];
+    s_ry_[k] = off[1];
+    s_rz_[k] = off[2];
   }
 }
 

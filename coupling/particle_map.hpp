@@ -31,6 +31,7 @@
 // each entry's force and torque r x F (r the cell-centre offset) into the partials of its
 // block of runs; sum_forces adds the blocks' rows in block order (fixed), so the totals are
 // the same bits for any thread count.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -59,7 +60,7 @@ class ParticleMap {
   // particle-major entry, its slot's B and offset, particle and back reference), for
   // `softsand check`'s memory figure.
   static constexpr std::size_t bytes_per_padded_cell = 2 * sizeof(std::int32_t);
-  static constexpr std::size_t bytes_per_entry = 6 * sizeof(double) + 4 * sizeof(double) + 3 * sizeof(std::int32_t);
+  static constexpr std::size_t bytes_per_entry = 3 * sizeof(double) + 4 * sizeof(double) + 3 * sizeof(std::int32_t);
 
   ParticleMap(const lbm::Lattice& lattice, MapOptions options);
 
@@ -119,13 +120,18 @@ class ParticleMap {
   std::vector<CellView> kernel_view() const;
 
  private:
-  // One (cell, particle) entry, particle-major.
+  // One (cell, particle) entry, particle-major. The offset of the cell centre from the
+  // particle centre is not kept here: set_cell recomputes it from the mapped position (the
+  // same operations as sphere_cover, so the same bits), which halves the entry (48 -> 24
+  // bytes; 28 MiB of heleshaw_paper's tables). image: the periodic shift of the cell the
+  // cover reached, in periods per axis (unwrapped = wrapped + image n; 0 on closed axes).
   struct Entry {
-    Index cell;  // padded index
-    Index slot;  // kernel slot (see above)
+    std::int32_t cell;  // padded index
+    std::int32_t slot;  // kernel slot (see above)
     double eps;
-    double rx, ry, rz;  // cell centre - particle centre, cells (unwrapped)
+    std::array<std::int8_t, 3> image;
   };
+  static_assert(sizeof(Entry) == 3 * sizeof(double), "bytes_per_entry counts 3 doubles per entry");
   struct EntryRef {
     std::int32_t particle, k;  // entries_[particle][k]
   };
@@ -133,6 +139,9 @@ class ParticleMap {
 
   PsmTables view() const;  // tables() without the sentinels' particle set
   void map_particle(const Vec3& x, double radius, std::vector<Entry>& out) const;
+  // Cell centre - particle centre of entry e of `particle` (cells, unwrapped), from the
+  // position it was mapped at.
+  std::array<double, 3> offset(const Entry& e, std::int32_t particle) const;
   void clear_tables();
   void build_tables(double tau);  // every cell from the particle-major entries
   // Recomputes the cells covered by the particles `moved` (ascending) before (`old_cells`)

@@ -6,6 +6,7 @@ TEST_SUITE_BEGIN("unit");
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <numeric>
 #include <random>
 #include <string>
@@ -101,6 +102,56 @@ TEST_CASE("particle map - updating the cells of moved grains gives the tables of
   }
   CHECK(inc.shared_entries() > 0);  // the scene has cells shared by two grains
   CHECK(inc.update(s.p, 0.8) == 0);  // nothing moved: nothing remapped
+}
+
+TEST_CASE("particle map - each entry's offset is the one its cover computed, across the periodic edges") {
+  // The map recomputes the offsets r (cell centre - grain centre, unwrapped) from the mapped
+  // position; the kernel's u_s = omega x r must use exactly the cover's r. With v = 0 and a
+  // unit spin about z, u_s = (-r_y, r_x, 0); about x, u_s = (0, -r_z, r_y): the bits of r.
+  Scene s;
+  s.p.x[0] = Vec3(0.4, 19.7, 8.0);  // across both periodic edges at once
+  s.p.x[1] = Vec3(23.2, 5.0, 3.1);
+  GridShape grid;
+  grid.n = {24, 20, 16};
+  grid.periodic = {true, true, false};
+  std::map<std::pair<Index, std::int32_t>, std::array<double, 3>> cover_r;
+  int wrapped = 0;
+  for (std::size_t i = 0; i < s.p.size(); ++i) {
+    std::vector<CellCover> cover;
+    sphere_cover({s.p.x[i].x(), s.p.x[i].y(), s.p.x[i].z()}, s.p.radius[i], grid, 6, cover);
+    for (const CellCover& c : cover) {
+      if (s.lat.flag(c.ijk[0], c.ijk[1], c.ijk[2]) != lbm::fluid_flag) continue;
+      cover_r[{s.lat.index(c.ijk[0], c.ijk[1], c.ijk[2]), std::int32_t(i)}] = {c.rx, c.ry, c.rz};
+      const double ux = c.rx + s.p.x[i].x() - 0.5, uy = c.ry + s.p.x[i].y() - 0.5;
+      wrapped += std::abs(ux - c.ijk[0]) > 1 || std::abs(uy - c.ijk[1]) > 1;
+    }
+  }
+  CHECK(wrapped > 20);  // the scene does reach across the edges
+  ParticleMap m(s.lat, options());
+  m.update(s.p, 0.8);
+  std::size_t compared = 0;
+  for (const Vec3& spin : {Vec3(0, 0, 1), Vec3(1, 0, 0)}) {
+    for (std::size_t i = 0; i < s.p.size(); ++i) {
+      s.p.v[i] = Vec3::Zero();
+      s.p.omega[i] = spin;
+    }
+    m.set_solid_velocities(s.p, 1.0);
+    for (const ParticleMap::CellView& v : m.kernel_view())
+      for (std::size_t e = 0; e < v.particles.size(); ++e) {
+        const auto it = cover_r.find({v.cell, v.particles[e]});
+        REQUIRE(it != cover_r.end());
+        const std::array<double, 3>& r = it->second;
+        if (spin.z() == 1) {
+          CHECK(v.usx[e] == -r[1]);
+          CHECK(v.usy[e] == r[0]);
+        } else {
+          CHECK(v.usy[e] == -r[2]);
+          CHECK(v.usz[e] == r[1]);
+        }
+        ++compared;
+      }
+  }
+  CHECK(compared == 2 * cover_r.size());
 }
 
 TEST_CASE("particle map - a remap distance skips grains that moved less - 0 remaps any motion") {
