@@ -73,8 +73,12 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
   constexpr double process_bytes = 26.0 * 1048576.0;
   const double tables = double(lbm::padded_cells(size)) * double(coupling::ParticleMap::bytes_per_padded_cell) +
                         double(grains) * (entries_per_grain * bytes_per_entry + bytes_per_grain);
-  plan.memory_bytes =
-      std::size_t(double(lbm::memory_estimate(size, spec.precision)) + tables + process_bytes);
+  // Faces whose last boundary is a no-slip wall are bounced in the kernel: no links.
+  std::array<bool, 6> bounced{};
+  for (const FluidBoundarySpec& b : spec.boundaries)
+    for (const lbm::Face f : b.faces) bounced[std::size_t(f)] = b.kind == lbm::BoundaryKind::no_slip;
+  const double lattice_bytes = double(lbm::memory_estimate(size, spec.precision, bounced));
+  plan.memory_bytes = std::size_t(lattice_bytes + tables + process_bytes);
   // A checkpoint writes the populations from the lattice in slabs (core/checkpoint.cpp); it
   // adds the solid fraction (a double a cell) and two slabs.
   plan.peak_memory_bytes =
@@ -88,7 +92,7 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
   t << plan.stability.text(collision_key_words);
   t << plan.subcycling.text;
   t << "fluid memory: " << double(plan.memory_bytes) / 1048576.0 << " MiB during the steps (lattice "
-    << double(lbm::memory_estimate(size, spec.precision)) / 1048576.0 << " MiB, coupling tables " << tables / 1048576.0
+    << lattice_bytes / 1048576.0 << " MiB, coupling tables " << tables / 1048576.0
     << " MiB), peak " << double(plan.peak_memory_bytes) / 1048576.0 << " MiB while a checkpoint is written\n";
   plan.text = t.str();
   lbm::enforce(plan.stability, spec.stability, collision_key_words);

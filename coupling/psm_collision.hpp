@@ -500,7 +500,7 @@ void psm_stream_collide(lbm::Lattice& lat, const PsmDense<Op, Solid>& op, const 
           PsmForceSink sink(op.t, partials[b], row);
           const std::size_t r_end = std::min(runs.size(), (b + 1) * per_block);
           for (std::size_t r = b * per_block; r < r_end; ++r)
-            psm_stream_collide_run(slots, runs[r].begin, runs[r].end, op, exact, force, sink);
+            psm_stream_collide_run(slots.for_run(runs[r]), runs[r].begin, runs[r].end, op, exact, force, sink);
         },
         1);
   });

@@ -43,7 +43,7 @@ int array_planes(int q, int nz) { return nz + (cz[q] != 0 ? 1 : 0); }
 
 const char* precision_name(Precision p) { return p == Precision::single_precision ? "single" : "double"; }
 
-std::size_t memory_estimate(LatticeSize size, Precision precision) {
+std::size_t memory_estimate(LatticeSize size, Precision precision, std::array<bool, 6> bounced) {
   const double px = std::ceil((size.nx + 2.0) / kAlign) * kAlign, py = size.ny + 2.0,
                pz = size.nz + 2.0;
   const double padded = px * py * pz;
@@ -54,7 +54,9 @@ std::size_t memory_estimate(LatticeSize size, Precision precision) {
   const double runs = double(size.ny) * size.nz * sizeof(Run);
   // Boundary links: up to 5 per face cell on the box faces (interior solids add more;
   // they are counted when built, this is the allowance for the outer walls).
-  const double faces = 2.0 * (px * py + py * pz + px * pz);
+  const double face_cells[6] = {py * pz, py * pz, px * pz, px * pz, px * py, px * py};
+  double faces = 0;
+  for (int f = 0; f < 6; ++f) faces += bounced[std::size_t(f)] ? 0.0 : face_cells[f];
   // Per link: cell, direction, id (pressure and moving-wall links also keep their two
   // flux values, their neighbours and a share of a source row: a small part of the links).
   const double links = 5.0 * faces * (sizeof(Index) + 2);
@@ -80,7 +82,8 @@ std::size_t available_memory() {
 
 void Lattice::FreeDeleter::operator()(std::byte* p) const { std::free(p); }
 
-Lattice::Lattice(LatticeSize size, LatticeOptions options) : size_(size), precision_(options.precision) {
+Lattice::Lattice(LatticeSize size, LatticeOptions options)
+    : size_(size), precision_(options.precision), bounce_back_in_kernel_(options.bounce_back_in_kernel) {
   if (size.nx <= 0 || size.ny <= 0 || size.nz <= 0) {
     std::ostringstream m;
     m << "lattice size " << size.nx << " x " << size.ny << " x " << size.nz
@@ -370,53 +373,68 @@ void Lattice::finalize() {
   sources_ = {};
   fluid_cells_ = 0;
   std::vector<std::size_t> links_per_bc(bcs_.size(), 0);
+  const auto resting_wall = [&](Flag s) { return s != fluid_flag && bcs_[s].kind == BoundaryKind::no_slip; };
+  const auto add_run = [&](Index begin, Index end) {
+    Run run{begin, end, 0};
+    if (bounce_back_in_kernel_)
+      for (int q = 1; q < Q; ++q) {
+        bool all = true;
+        for (Index n = begin; n < end && all; ++n) all = resting_wall(flags_[n - offset_[q]]);
+        if (all) run.bounce |= std::uint32_t(1) << q;
+      }
+    runs_.push_back(run);
+  };
   for (int k = 0; k < size_.nz; ++k)
     for (int j = 0; j < size_.ny; ++j) {
+      // The row's runs first (their bounce masks decide which links are needed), then the
+      // links of their cells in the same order as before.
+      const std::size_t first_run = runs_.size();
       Index start = -1;
       for (int i = 0; i <= size_.nx; ++i) {
         const bool is_fluid = i < size_.nx && flags_[index(i, j, k)] == fluid_flag;
         if (is_fluid && start < 0) start = index(i, j, k);
         if (!is_fluid && start >= 0) {
-          runs_.push_back({start, index(i - 1, j, k) + 1});
+          add_run(start, index(i - 1, j, k) + 1);
           start = -1;
         }
-        if (!is_fluid) continue;
-        ++fluid_cells_;
-        const Index n = index(i, j, k);
-        for (int q = 1; q < Q; ++q) {
-          const Flag s = flags_[n - offset_[q]];
-          if (s == fluid_flag) continue;
-          LinkList& list = (bcs_[s].kind == BoundaryKind::pressure || bcs_[s].kind == BoundaryKind::pressure_abb)
-                               ? pressure_links_
-                               : wall_links_;
-          list.cell.push_back(n);
-          list.dir.push_back(std::uint8_t(q));
-          list.bc.push_back(s);
-          if (&list == &pressure_links_) {
-            // The ghost's own fluid neighbour: one axis step from the ghost along c_q.
-            const Index ghost = n - offset_[q];
-            const int c[3] = {cx[q], cy[q], cz[q]};
-            const Index step[3] = {1, px_, Index(px_) * py_};
-            const auto is_fluid = [&](Index cand) {
-              const auto cc = coords(cand);
-              return cc[0] >= 0 && cc[1] >= 0 && cc[2] >= 0 && cc[0] < size_.nx &&
-                     cc[1] < size_.ny && cc[2] < size_.nz && flags_[cand] == fluid_flag;
-            };
-            Index m = n, e = 0;
-            for (int a = 0; a < 3 && e == 0; ++a) {
-              if (c[a] == 0) continue;
-              const Index cand = ghost + c[a] * step[a];
-              if (is_fluid(cand)) {
-                m = cand;
-                e = c[a] * step[a];
-              }
-            }
-            list.next.push_back(m);
-            list.next2.push_back(e != 0 && is_fluid(m + e) ? m + e : -1);
-          }
-          ++links_per_bc[s];
-        }
       }
+      for (std::size_t r = first_run; r < runs_.size(); ++r)
+        for (Index n = runs_[r].begin; n < runs_[r].end; ++n) {
+          ++fluid_cells_;
+          for (int q = 1; q < Q; ++q) {
+            const Flag s = flags_[n - offset_[q]];
+            if (s == fluid_flag || (runs_[r].bounce >> q & 1u)) continue;
+            LinkList& list = (bcs_[s].kind == BoundaryKind::pressure || bcs_[s].kind == BoundaryKind::pressure_abb)
+                                 ? pressure_links_
+                                 : wall_links_;
+            list.cell.push_back(n);
+            list.dir.push_back(std::uint8_t(q));
+            list.bc.push_back(s);
+            if (&list == &pressure_links_) {
+              // The ghost's own fluid neighbour: one axis step from the ghost along c_q.
+              const Index ghost = n - offset_[q];
+              const int c[3] = {cx[q], cy[q], cz[q]};
+              const Index step[3] = {1, px_, Index(px_) * py_};
+              const auto is_fluid = [&](Index cand) {
+                const auto cc = coords(cand);
+                return cc[0] >= 0 && cc[1] >= 0 && cc[2] >= 0 && cc[0] < size_.nx &&
+                       cc[1] < size_.ny && cc[2] < size_.nz && flags_[cand] == fluid_flag;
+              };
+              Index m = n, e = 0;
+              for (int a = 0; a < 3 && e == 0; ++a) {
+                if (c[a] == 0) continue;
+                const Index cand = ghost + c[a] * step[a];
+                if (is_fluid(cand)) {
+                  m = cand;
+                  e = c[a] * step[a];
+                }
+              }
+              list.next.push_back(m);
+              list.next2.push_back(e != 0 && is_fluid(m + e) ? m + e : -1);
+            }
+            ++links_per_bc[s];
+          }
+        }
     }
   if (fluid_cells_ == 0) throw InputError("the lattice has no fluid cell");
   // Pressure sources: the distinct (m, m2) of the non-equilibrium-extrapolation links, in

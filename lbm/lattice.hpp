@@ -101,8 +101,11 @@ struct LatticeSize {
 };
 
 // Bytes the lattice will allocate (one population set over the padded box, flags, and
-// an allowance for link and run lists), computed before any allocation.
-std::size_t memory_estimate(LatticeSize size, Precision precision = Precision::double_precision);
+// an allowance for link and run lists), computed before any allocation. bounced: the faces
+// (Face order) known to be resting no-slip walls, which the kernel bounces back without
+// links (Run::bounce); unknown faces are allowed their links.
+std::size_t memory_estimate(LatticeSize size, Precision precision = Precision::double_precision,
+                            std::array<bool, 6> bounced = {});
 // Cells of the padded box (ghost layer, rows rounded up to 8): the length of per-cell arrays
 // indexed by the padded linear index (the coupling's tables).
 Index padded_cells(LatticeSize size);
@@ -113,11 +116,22 @@ struct LatticeOptions {
   // Refuse lattices whose memory_estimate exceeds this; 0 means the available memory.
   std::size_t memory_limit = 0;
   Precision precision = Precision::double_precision;
+  // Resting no-slip faces met by a whole run are bounced back by the stream-collide kernel
+  // itself (Run::bounce), without links; false keeps a link for every one (the reference
+  // the tests compare the kernel's bounce-back with).
+  bool bounce_back_in_kernel = true;
 };
 
 // A run of consecutive fluid cells [begin, end) along x (padded linear indices).
 struct Run {
   Index begin, end;
+  // Directions q (bit q) that the kernel bounces back for every cell x of the run: each
+  // x - c_q is a resting no-slip cell (a plate of a Hele-Shaw cell, a solid block's face),
+  // so f_q(x) = f*_{-q}(x) is read straight from x's own slot post(-q, x), which no other
+  // cell reads or writes in the step (lattice.hpp's AA pattern), and these links are not
+  // in the wall list. The same bits as the link (no arithmetic on the value), a pass over
+  // 2.6 million links less in heleshaw_paper.
+  std::uint32_t bounce = 0;
 };
 
 // Boundary links of one kind, structure of arrays.
@@ -338,6 +352,7 @@ class Lattice {
     void operator()(std::byte* p) const;
   };
   Precision precision_ = Precision::double_precision;
+  bool bounce_back_in_kernel_ = true;
   std::unique_ptr<std::byte[], FreeDeleter> storage_;  // the Q arrays, 2 MiB aligned
   Index plane_;                         // cells of a z plane of the padded box
   std::array<int, Q> z_lo_{}, z_hi_{};  // z planes (padded) held by A_q (see the constructor)

@@ -8,8 +8,10 @@
 //                                   periodic ghost copies); its cost is proportional to
 //                                   the links (pressure links share one state per
 //                                   boundary cell, PressureSources)
-//   stream_collide(lat, op, force)  reads f_q(x) = post(q, x - c_q) for fluid x, writes
-//                                   f*_q(x) to the slots of the next parity
+//   stream_collide(lat, op, force)  reads f_q(x) = post(q, x - c_q) for fluid x (or
+//                                   post(-q, x) for the run's bounced directions: resting
+//                                   walls need no link), writes f*_q(x) to the slots of
+//                                   the next parity
 //
 // Every write goes to a slot owned by one loop index, so the result is bitwise the same
 // for any thread count and for either parity. Op is a collision policy (collision.hpp),
@@ -188,13 +190,26 @@ struct StepSlots {
   using Codec = PopulationCodec<S>;
   const S* in[Q];
   S* out[Q];
+  // f*_{-q}(n) = bounce[q][n], the cell's own post-collision slot of the opposite direction:
+  // what a resting no-slip link would return (Run::bounce).
+  const S* bounce[Q];
   explicit StepSlots(Lattice& lat) {
     const ConstSlotsOf<S> i = lat.step_input<S>();
     const SlotsOf<S> o = lat.step_output<S>();
+    const ConstSlotsOf<S> p = lat.post_collision<S>();
     for (std::size_t q = 0; q < std::size_t(Q); ++q) {
       in[q] = i.base[q] + i.shift[q];
       out[q] = o.base[q] + o.shift[q];
+      const std::size_t o_q = std::size_t(opposite(int(q)));
+      bounce[q] = p.base[o_q] + p.shift[o_q];
     }
+  }
+  // The slots of one run: its bounced directions read the cell's own opposite slot.
+  StepSlots for_run(const Run& run) const {
+    StepSlots k = *this;
+    for (std::size_t q = 1; q < std::size_t(Q); ++q)
+      if (run.bounce >> q & 1u) k.in[q] = bounce[q];
+    return k;
   }
 };
 
@@ -240,7 +255,8 @@ void stream_collide_as(Lattice& lat, const Op& op, const Force& force) {
   const std::size_t grain =
       std::max<std::size_t>(1, 8192 / std::size_t(std::max(1, lat.size().nx)));
   parallel_for(
-      runs.size(), [&](std::size_t r) { stream_collide_run(slots, runs[r].begin, runs[r].end, op, force); },
+      runs.size(),
+      [&](std::size_t r) { stream_collide_run(slots.for_run(runs[r]), runs[r].begin, runs[r].end, op, force); },
       grain);
 }
 

@@ -80,12 +80,14 @@ TEST_CASE("fused PSM pass - one- and two-entry cells and the force sums match th
     exact.sink = &sink;
     lbm::apply_boundaries(b.lat, none);
     const lbm::StepSlots<double> slots(b.lat);
-    for (const lbm::Run& r : b.lat.runs())
+    for (const lbm::Run& r : b.lat.runs()) {
+      const lbm::StepSlots<double> k = slots.for_run(r);  // the run's bounced walls
       for (Index n = r.begin; n < r.end; ++n) {
         lbm::Cell c;
-        lbm::update_cell(slots, n, exact, none, c);
-        lbm::store_cell(slots, n, c.f);
+        lbm::update_cell(k, n, exact, none, c);
+        lbm::store_cell(k, n, c.f);
       }
+    }
   }
 
   // the scene has cells of every kind

@@ -8,5 +8,6 @@ softsand_add_test_exe(test_lbm
   test_flux.cpp
   test_collision_table.cpp
   test_single.cpp
+  test_kernel_bounce_back.cpp
 )
 target_link_libraries(test_lbm PRIVATE softsand_lbm softsand_studies)
