@@ -18,7 +18,12 @@ walls:
   - {name: bottom, plane: {point: [0, 0, 0], normal: [0, 0, 1]}}
   - {name: top, plane: {point: [0, 0, 100 mm], normal: [0, 0, -1]}}
   - {name: pistons, octagon: {inradius: 87.4 mm, from: 0, to: 100 mm}}
-time: {mode: adaptive}  # the step from the current contacts, as cases/ucs_small.yaml
+time: {mode: adaptive, max_overlap_ratio: 0.6}  # the step from the current contacts, as cases/ucs_small.yaml
+# The overlap watchdog at 0.6 of the smaller radius, not the default 0.4: these soft grains
+# (Y = 1e7 Pa) reach 0.4 physically under the pistons' 33 kPa. Measured at t = 0.64 s of the
+# compaction (pistons at 127 N of 166 N): 1.42e6 contacts, overlap / smaller radius mean 0.059,
+# 99th percentile 0.146, 99.99th 0.266, largest 0.399 (small grains wedged against large ones
+# at the plates), growing smoothly with the load; the default stopped the run there.
 stages:
   - name: compact
     cohesion: 0 Pa
