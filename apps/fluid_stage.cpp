@@ -56,8 +56,8 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
   plan.subcycling = coupling::plan_subcycling(in);
 
   const lbm::LatticeSize size{spec.cells[0], spec.cells[1], spec.cells[2]};
-  // Memory during the coupled steps (heleshaw_paper, 2 threads: 573 MiB estimated with a
-  // checkpoint against a measured peak RSS of 633 MiB in a 102-step restart):
+  // Memory during the coupled steps (heleshaw_paper, 1 thread: 447.8 MiB estimated with a
+  // checkpoint against a measured peak RSS of 489.7 MiB in a 102-step restart, 2026-12-25):
   //  * the lattice (populations, flags, link lists);
   //  * the coupling's count and first slot per padded cell, and its (cell, grain) entries
   //    with their kernel slots: about the cells of a sphere one cell larger than the grain,
@@ -79,10 +79,13 @@ FluidPlan plan_fluid(const FluidSpec& spec, double dem_dt, double min_diameter, 
     for (const lbm::Face f : b.faces) bounced[std::size_t(f)] = b.kind == lbm::BoundaryKind::no_slip;
   const double lattice_bytes = double(lbm::memory_estimate(size, spec.precision, bounced));
   plan.memory_bytes = std::size_t(lattice_bytes + tables + process_bytes);
-  // A checkpoint writes the populations from the lattice in slabs (core/checkpoint.cpp); it
-  // adds the solid fraction (a double a cell) and two slabs.
+  // A checkpoint writes the populations and the solid fraction in slabs (core/checkpoint.cpp,
+  // CoupledSystem::save); the solid fraction's slab is computed for whole layers: two slabs
+  // and a layer.
+  const double layer = double(size.nx) * double(size.ny);
   plan.peak_memory_bytes =
-      plan.memory_bytes + std::size_t(cells * sizeof(double) + 2.0 * double(Checkpoint::slab_values) * sizeof(double));
+      plan.memory_bytes +
+      std::size_t((2.0 * double(Checkpoint::slab_values) + std::min(cells, layer)) * sizeof(double));
 
   std::ostringstream t;
   t.precision(4);

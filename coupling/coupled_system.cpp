@@ -205,7 +205,11 @@ void CoupledSystem::save(Checkpoint& cp) const {
   cp.put_text("coupling.precision", lbm::precision_name(lat->precision()));
   cp.put_source("coupling.populations", lat->population_values(),
                 [lat](std::size_t begin, std::span<double> out) { lat->save_populations(begin, out); });
-  cp.put("coupling.solid_fraction", map_.cell_solid_fraction());
+  // The solid fraction too, a few layers a slab (the same bits as the whole; a whole copy
+  // was 16 MiB of heleshaw_paper's peak memory).
+  const ParticleMap* map = &map_;
+  cp.put_source("coupling.solid_fraction", std::size_t(lat->size().cells()),
+                [map](std::size_t begin, std::span<double> out) { map->cell_solid_fraction(begin, out); });
   cp.put_scalar_int("coupling.steps", steps_);
   cp.put_scalar_int("coupling.lbm_steps", solver_->steps_done());
   cp.put("coupling.mapped_positions", flat(map_.mapped_positions()));

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "core/error.hpp"
 #include <Eigen/Geometry>
@@ -13,6 +14,14 @@
 namespace softsand::coupling {
 
 namespace {
+constexpr int max_count = std::numeric_limits<std::uint8_t>::max();  // entries a cell (count_)
+
+[[noreturn]] void too_many_grains_in_a_cell() {
+  throw InputError("coupling: more than 255 grains cover one lattice cell: the grains are far smaller than "
+                   "the lattice spacing, which the partially saturated cells cannot resolve (use a smaller "
+                   "fluid dx, or no fluid for grains this small)");
+}
+
 // A remap of more than this share of the particles rebuilds every cell (a counting sort,
 // cheaper than sorting the cells of so many covers); both give the same tables.
 constexpr std::size_t full_rebuild_divisor = 4;
@@ -75,22 +84,16 @@ void ParticleMap::map_particle(const Vec3& x, double radius, std::vector<Entry>&
       std::array<std::int8_t, 3> image{0, 0, 0};
       for (int a = 0; a < 3; ++a) {
         const long unwrapped = std::lround(r[a] + pc[a] - 0.5);
-        image[std::size_t(a)] = std::int8_t((unwrapped - c.ijk[std::size_t(a)]) / grid_.n[std::size_t(a)]);
+        const long periods = (unwrapped - c.ijk[std::size_t(a)]) / grid_.n[std::size_t(a)];
+        // The kernel's slots keep one image a cell in 2 bits an axis (psm_pack_image).
+        if (periods < -1 || periods > 1)
+          throw InputError("coupling: a grain's cover reaches beyond the next periodic image (the grain is "
+                           "larger than the periodic fluid box along axis " + std::string(1, "xyz"[a]) +
+                           "): make the box at least a grain diameter wide");
+        image[std::size_t(a)] = std::int8_t(periods);
       }
       out.push_back({std::int32_t(lat_.index(c.ijk[0], c.ijk[1], c.ijk[2])), -1, c.eps, image});
     }
-}
-
-std::array<double, 3> ParticleMap::offset(const Entry& e, std::int32_t particle) const {
-  // As map_particle and sphere_cover: p in cells, r = (unwrapped i) + 0.5 - p.
-  const Vec3 p = (x_mapped_[std::size_t(particle)] - opt_.origin) / opt_.dx;
-  const std::array<int, 3> c = lat_.coords(e.cell);
-  std::array<double, 3> r;
-  for (int a = 0; a < 3; ++a) {
-    const int i = c[std::size_t(a)] + int(e.image[std::size_t(a)]) * grid_.n[std::size_t(a)];
-    r[std::size_t(a)] = i + 0.5 - p[a];
-  }
-  return r;
 }
 
 Index ParticleMap::update(const dem::ParticleStore& p, double tau) {
@@ -179,8 +182,9 @@ void ParticleMap::clear_tables() {
   // The sentinels of the dense kernel: no entry, three or more entries (psm_collision.hpp).
   block_.assign(2, no_entry);
   free_blocks_.clear();
-  for (auto* v : {&s_b_, &s_rx_, &s_ry_, &s_rz_}) v->assign(2, 0.0);
+  s_b_.assign(2, 0.0);
   s_particle_.assign(2, 0);  // the resting particle, set by tables()
+  s_image_.assign(2, psm_no_image);
   s_b_[std::size_t(psm_no_entry_slot)] = psm_no_entry_b;
   s_b_[std::size_t(psm_shared_slot)] = psm_shared_b;
   entry_count_ = shared_count_ = 0;
@@ -194,8 +198,11 @@ void ParticleMap::build_tables(double tau) {
   entry_count_ = 0;
   for (const std::vector<Entry>& es : entries_) {
     entry_count_ += es.size();
-    for (const Entry& e : es)
-      if (count_[std::size_t(e.cell)]++ == 0) cells.push_back(e.cell);
+    for (const Entry& e : es) {
+      std::uint8_t& m = count_[std::size_t(e.cell)];
+      if (m == max_count) too_many_grains_in_a_cell();
+      if (m++ == 0) cells.push_back(e.cell);
+    }
   }
   // Blocks in cell order: the dense kernel gathers the slots of consecutive cells, which
   // then lie close together (in the order the entries reach them they would be scattered).
@@ -288,8 +295,9 @@ void ParticleMap::update_cells(const std::vector<std::int32_t>& moved, std::vect
       refs.push_back(a->ref);
     }
     while (u < kept.size()) refs.push_back(kept[u++]);
+    if (refs.size() > std::size_t(max_count)) too_many_grains_in_a_cell();
     const std::int32_t m = std::int32_t(refs.size());
-    count_[ci] = m;
+    count_[ci] = std::uint8_t(m);
     if (m > 0) {
       first_[ci] = allocate_block(m);
       std::copy(refs.begin(), refs.end(), block_.begin() + first_[ci]);
@@ -314,10 +322,7 @@ void ParticleMap::set_cell(Index c) {
     en.slot = std::int32_t(slot);
     s_b_[k] = b * en.eps / sum;
     s_particle_[k] = r.particle;
-    const std::array<double, 3> off = offset(en, r.particle);
-    s_rx_[k] = off[0];
-    s_ry_[k] = off[1];
-    s_rz_[k] = off[2];
+    s_image_[k] = psm_pack_image(en.image[0], en.image[1], en.image[2]);
   }
 }
 
@@ -340,12 +345,12 @@ void ParticleMap::resize_slots(std::size_t slots, bool growing) {
   // Reserve exactly, or with a quarter to spare when the slots grow one block at a time (a
   // vector's own doubling would waste up to half of arrays this large).
   const std::size_t reserve = growing ? slots + slots / 4 : slots;
-  for (auto* v : {&s_b_, &s_rx_, &s_ry_, &s_rz_}) {
-    if (slots > v->capacity()) v->reserve(reserve);
-    v->resize(slots, 0.0);
-  }
+  if (slots > s_b_.capacity()) s_b_.reserve(reserve);
+  s_b_.resize(slots, 0.0);
   if (slots > s_particle_.capacity()) s_particle_.reserve(reserve);
   s_particle_.resize(slots, 0);
+  if (slots > s_image_.capacity()) s_image_.reserve(reserve);
+  s_image_.resize(slots, psm_no_image);
   if (slots > block_.capacity()) block_.reserve(growing ? slots + slots / 4 : slots);
 }
 
@@ -359,8 +364,14 @@ void ParticleMap::release_block(std::int32_t first, std::int32_t size) {
 void ParticleMap::set_solid_velocities(const dem::ParticleStore& p, double dt) {
   const double s = dt / opt_.dx;
   const std::size_t n = p.size();
-  for (auto* v : {&p_vx_, &p_vy_, &p_vz_, &p_wx_, &p_wy_, &p_wz_}) v->assign(n + 1, 0.0);  // [n]: at rest
+  for (auto* v : {&p_cx_, &p_cy_, &p_cz_, &p_vx_, &p_vy_, &p_vz_, &p_wx_, &p_wy_, &p_wz_})
+    v->assign(n + 1, 0.0);  // [n]: at rest
   for (std::size_t i = 0; i < n; ++i) {
+    // The centre as map_particle computes it (slot_offset: the cover's r, the same bits).
+    const Vec3 c = (x_mapped_[i] - opt_.origin) / opt_.dx;
+    p_cx_[i] = c.x();
+    p_cy_[i] = c.y();
+    p_cz_[i] = c.z();
     const Vec3 v = p.v[i] * s, w = p.omega[i] * dt;
     p_vx_[i] = v.x();
     p_vy_[i] = v.y();
@@ -391,9 +402,26 @@ void ParticleMap::sum_forces(double force_scale, std::vector<Vec3>& force, std::
 }
 
 PsmTables ParticleMap::view() const {
-  return {first_.data(), count_.data(), s_b_.data(),  s_particle_.data(), s_rx_.data(),
-          s_ry_.data(),  s_rz_.data(),  p_vx_.data(), p_vy_.data(),       p_vz_.data(),
-          p_wx_.data(),  p_wy_.data(),  p_wz_.data(), entries_.size()};
+  const auto& s = lat_.size();
+  const Index row = lat_.index(0, 1, 0) - lat_.index(0, 0, 0), plane = lat_.index(0, 0, 1) - lat_.index(0, 0, 0);
+  return {.first = first_.data(),
+          .count = count_.data(),
+          .b = s_b_.data(),
+          .particle = s_particle_.data(),
+          .image = s_image_.data(),
+          .cx = p_cx_.data(),
+          .cy = p_cy_.data(),
+          .cz = p_cz_.data(),
+          .vx = p_vx_.data(),
+          .vy = p_vy_.data(),
+          .vz = p_vz_.data(),
+          .wx = p_wx_.data(),
+          .wy = p_wy_.data(),
+          .wz = p_wz_.data(),
+          .particles = entries_.size(),
+          .cells = {s.nx, s.ny, s.nz},
+          .row = row,
+          .plane = plane};
 }
 
 PsmTables ParticleMap::tables() {
@@ -421,6 +449,16 @@ std::vector<double> ParticleMap::cell_solid_fraction(int k0, int k1) const {
     }
   for (double& v : out) v = std::min(1.0, v);
   return out;
+}
+
+void ParticleMap::cell_solid_fraction(std::size_t begin, std::span<double> out) const {
+  if (out.empty()) return;
+  const std::size_t layer = std::size_t(lat_.size().nx) * std::size_t(lat_.size().ny);
+  const int k0 = int(begin / layer), k1 = int((begin + out.size() + layer - 1) / layer);
+  const std::vector<double> eps = cell_solid_fraction(k0, k1);
+  if (begin + out.size() > std::size_t(k0) * layer + eps.size())
+    throw std::out_of_range("coupling: solid-fraction values beyond the lattice");
+  std::copy_n(eps.begin() + std::ptrdiff_t(begin - std::size_t(k0) * layer), out.size(), out.begin());
 }
 
 ParticleMap::Coverage ParticleMap::coverage(Index n) const {
@@ -455,8 +493,10 @@ std::vector<ParticleMap::CellView> ParticleMap::kernel_view() const {
     for (std::int32_t e = 0; e < m; ++e) {
       const EntryRef r = block_[std::size_t(first_[ci] + e)];
       const std::int32_t slot = std::int32_t(entry(r).slot);
-      double ux, uy, uz;
-      solid_velocity(t, slot, ux, uy, uz);
+      const std::array<int, 3> at = psm_cell_coords(t, c);
+      double off[3], ux, uy, uz;
+      slot_offset(t, slot, at[0], at[1], at[2], off);
+      solid_velocity(t, slot, off, ux, uy, uz);
       v.particles.push_back(r.particle);
       v.b.push_back(s_b_[std::size_t(slot)]);
       v.usx.push_back(ux);

@@ -16,11 +16,13 @@
 // the same values, is done when most particles were remapped, the particles changed or tau
 // changed). Values depend only on the entries, never on where they are stored, so the
 // incremental tables, a full rebuild and a restart give the kernel the same bits.
-// The kernel's data (B, the particle and the offset r) live in one slot per entry, compact
+// The kernel's data (B, the particle and the periodic image of the cell, from which the
+// kernel computes the offset r) live in one slot per entry, compact
 // (not one per lattice cell): each covered cell owns the block of slots [first, first + count) of its
 // entries, in particle order (slots 0 and 1 are the dense kernel's sentinels, psm_collision.hpp).
 // Blocks freed by an update are reused by size (deterministic: the update runs serially in
-// cell order). Per padded cell only the count and the first slot are kept.
+// cell order). Per padded cell only the count (one byte: at most 255 grains a cell) and the
+// first slot are kept.
 // Cells that are not fluid in the lattice (walls, inlets, plates) get no entry: the fluid
 // there is not simulated. Overlapping (cemented) grains: eps = min(1, sum_s eps_s) and each
 // particle keeps the share B_s = B(eps, tau) eps_s / sum_s eps_s for its force; the sum is
@@ -33,6 +35,7 @@
 // the same bits for any thread count.
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/types.hpp"
@@ -57,10 +60,11 @@ struct MapOptions {
 class ParticleMap {
  public:
   // Bytes per padded lattice cell (count, first slot), and per (cell, particle) entry (the
-  // particle-major entry, its slot's B and offset, particle and back reference), for
+  // particle-major entry, its slot's B, particle, image byte and back reference), for
   // `softsand check`'s memory figure.
-  static constexpr std::size_t bytes_per_padded_cell = 2 * sizeof(std::int32_t);
-  static constexpr std::size_t bytes_per_entry = 3 * sizeof(double) + 4 * sizeof(double) + 3 * sizeof(std::int32_t);
+  static constexpr std::size_t bytes_per_padded_cell = sizeof(std::uint8_t) + sizeof(std::int32_t);
+  static constexpr std::size_t bytes_per_entry =
+      3 * sizeof(double) + sizeof(double) + 3 * sizeof(std::int32_t) + sizeof(std::uint8_t);
 
   ParticleMap(const lbm::Lattice& lattice, MapOptions options);
 
@@ -70,8 +74,9 @@ class ParticleMap {
   // Forgets the mapped positions: the next update remaps everything.
   void invalidate() { ids_.clear(); }
   // The particles' velocities and angular velocities in lattice units (v dt/dx, omega dt),
-  // from which the kernel computes u_s = v + omega x r at each entry's cell centre.
-  // dt: LBM time step (SI). Needed before tables() after every update.
+  // and the centres they were mapped at (cells), from which the kernel computes
+  // u_s = v + omega x r at each entry's cell centre. dt: LBM time step (SI). Needed before
+  // tables() after every update.
   void set_solid_velocities(const dem::ParticleStore& p, double dt);
   // Hydrodynamic force and torque on each particle (SI) from the last kernel pass (the
   // blocks' partials added in block order); force_scale = rho dx^4 / dt^2 (N per lattice
@@ -94,6 +99,9 @@ class ParticleMap {
   std::vector<double> cell_solid_fraction() const { return cell_solid_fraction(0, lat_.size().nz); }
   // The same over the layers [k0, k1) only (the same bits as those layers of the whole).
   std::vector<double> cell_solid_fraction(int k0, int k1) const;
+  // Values [begin, begin + out.size()) of the whole, from the layers they lie in (a
+  // checkpoint's slabs: never the whole array in memory).
+  void cell_solid_fraction(std::size_t begin, std::span<double> out) const;
   // What covers padded cell n: the grains with an entry there and their capped solid
   // fraction (a scan of all entries: for reports, not for loops).
   struct Coverage {
@@ -121,10 +129,11 @@ class ParticleMap {
 
  private:
   // One (cell, particle) entry, particle-major. The offset of the cell centre from the
-  // particle centre is not kept here: set_cell recomputes it from the mapped position (the
-  // same operations as sphere_cover, so the same bits), which halves the entry (48 -> 24
-  // bytes; 28 MiB of heleshaw_paper's tables). image: the periodic shift of the cell the
-  // cover reached, in periods per axis (unwrapped = wrapped + image n; 0 on closed axes).
+  // particle centre is kept nowhere: the kernel computes it from the cell, the image and the
+  // mapped centre (slot_offset: the operations of sphere_cover, so the same bits), which
+  // saved 24 bytes here and 24 in the slot (56 MiB of heleshaw_paper's tables). image: the
+  // periodic shift of the cell the cover reached, in periods per axis (unwrapped = wrapped +
+  // image n; 0 on closed axes).
   struct Entry {
     std::int32_t cell;  // padded index
     std::int32_t slot;  // kernel slot (see above)
@@ -139,9 +148,6 @@ class ParticleMap {
 
   PsmTables view() const;  // tables() without the sentinels' particle set
   void map_particle(const Vec3& x, double radius, std::vector<Entry>& out) const;
-  // Cell centre - particle centre of entry e of `particle` (cells, unwrapped), from the
-  // position it was mapped at.
-  std::array<double, 3> offset(const Entry& e, std::int32_t particle) const;
   void clear_tables();
   void build_tables(double tau);  // every cell from the particle-major entries
   // Recomputes the cells covered by the particles `moved` (ascending) before (`old_cells`)
@@ -170,7 +176,7 @@ class ParticleMap {
   std::size_t entry_count_ = 0, shared_count_ = 0;
   Index full_rebuilds_ = 0;
   // cell-major, per padded cell
-  std::vector<std::int32_t> count_;  // entries (0: none)
+  std::vector<std::uint8_t> count_;  // entries (0: none)
   std::vector<std::int32_t> first_;  // one or more: the block of slots [first, first + count)
   // per slot: the entry it belongs to (back reference; no_entry for the sentinels and free
   // slots), and the free blocks by size
@@ -178,10 +184,12 @@ class ParticleMap {
   std::vector<std::vector<std::int32_t>> free_blocks_;
   // kernel slots, [0, block_.size())
   Index padded_ = 0;
-  std::vector<double> s_b_, s_rx_, s_ry_, s_rz_;
+  std::vector<double> s_b_;
   std::vector<std::int32_t> s_particle_;
-  // per particle and one at rest (the sentinels'): lattice velocity and angular velocity
-  std::vector<double> p_vx_, p_vy_, p_vz_, p_wx_, p_wy_, p_wz_;
+  std::vector<std::uint8_t> s_image_;  // psm_pack_image
+  // per particle and one at rest (the sentinels'): mapped centre (cells), lattice velocity
+  // and angular velocity
+  std::vector<double> p_cx_, p_cy_, p_cz_, p_vx_, p_vy_, p_vz_, p_wx_, p_wy_, p_wz_;
   // the last kernel pass's force partials, one per block of runs
   std::vector<PsmPartials> partials_;
 };

@@ -68,21 +68,24 @@ namespace softsand::coupling {
 
 // What the kernel reads, per padded cell, per slot (one per cell-major entry) and per
 // particle (all arrays owned by ParticleMap). The solid velocity of a slot is computed in
-// the kernel from its particle and offset (solid_velocity), not read from a per-slot
-// table: the particle arrays are small (they stay in cache) and no separate sweep over the
-// entries writes them. Slots 0 and 1 are sentinels for the dense kernel: B = -1 (no entry)
-// and B = -2 (three or more entries: the exact per-entry code, Psm<Op>), both of the
-// resting particle `particles` with r = 0 (u_s = 0); they are never written.
+// the kernel from its particle and the offset of its cell (solid_velocity, slot_offset),
+// not read from a per-slot table: the particle arrays are small (they stay in cache), no
+// separate sweep over the entries writes them, and the offset costs one byte a slot (its
+// periodic image) instead of three doubles. Slots 0 and 1 are sentinels for the dense
+// kernel: B = -1 (no entry) and B = -2 (three or more entries: the exact per-entry code,
+// Psm<Op>), both of the resting particle `particles` (u_s = 0); they are never written.
 struct PsmTables {
   const std::int32_t* first = nullptr;     // per padded cell: the slot of its first entry
-  const std::int32_t* count = nullptr;     // per padded cell: its number of entries
+  const std::uint8_t* count = nullptr;     // per padded cell: its number of entries (<= 255)
   const double* b = nullptr;               // per slot: B_s
   const std::int32_t* particle = nullptr;  // per slot: its particle
-  const double* rx = nullptr;              // per slot: cell centre - particle centre (cells)
-  const double* ry = nullptr;
-  const double* rz = nullptr;
-  // per particle, [0, particles]: velocity and angular velocity in lattice units (v dt/dx,
+  const std::uint8_t* image = nullptr;     // per slot: its cell's periodic image (psm_pack_image)
+  // per particle, [0, particles]: the centre it was mapped at, in cells from the lattice
+  // corner (p = (x - origin) / dx); velocity and angular velocity in lattice units (v dt/dx,
   // omega dt); index `particles` is the resting one of the sentinels
+  const double* cx = nullptr;
+  const double* cy = nullptr;
+  const double* cz = nullptr;
   const double* vx = nullptr;
   const double* vy = nullptr;
   const double* vz = nullptr;
@@ -90,6 +93,8 @@ struct PsmTables {
   const double* wy = nullptr;
   const double* wz = nullptr;
   std::size_t particles = 0;
+  std::array<int, 3> cells{};  // interior lattice size: one period along a periodic axis
+  Index row = 1, plane = 1;    // padded strides along y and z (psm_cell_coords)
 };
 inline constexpr std::int32_t psm_no_entry_slot = 0, psm_shared_slot = 1;
 // The sentinels' B values, and the threshold between them that the kernel tests (halfway, so
@@ -101,12 +106,35 @@ inline constexpr double psm_no_entry_b = -1.0, psm_shared_b = -2.0, psm_shared_b
 // coupling relaxes them; psm_interior_off as the threshold keeps the policy everywhere.
 inline constexpr double psm_interior_b = 1.0 - 1e-12, psm_interior_off = 2.0;
 
+// A slot's periodic image in one byte, 2 bits an axis (image + 1: -1, 0 or 1 periods; a
+// cover never reaches further, ParticleMap refuses grains larger than a periodic box).
+constexpr std::uint8_t psm_pack_image(int ix, int iy, int iz) {
+  return std::uint8_t((ix + 1) | ((iy + 1) << 2) | ((iz + 1) << 4));
+}
+inline constexpr std::uint8_t psm_no_image = psm_pack_image(0, 0, 0);
+
+// Interior coordinates of padded cell n (the lattice's index(), inverted).
+[[gnu::always_inline]] inline std::array<int, 3> psm_cell_coords(const PsmTables& t, Index n) {
+  return {int(n % t.row) - 1, int((n % t.plane) / t.row) - 1, int(n / t.plane) - 1};
+}
+
+// r = cell centre - particle centre of slot s at interior cell (i, j, k), in cells: the
+// unwrapped cell (i + image n) + 1/2 - p, the operations of sphere_cover (the same bits).
+[[gnu::always_inline]] inline void slot_offset(const PsmTables& t, std::int32_t s, int i, int j, int k,
+                                               double (&r)[3]) {
+  const std::size_t p = std::size_t(t.particle[s]);
+  const int im = t.image[s];
+  r[0] = double(i + ((im & 3) - 1) * t.cells[0]) + 0.5 - t.cx[p];
+  r[1] = double(j + (((im >> 2) & 3) - 1) * t.cells[1]) + 0.5 - t.cy[p];
+  r[2] = double(k + (((im >> 4) & 3) - 1) * t.cells[2]) + 0.5 - t.cz[p];
+}
+
 // u_s = v + omega x r of slot s (lattice units), each cross-product component one fused
 // a_i b_j - round(a_j b_i): the same bits in the vectorised and the scalar code.
-[[gnu::always_inline]] inline void solid_velocity(const PsmTables& t, std::int32_t s, double& ux, double& uy,
-                                                  double& uz) {
+[[gnu::always_inline]] inline void solid_velocity(const PsmTables& t, std::int32_t s, const double (&r)[3],
+                                                  double& ux, double& uy, double& uz) {
   const std::size_t p = std::size_t(t.particle[s]);
-  const double rx = t.rx[s], ry = t.ry[s], rz = t.rz[s];
+  const double rx = r[0], ry = r[1], rz = r[2];
   const double wx = t.wx[p], wy = t.wy[p], wz = t.wz[p];
   ux = t.vx[p] + std::fma(wy, rz, -(wz * ry));
   uy = t.vy[p] + std::fma(wz, rx, -(wx * rz));
@@ -136,10 +164,11 @@ class PsmForceSink {
   ~PsmForceSink() {
     for (const std::int32_t p : out_.particle) row_[std::size_t(p)] = -1;
   }
-  // Force f on the particle of slot s from its cell, torque r x f, added to a (fx fy fz tx
-  // ty tz).
-  [[gnu::always_inline]] void accumulate(std::int32_t s, double fx, double fy, double fz, double (&a)[6]) const {
-    const double x = t_.rx[s], y = t_.ry[s], z = t_.rz[s];
+  // Force f on a particle from a cell at offset r (slot_offset), torque r x f, added to a
+  // (fx fy fz tx ty tz).
+  [[gnu::always_inline]] static void accumulate(const double (&r)[3], double fx, double fy, double fz,
+                                                double (&a)[6]) {
+    const double x = r[0], y = r[1], z = r[2];
     a[0] += fx;
     a[1] += fy;
     a[2] += fz;
@@ -147,10 +176,10 @@ class PsmForceSink {
     a[4] += std::fma(z, fx, -(x * fz));
     a[5] += std::fma(x, fy, -(y * fx));
   }
-  // The same, straight into the particle's row.
-  void add(std::int32_t s, double fx, double fy, double fz) {
+  // The same for slot s, straight into its particle's row.
+  void add(std::int32_t s, const double (&r)[3], double fx, double fy, double fz) {
     double a[6] = {0, 0, 0, 0, 0, 0};
-    accumulate(s, fx, fy, fz, a);
+    accumulate(r, fx, fy, fz, a);
     add_sum(t_.particle[s], a);
   }
   // Adds a sum of entries of particle p to its row.
@@ -181,6 +210,8 @@ struct PsmLanes {
   // u_s = 0 in the others)
   double b[width], usx[width], usy[width], usz[width], fx[width], fy[width], fz[width];
   double b2[width], us2x[width], us2y[width], us2z[width], f2x[width], f2y[width], f2z[width];
+  // the entries' offsets (slot_offset), for the torques of the scatter
+  double rx[width], ry[width], rz[width], r2x[width], r2y[width], r2z[width];
 };
 
 // p += c_i om, with the zero components skipped at compile time (0 * om would not fold
@@ -283,7 +314,7 @@ struct Psm {
   template <bool Forced>
   [[gnu::always_inline]] void collide(lbm::Cell& c) const {
     using namespace softsand::lbm;
-    const std::int32_t b = t.first[c.n], e = b + t.count[c.n];
+    const std::int32_t b = t.first[c.n], e = b + std::int32_t(t.count[c.n]);
     if (t.count[c.n] == 0) {
       base.template collide<Forced>(c);
       return;
@@ -295,10 +326,11 @@ struct Psm {
   // fully covered cell's Omega^s if full) and hands minus the momentum it gives the fluid to
   // the sink as the entry's force.
   [[gnu::always_inline]] void solid_part(lbm::Cell& c, const double (&f0)[lbm::Q], const EquilibriumParts& fl,
-                                          std::int32_t k, bool full) const {
+                                          std::int32_t k, const std::array<int, 3>& at, bool full) const {
     using namespace softsand::lbm;
-    double usx, usy, usz, om_s[Q];
-    solid_velocity(t, k, usx, usy, usz);
+    double r[3], usx, usy, usz, om_s[Q];
+    slot_offset(t, k, at[0], at[1], at[2], r);
+    solid_velocity(t, k, r, usx, usy, usz);
     EquilibriumParts so;
     equilibrium_parts(c.rho, usx, usy, usz, so);
     solid_omegas(solid, interior, full, f0, fl, so, om_s);
@@ -310,7 +342,7 @@ struct Psm {
       c.f[i] += om;
       add_momentum<i>(om, px, py, pz);
     });
-    sink->add(k, -px, -py, -pz);
+    sink->add(k, r, -px, -py, -pz);
   }
 
   template <bool Forced>
@@ -328,7 +360,8 @@ struct Psm {
       static_for<Q>([&](auto I) { c.f[I] = f0[I] + wf * (c.f[I] - f0[I]); });
     }
     const bool full = btot >= interior_from;
-    for (std::int32_t k = b; k < e; ++k) solid_part(c, f0, fl, k, full);
+    const std::array<int, 3> at = psm_cell_coords(t, c.n);
+    for (std::int32_t k = b; k < e; ++k) solid_part(c, f0, fl, k, at, full);
   }
 };
 
@@ -351,8 +384,8 @@ template <class S, class Op, class Solid, class Force>
 // become calls (no vectorisation).
 template <class S, class Op, class Solid, class Force>
 [[gnu::flatten]] void psm_stream_collide_run(const lbm::StepSlots<S>& slots, Index begin, Index end,
-                                             const PsmDense<Op, Solid>& dense, const Psm<Op, Solid>& exact_op,
-                                             const Force& force, PsmForceSink& sink) {
+                                             const std::array<int, 3>& at, const PsmDense<Op, Solid>& dense,
+                                             const Psm<Op, Solid>& exact_op, const Force& force, PsmForceSink& sink) {
   using namespace softsand::lbm;
   const StepSlots<S> k = slots;  // a local copy: the pointers stay in registers
   PsmLanes lanes;
@@ -365,21 +398,51 @@ template <class S, class Op, class Solid, class Force>
   // Which variant a block of cells needs: the base operator alone where no cell has an
   // entry (open fluid), the two-entry one where a cell has two.
   enum class Kind { fluid, one, pairs };
-  const auto gather = [&](Index n, int len) {
+  // at: the interior coordinates of cell `begin`; cell n of the run is at[0] + (n - begin).
+  // First the lanes' slots (the second entry's, or the no-entry sentinel), then B, r and u_s
+  // of all lanes in loops of their own, which vectorise (gathers by slot and particle; in
+  // scalar code the offsets cost 15% of the kernel in perf).
+  const auto lanes_of = [&](const std::int32_t (&slot)[PsmLanes::width], int i0, int len, double (&b)[PsmLanes::width],
+                            double (&rx)[PsmLanes::width], double (&ry)[PsmLanes::width],
+                            double (&rz)[PsmLanes::width], double (&ux)[PsmLanes::width],
+                            double (&uy)[PsmLanes::width], double (&uz)[PsmLanes::width]) {
+#pragma GCC ivdep
+    for (int l = 0; l < len; ++l) {
+      double r[3];
+      slot_offset(t, slot[l], i0 + l, at[1], at[2], r);
+      b[l] = t.b[slot[l]];
+      rx[l] = r[0];
+      ry[l] = r[1];
+      rz[l] = r[2];
+      solid_velocity(t, slot[l], r, ux[l], uy[l], uz[l]);
+    }
+  };
+  // A whole block of open fluid needs only its B (the no-entry sentinel's, which the exact-code
+  // test reads); a run's last, partial block always has every lane set (its cells go through
+  // the one-entry variant).
+  const auto gather = [&](Index n, int len, bool whole_block) {
     bool pairs = false, empty = true;
+    std::int32_t first[PsmLanes::width], second[PsmLanes::width];
     for (int l = 0; l < len; ++l) {
       const std::int32_t m = t.count[n + l];
-      const std::int32_t s = dense.slot(n + l);
-      lanes.b[l] = t.b[s];
-      solid_velocity(t, s, lanes.usx[l], lanes.usy[l], lanes.usz[l]);
+      first[l] = dense.slot(n + l);
+      second[l] = m == 2 ? first[l] + 1 : psm_no_entry_slot;
       empty = empty && m == 0;
-      if (m == 2) {
-        lanes.b2[l] = t.b[s + 1];
-        solid_velocity(t, s + 1, lanes.us2x[l], lanes.us2y[l], lanes.us2z[l]);
-        pairs = true;
-      } else {
-        lanes.b2[l] = lanes.us2x[l] = lanes.us2y[l] = lanes.us2z[l] = 0;
-      }
+      pairs = pairs || m == 2;
+    }
+    if (empty && whole_block) {
+      for (int l = 0; l < len; ++l) lanes.b[l] = psm_no_entry_b;
+      return Kind::fluid;
+    }
+    const int i0 = at[0] + int(n - begin);
+    lanes_of(first, i0, len, lanes.b, lanes.rx, lanes.ry, lanes.rz, lanes.usx, lanes.usy, lanes.usz);
+    if (pairs) {
+      // The sentinel's u_s is +0 (a particle at rest): the value of a lane without a second entry.
+      lanes_of(second, i0, len, lanes.b2, lanes.r2x, lanes.r2y, lanes.r2z, lanes.us2x, lanes.us2y, lanes.us2z);
+      for (int l = 0; l < len; ++l)
+        if (second[l] == psm_no_entry_slot) lanes.b2[l] = 0;
+    } else {
+      for (int l = 0; l < len; ++l) lanes.b2[l] = lanes.us2x[l] = lanes.us2y[l] = lanes.us2z[l] = 0;
     }
     return empty ? Kind::fluid : pairs ? Kind::pairs : Kind::one;
   };
@@ -395,19 +458,21 @@ template <class S, class Op, class Solid, class Force>
     for (double& v : chord_sum) v = 0;
     chord = -1;
   };
-  const auto put = [&](std::int32_t s, double fx, double fy, double fz) {
+  const auto put = [&](std::int32_t s, double rx, double ry, double rz, double fx, double fy, double fz) {
     const std::int32_t p = t.particle[s];
     if (p != chord) {
       flush();
       chord = p;
     }
-    sink.accumulate(s, fx, fy, fz, chord_sum);
+    PsmForceSink::accumulate({rx, ry, rz}, fx, fy, fz, chord_sum);
   };
   const auto scatter = [&](Index n, int len) {
     for (int l = 0; l < len; ++l) {
       const std::int32_t m = t.count[n + l];
-      if (m == 1 || m == 2) put(t.first[n + l], lanes.fx[l], lanes.fy[l], lanes.fz[l]);
-      if (m == 2) put(t.first[n + l] + 1, lanes.f2x[l], lanes.f2y[l], lanes.f2z[l]);
+      if (m == 1 || m == 2)
+        put(t.first[n + l], lanes.rx[l], lanes.ry[l], lanes.rz[l], lanes.fx[l], lanes.fy[l], lanes.fz[l]);
+      if (m == 2)
+        put(t.first[n + l] + 1, lanes.r2x[l], lanes.r2y[l], lanes.r2z[l], lanes.f2x[l], lanes.f2y[l], lanes.f2z[l]);
     }
   };
   // The dense kernel over the 8 cells of a full block into out.
@@ -438,7 +503,7 @@ template <class S, class Op, class Solid, class Force>
   };
   Index n = begin;
   for (; n + PsmLanes::width <= end; n += PsmLanes::width) {
-    const Kind kind = gather(n, PsmLanes::width);
+    const Kind kind = gather(n, PsmLanes::width, true);
     double out[Q][PsmLanes::width];
     one.lane0 = two.lane0 = n;
     switch (kind) {
@@ -460,7 +525,7 @@ template <class S, class Op, class Solid, class Force>
   }
   if (n < end) {
     const int len = int(end - n);
-    const Kind kind = gather(n, len);
+    const Kind kind = gather(n, len, false);
     one.lane0 = two.lane0 = n;
     for (int l = 0; l < len; ++l) {
       Cell c;
@@ -500,7 +565,8 @@ void psm_stream_collide(lbm::Lattice& lat, const PsmDense<Op, Solid>& op, const 
           PsmForceSink sink(op.t, partials[b], row);
           const std::size_t r_end = std::min(runs.size(), (b + 1) * per_block);
           for (std::size_t r = b * per_block; r < r_end; ++r)
-            psm_stream_collide_run(slots.for_run(runs[r]), runs[r].begin, runs[r].end, op, exact, force, sink);
+            psm_stream_collide_run(slots.for_run(runs[r]), runs[r].begin, runs[r].end, lat.coords(runs[r].begin), op,
+                                   exact, force, sink);
         },
         1);
   });

@@ -9,6 +9,7 @@ TEST_SUITE_BEGIN("unit");
 #include <map>
 #include <numeric>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <tbb/global_control.h>
 #include <unistd.h>
@@ -105,9 +106,10 @@ TEST_CASE("particle map - updating the cells of moved grains gives the tables of
 }
 
 TEST_CASE("particle map - each entry's offset is the one its cover computed, across the periodic edges") {
-  // The map recomputes the offsets r (cell centre - grain centre, unwrapped) from the mapped
-  // position; the kernel's u_s = omega x r must use exactly the cover's r. With v = 0 and a
-  // unit spin about z, u_s = (-r_y, r_x, 0); about x, u_s = (0, -r_z, r_y): the bits of r.
+  // The kernel computes the offsets r (cell centre - grain centre, unwrapped) from the cell,
+  // its periodic image and the mapped centre (slot_offset); its u_s = omega x r must use
+  // exactly the cover's r. With v = 0 and a unit spin about z, u_s = (-r_y, r_x, 0); about x,
+  // u_s = (0, -r_z, r_y): the bits of r.
   Scene s;
   s.p.x[0] = Vec3(0.4, 19.7, 8.0);  // across both periodic edges at once
   s.p.x[1] = Vec3(23.2, 5.0, 3.1);
@@ -152,6 +154,61 @@ TEST_CASE("particle map - each entry's offset is the one its cover computed, acr
       }
   }
   CHECK(compared == 2 * cover_r.size());
+}
+
+TEST_CASE("particle map - the solid fraction by slabs is the whole one's values, across layer edges") {
+  Scene s;  // 24 x 20 cells a layer
+  ParticleMap m(s.lat, options());
+  m.update(s.p, 0.8);
+  const std::vector<double> whole = m.cell_solid_fraction();
+  REQUIRE(whole.size() == 24u * 20u * 16u);
+  int nonzero = 0;
+  for (const auto& [begin, len] : std::vector<std::pair<std::size_t, std::size_t>>{
+           {0, whole.size()}, {0, 1}, {479, 2}, {1000, 3000}, {7000, 680}, {whole.size() - 1, 1}}) {
+    std::vector<double> part(len, -1.0);
+    m.cell_solid_fraction(begin, part);
+    CHECK(std::equal(part.begin(), part.end(), whole.begin() + std::ptrdiff_t(begin)));
+    nonzero += std::count_if(part.begin(), part.end(), [](double e) { return e > 0; }) > 0;
+  }
+  CHECK(nonzero >= 3);  // the slabs hold grains
+  std::vector<double> beyond(2);
+  CHECK_THROWS_AS(m.cell_solid_fraction(whole.size() - 1, beyond), std::out_of_range);
+}
+
+TEST_CASE("particle map - more than 255 grains in a cell, or a grain wider than a periodic box, is refused") {
+  // The tables keep a cell's count in one byte and a slot's periodic image in 2 bits an
+  // axis: what does not fit is an input the coupling cannot resolve, refused with why.
+  lbm::Lattice lat{{4, 4, 4}};
+  lat.finalize();
+  for (const int grains : {255, 256}) {
+    dem::ParticleStore p;
+    for (int i = 0; i < grains; ++i) p.add(i, 0, Vec3(1.5, 1.5, 1.5), 0.3, 2500);  // all in cell (1, 1, 1)
+    ParticleMap m(lat, options());
+    if (grains == 255) {
+      m.update(p, 0.8);
+      CHECK(m.entries() == 255);
+      CHECK(m.coverage(lat.index(1, 1, 1)).grains == 255);
+    } else {
+      CHECK_THROWS_WITH_AS(m.update(p, 0.8), doctest::Contains("more than 255 grains cover one lattice cell"),
+                           InputError);
+    }
+  }
+  lbm::Lattice thin{{8, 16, 16}};  // periodic in x and y
+  thin.set_face(lbm::Face::z_min, lbm::solid_flag);
+  thin.set_face(lbm::Face::z_max, lbm::solid_flag);
+  thin.finalize();
+  for (const double radius : {1.9, 11.0}) {  // reaches the next image along x; beyond it
+    dem::ParticleStore p;
+    p.add(0, 0, Vec3(0.5, 8.0, 8.0), radius, 2500);
+    ParticleMap m(thin, options());
+    if (radius < 2) {
+      m.update(p, 0.8);
+      CHECK(m.entries() > 0);
+    } else {
+      CHECK_THROWS_WITH_AS(m.update(p, 0.8), doctest::Contains("larger than the periodic fluid box along axis x"),
+                           InputError);
+    }
+  }
 }
 
 TEST_CASE("particle map - a remap distance skips grains that moved less - 0 remaps any motion") {
