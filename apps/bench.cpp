@@ -200,6 +200,7 @@ int bench_coupled(const Options& o) {
   j["seconds_per_step"] = {{"solid_fraction", r.t_solid_fraction}, {"solid_velocity", r.t_solid_velocity}, {"lbm_psm", r.t_lbm}, {"forces", r.t_forces},
                            {"dem", r.t_dem}, {"coupled", r.t_coupled}, {"pure_lbm", r.t_pure_lbm}};
   j["coupling_overhead"] = r.coupling_overhead;
+  j["seconds_per_step_median"] = {{"coupled", r.t_coupled_median}, {"pure_lbm", r.t_pure_lbm_median}};
   j["first_mapping_s"] = r.t_initial_map;  // every particle's cover and the tables, once
   j["mlups_coupled_2t"] = r.mlups_coupled_2t;
   j["mlups_pure_lbm"] = r.mlups_pure;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <vector>
 #include <tbb/info.h>
 
 #include "coupling/coupled_system.hpp"
@@ -90,21 +91,33 @@ BenchCoupledResult bench_coupled(const BenchCoupledOptions& opt) {
       double(std::count_if(eps.begin(), eps.end(), [](double e) { return e > 0; })) / double(eps.size());
   r.entries_per_particle = double(sys.map().entries()) / r.particles;
 
+  // Many short rounds, coupled and pure interleaved, and the fastest of each: on a shared
+  // machine the other tenants slow some rounds down, never speed one up, so the minimum of
+  // many short rounds is the figure that repeats (the median is reported beside it).
   double best_c = std::numeric_limits<double>::infinity(), best_p = best_c;
+  std::vector<double> rounds_c, rounds_p;
   StepTimes best_parts;
   for (int round = 0; round < opt.rounds; ++round) {
     sys.reset_times();
     t0 = Clock::now();
     for (int s = 0; s < opt.steps; ++s) sys.step();
     const double tc = since(t0) / opt.steps;
+    rounds_c.push_back(tc);
     if (tc < best_c) {
       best_c = tc;
       best_parts = sys.times();
     }
     t0 = Clock::now();
     for (int s = 0; s < opt.steps; ++s) pure.step();
-    best_p = std::min(best_p, since(t0) / opt.steps);
+    rounds_p.push_back(since(t0) / opt.steps);
+    best_p = std::min(best_p, rounds_p.back());
   }
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  r.t_coupled_median = median(rounds_c);
+  r.t_pure_lbm_median = median(rounds_p);
   sys.check_fluid();
   r.t_solid_fraction = best_parts.solid_fraction / opt.steps;
   r.t_solid_velocity = best_parts.solid_velocity / opt.steps;
@@ -130,6 +143,8 @@ BenchCoupledResult bench_coupled(const BenchCoupledOptions& opt) {
   t << "  pure LBM step " << 1e3 * r.t_pure_lbm << " ms; coupling overhead " << 100 * r.coupling_overhead
     << "% (target < 30%); MLUPS coupled " << r.mlups_coupled_2t << ", pure " << r.mlups_pure
     << " (fastest of " << opt.rounds << " rounds of " << opt.steps << " steps; shared machine, noisy)\n";
+  t << "  medians of the rounds: coupled " << 1e3 * r.t_coupled_median << " ms, pure " << 1e3 * r.t_pure_lbm_median
+    << " ms\n";
   r.text = t.str();
   return r;
 }
