@@ -54,6 +54,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <concepts>
 #include <type_traits>
 #include <cstdint>
 #include <vector>
@@ -120,13 +121,18 @@ inline constexpr std::uint8_t psm_no_image = psm_pack_image(0, 0, 0);
 
 // r = cell centre - particle centre of slot s at interior cell (i, j, k), in cells: the
 // unwrapped cell (i + image n) + 1/2 - p, the operations of sphere_cover (the same bits).
-[[gnu::always_inline]] inline void slot_offset(const PsmTables& t, std::int32_t s, int i, int j, int k,
+// The image im is read by the caller: the dense kernel reads the lanes' image bytes first, as
+// a byte load among the double gathers keeps GCC from vectorising the loop.
+[[gnu::always_inline]] inline void slot_offset(const PsmTables& t, std::int32_t s, int im, int i, int j, int k,
                                                double (&r)[3]) {
   const std::size_t p = std::size_t(t.particle[s]);
-  const int im = t.image[s];
   r[0] = double(i + ((im & 3) - 1) * t.cells[0]) + 0.5 - t.cx[p];
   r[1] = double(j + (((im >> 2) & 3) - 1) * t.cells[1]) + 0.5 - t.cy[p];
   r[2] = double(k + (((im >> 4) & 3) - 1) * t.cells[2]) + 0.5 - t.cz[p];
+}
+[[gnu::always_inline]] inline void slot_offset(const PsmTables& t, std::int32_t s, int i, int j, int k,
+                                               double (&r)[3]) {
+  slot_offset(t, s, t.image[s], i, j, k, r);
 }
 
 // u_s = v + omega x r of slot s (lattice units), each cross-product component one fused
@@ -227,6 +233,14 @@ template <int i>
   if constexpr (cz[i] < 0) pz -= om;
 }
 
+// Base operators and solid policies whose collisions are linear in the non-equilibrium
+// (lbm::EvenOddRates, LinearSolid), for which PsmDense writes the cell's update in closed form.
+template <class Op, class Solid>
+concept LinearPsm = requires(const Op& op, const Solid& s) {
+  { op.even_odd_rates() } -> std::convertible_to<lbm::EvenOddRates>;
+  { s.linear() } -> std::convertible_to<LinearSolid>;
+};
+
 // Branch-free PSM for cells with at most Entries (1 or 2) entries: the same operations as
 // Psm<Op> (f0 + (1 - B)(Op(f) - f0), f0 kept where B >= 1, then + B_1 Omega^s_1
 // (+ B_2 Omega^s_2)), selected per cell, Op(f) itself where the cell has no entry. The
@@ -253,6 +267,98 @@ struct PsmDense {
 
   template <bool Forced>
   [[gnu::always_inline]] void collide(lbm::Cell& c) const {
+    if constexpr (LinearPsm<Op, Solid>) collide_linear<Forced>(c);
+    else collide_whole<Forced>(c);
+  }
+
+  // The update in closed form (Bgk, Trt with any solid policy). Per pair (i, o), with the
+  // pair's even and odd non-equilibria e, a and the solid's equilibrium against the fluid's,
+  // dE_s, dO_s (psm_solid_collision.hpp), the fluid part relaxes e at the even rate and a at
+  // the odd rate, and each entry s adds B_s times its policy's linear Omega^s:
+  //   f_i + f_o moves by 2 [(B c_en - wf r_e) e + sum_s B_s c_es dE_s]   (+ Guo, weighted wf)
+  //   f_i - f_o moves by 2 [(B c_on - wf r_o) a + sum_s B_s c_os dO_s]
+  // (B = sum_s B_s; wf = 1 - B where B < 1, 0 where B >= 1; wf = 1 and no entry where the
+  // cell has none; the coefficients c are the fully covered rule's where B is). It is
+  // collide_whole's arithmetic regrouped, about half the operations: the fluid collision is
+  // not formed and then blended, and e and a serve the fluid, the policy and the interior
+  // rule alike. So the bits differ from collide_whole's and the per-entry code's by rounding
+  // (tests/coupling/test_psm_fused.cpp holds them within 1e-15).
+  template <bool Forced>
+  [[gnu::always_inline]] void collide_linear(lbm::Cell& c) const {
+    using namespace softsand::lbm;
+    const Index l = c.n - lane0;
+    const double b1 = lanes->b[l];
+    double bs = b1, b2 = 0;
+    if constexpr (Entries == 2) {
+      b2 = lanes->b2[l];  // 0 in the lanes without a second entry
+      bs = b1 + b2;
+    }
+    const bool full = bs >= interior_from, fluid_part = bs < 1.0, none = bs < 0.0;
+    const LinearSolid policy = solid.linear(), inside = interior.linear();
+    const double c_es = bit_select(full, inside.even_solid, policy.even_solid);
+    const double c_en = bit_select(full, inside.even_neq, policy.even_neq);
+    const double c_os = bit_select(full, inside.odd_solid, policy.odd_solid);
+    const double c_on = bit_select(full, inside.odd_neq, policy.odd_neq);
+    const double wf = bit_select(none, 1.0, bit_select(fluid_part, 1.0 - bs, 0.0));
+    const double w1 = bit_select(none, 0.0, b1), wb = bit_select(none, 0.0, bs);
+    const EvenOddRates rate = base.even_odd_rates();
+    const double ke = wb * c_en - wf * rate.even, ka = wb * c_on - wf * rate.odd;
+    const double ke1 = w1 * c_es, ka1 = w1 * c_os;
+    // entry s's momentum from a pair: c_i (Omega_i - Omega_o) B_s = c_i 2 B_s (c_os dO_s + c_on a)
+    const double m1s = 2.0 * w1 * c_os, m1n = 2.0 * w1 * c_on;
+    [[maybe_unused]] const double ke2 = b2 * c_es, ka2 = b2 * c_os, m2s = 2.0 * b2 * c_os, m2n = 2.0 * b2 * c_on;
+    [[maybe_unused]] const double kp = wf * (1.0 - 0.5 * rate.even), km = wf * (1.0 - 0.5 * rate.odd);
+    [[maybe_unused]] const double uF = c.ux * c.Fx + c.uy * c.Fy + c.uz * c.Fz;
+    const double rho = c.rho, ux = c.ux, uy = c.uy, uz = c.uz;
+    const double u1x = lanes->usx[l], u1y = lanes->usy[l], u1z = lanes->usz[l];
+    const double usq = 1.5 * (ux * ux + uy * uy + uz * uz), usq1 = 1.5 * (u1x * u1x + u1y * u1y + u1z * u1z);
+    [[maybe_unused]] double u2x = 0, u2y = 0, u2z = 0, usq2 = 0;
+    if constexpr (Entries == 2) {
+      u2x = lanes->us2x[l];
+      u2y = lanes->us2y[l];
+      u2z = lanes->us2z[l];
+      usq2 = 1.5 * (u2x * u2x + u2y * u2y + u2z * u2z);
+    }
+    {  // the rest direction: even only, no momentum
+      const double wr = w[0] * rho, f0 = c.f[0];
+      const double even = wr * -usq;
+      double d = ke * ((f0 - wr) - even) + ke1 * (wr * -usq1 - even);
+      if constexpr (Entries == 2) d += ke2 * (wr * -usq2 - even);
+      if constexpr (Forced) d += kp * w[0] * (-3.0 * uF);
+      c.f[0] = f0 + d;
+    }
+    double px = 0, py = 0, pz = 0, p2x = 0, p2y = 0, p2z = 0;
+    static_for<9>([&](auto I) {
+      constexpr int i = I + 1, o = opposite(i);
+      const double wr = w[i] * rho, wr3 = 3.0 * wr;
+      const double cu = cdot<i>(ux, uy, uz), c1 = cdot<i>(u1x, u1y, u1z);
+      const double even = wr * (4.5 * cu * cu - usq), odd = wr3 * cu;
+      const double dE1 = wr * (4.5 * c1 * c1 - usq1) - even, dO1 = wr3 * c1 - odd;
+      const double fi = c.f[i], fo = c.f[o];
+      const double e = (0.5 * (fi + fo) - wr) - even, a = 0.5 * (fi - fo) - odd;
+      double de = ke * e + ke1 * dE1, da = ka * a + ka1 * dO1;
+      add_momentum<i>(m1s * dO1 + m1n * a, px, py, pz);
+      if constexpr (Entries == 2) {
+        const double c2 = cdot<i>(u2x, u2y, u2z);
+        const double dE2 = wr * (4.5 * c2 * c2 - usq2) - even, dO2 = wr3 * c2 - odd;
+        de += ke2 * dE2;
+        da += ka2 * dO2;
+        add_momentum<i>(m2s * dO2 + m2n * a, p2x, p2y, p2z);
+      }
+      if constexpr (Forced) {
+        const double cF = cdot<i>(c.Fx, c.Fy, c.Fz);
+        de += kp * w[i] * (9.0 * cu * cF - 3.0 * uF);
+        da += km * w[i] * 3.0 * cF;
+      }
+      c.f[i] = fi + (de + da);
+      c.f[o] = fo + (de - da);
+    });
+    store_forces(l, px, py, pz, p2x, p2y, p2z);
+  }
+
+  // With whole arrays (Regularized, whose collision needs every population's moments first).
+  template <bool Forced>
+  [[gnu::always_inline]] void collide_whole(lbm::Cell& c) const {
     using namespace softsand::lbm;
     const Index l = c.n - lane0;
     const double b1 = lanes->b[l];
@@ -264,7 +370,7 @@ struct PsmDense {
     double bs = b1, b2 = 0;
     if constexpr (Entries == 2) {
       b2 = lanes->b2[l];
-      bs = b1 + b2;  // the exact code's sum (0 + B_1) + B_2, the same bits
+      bs = b1 + b2;
     }
     const bool full = bs >= interior_from;
     solid_omegas(solid, interior, full, f0, fl, so, om1);
@@ -291,6 +397,11 @@ struct PsmDense {
       }
       c.f[i] = bit_select(none, c.f[i], fs);
     });
+    store_forces(l, px, py, pz, p2x, p2y, p2z);
+  }
+
+  [[gnu::always_inline]] void store_forces(Index l, double px, double py, double pz, double p2x, double p2y,
+                                           double p2z) const {
     lanes->fx[l] = -px;
     lanes->fy[l] = -py;
     lanes->fz[l] = -pz;
@@ -401,15 +512,16 @@ template <class S, class Op, class Solid, class Force>
   // at: the interior coordinates of cell `begin`; cell n of the run is at[0] + (n - begin).
   // First the lanes' slots (the second entry's, or the no-entry sentinel), then B, r and u_s
   // of all lanes in loops of their own, which vectorise (gathers by slot and particle; in
-  // scalar code the offsets cost 15% of the kernel in perf).
-  const auto lanes_of = [&](const std::int32_t (&slot)[PsmLanes::width], int i0, int len, double (&b)[PsmLanes::width],
+  // scalar code this gather took 21% of the kernel's perf samples in bench coupled).
+  const auto lanes_of = [&](const std::int32_t (&slot)[PsmLanes::width], const std::int32_t (&image)[PsmLanes::width],
+                            int i0, int len, double (&b)[PsmLanes::width],
                             double (&rx)[PsmLanes::width], double (&ry)[PsmLanes::width],
                             double (&rz)[PsmLanes::width], double (&ux)[PsmLanes::width],
                             double (&uy)[PsmLanes::width], double (&uz)[PsmLanes::width]) {
 #pragma GCC ivdep
     for (int l = 0; l < len; ++l) {
       double r[3];
-      slot_offset(t, slot[l], i0 + l, at[1], at[2], r);
+      slot_offset(t, slot[l], image[l], i0 + l, at[1], at[2], r);
       b[l] = t.b[slot[l]];
       rx[l] = r[0];
       ry[l] = r[1];
@@ -422,11 +534,13 @@ template <class S, class Op, class Solid, class Force>
   // the one-entry variant).
   const auto gather = [&](Index n, int len, bool whole_block) {
     bool pairs = false, empty = true;
-    std::int32_t first[PsmLanes::width], second[PsmLanes::width];
+    std::int32_t first[PsmLanes::width], second[PsmLanes::width], im1[PsmLanes::width], im2[PsmLanes::width];
     for (int l = 0; l < len; ++l) {
       const std::int32_t m = t.count[n + l];
       first[l] = dense.slot(n + l);
       second[l] = m == 2 ? first[l] + 1 : psm_no_entry_slot;
+      im1[l] = t.image[first[l]];
+      im2[l] = t.image[second[l]];
       empty = empty && m == 0;
       pairs = pairs || m == 2;
     }
@@ -435,10 +549,10 @@ template <class S, class Op, class Solid, class Force>
       return Kind::fluid;
     }
     const int i0 = at[0] + int(n - begin);
-    lanes_of(first, i0, len, lanes.b, lanes.rx, lanes.ry, lanes.rz, lanes.usx, lanes.usy, lanes.usz);
+    lanes_of(first, im1, i0, len, lanes.b, lanes.rx, lanes.ry, lanes.rz, lanes.usx, lanes.usy, lanes.usz);
     if (pairs) {
       // The sentinel's u_s is +0 (a particle at rest): the value of a lane without a second entry.
-      lanes_of(second, i0, len, lanes.b2, lanes.r2x, lanes.r2y, lanes.r2z, lanes.us2x, lanes.us2y, lanes.us2z);
+      lanes_of(second, im2, i0, len, lanes.b2, lanes.r2x, lanes.r2y, lanes.r2z, lanes.us2x, lanes.us2y, lanes.us2z);
       for (int l = 0; l < len; ++l)
         if (second[l] == psm_no_entry_slot) lanes.b2[l] = 0;
     } else {

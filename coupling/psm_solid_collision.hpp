@@ -79,10 +79,24 @@ template <int i>
   no = f[lbm::opposite(i)] - wr;
 }
 
+// Every solid collision here (and SolidFullyCovered below) is linear in a pair's even and odd
+// non-equilibria, e = (n_i + n_o) / 2 - even_i and a = (f_i - f_o) / 2 - odd_i (n = f - w rho),
+// and in the solid's equilibrium against the fluid's, dE = even_s - even and dO = odd_s - odd:
+//   (Omega_i + Omega_o) / 2 = even_solid dE + even_neq e,
+//   (Omega_i - Omega_o) / 2 = odd_solid dO + odd_neq a,
+// and Omega_0 = even_solid dE_0 + even_neq e_0 at rest (e_0 = n_0 - even_0). linear() gives
+// the four coefficients, with which the dense PSM kernel writes the whole update of a cell in
+// closed form (psm_collision.hpp); pair() and rest() below are the formulas themselves, which
+// the per-entry code evaluates (tests/coupling/test_psm_variants.cpp: the two agree).
+struct LinearSolid {
+  double even_solid, even_neq, odd_solid, odd_neq;
+};
+
 // Each policy gives Omega^s of the rest direction (rest) and of a pair i, o = i + 9
 // (pair<i>, i = 1..9) from the pre-collision populations f and the equilibrium parts of the
 // fluid (fl, at u) and of the solid (so, at u_s); the formulas above, rearranged on the parts.
 struct SolidNebb {
+  LinearSolid linear() const { return {1.0, 0.0, 1.0, -2.0}; }
   // Omega_i = (f_o - f_i) + (even_s - even) + (odd_s + odd), Omega_o = (f_i - f_o) +
   // (even_s - even) - (odd_s + odd)
   template <int i>
@@ -101,6 +115,7 @@ struct SolidNebb {
 
 struct SolidSuperposition {
   double keep = 0;  // 1 - 1/tau: the share of the fluid's non-equilibrium kept by a collision
+  LinearSolid linear() const { return {1.0, keep - 1.0, 1.0, keep - 1.0}; }
   // with n_i = f_i - w_i rho: Omega_i = (even_s + odd_s - n_i) + keep (n_i - even - odd)
   template <int i>
   [[gnu::always_inline]] void pair(const double (&f)[lbm::Q], const EquilibriumParts& fl, const EquilibriumParts& so,
@@ -118,6 +133,7 @@ struct SolidSuperposition {
 };
 
 struct SolidEquilibriumBounceBack {
+  LinearSolid linear() const { return {0.0, 0.0, 2.0, -2.0}; }
   // Omega_i = (f_o - f_i) + 2 odd_s, Omega_o = (f_i - f_o) - 2 odd_s
   template <int i>
   [[gnu::always_inline]] void pair(const double (&f)[lbm::Q], const EquilibriumParts&, const EquilibriumParts& so,
@@ -151,6 +167,7 @@ struct SolidEquilibriumBounceBack {
 // those tests; the drag on Zick & Homsy's arrays moves by at most 0.5 points (coupling/README.md).
 struct SolidFullyCovered {
   double keep = 0.98;
+  LinearSolid linear() const { return {1.0, keep - 1.0, 1.0, -1.0}; }
   // with n = f - w rho and the fluid's parts: e_i = (n_i + n_o) / 2 - even_i,
   // Omega_i = (even_s + keep e) + odd_s - n_i, Omega_o = (even_s + keep e) - odd_s - n_o
   template <int i>

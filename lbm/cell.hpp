@@ -21,6 +21,15 @@ struct Cell {
   Index n;                 // linear index of the cell in the padded lattice
 };
 
+// The rates at which an operator relaxes the even and the odd non-equilibrium of a pair of
+// opposite directions (collision.hpp; Bgk: both 1/tau, Trt: omega_plus and omega_minus), with Guo forcing
+// weighted (1 - rate / 2) in each part: all that a wrapper needs to write the collision in
+// closed form (the PSM kernel, coupling/psm_collision.hpp). Regularized has none (its
+// collision projects the non-equilibrium first).
+struct EvenOddRates {
+  double even, odd;
+};
+
 // No body force: the force terms are removed at compile time.
 struct NoForce {
   static constexpr bool active = false;

@@ -31,6 +31,7 @@ namespace softsand::lbm {
 struct Bgk {
   double omega;  // 1/tau
   explicit Bgk(double tau) : omega(1.0 / tau) {}
+  EvenOddRates even_odd_rates() const { return {omega, omega}; }
 
   template <bool Forced>
   [[gnu::always_inline]] void collide(Cell& c) const {
@@ -59,6 +60,7 @@ struct Trt {
       : omega_plus(1.0 / tau), omega_minus(1.0 / (lambda / (tau - 0.5) + 0.5)) {
     if (!(lambda > 0)) throw std::invalid_argument("TRT magic parameter must be > 0");
   }
+  EvenOddRates even_odd_rates() const { return {omega_plus, omega_minus}; }
 
   template <bool Forced>
   [[gnu::always_inline]] void collide(Cell& c) const {

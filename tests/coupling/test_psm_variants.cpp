@@ -100,6 +100,69 @@ TEST_CASE("solid collisions conserve mass, are their formulas, and vanish on the
   CHECK(sc2.keep == 0.0);
 }
 
+// Omega^s from a policy's linear coefficients (LinearSolid), as the dense kernel uses them.
+std::array<double, lbm::Q> linear_omegas(const LinearSolid& c, const double (&f)[lbm::Q], double rho, const Vec3& u,
+                                         const Vec3& us) {
+  EquilibriumParts fl, so;
+  equilibrium_parts(rho, u.x(), u.y(), u.z(), fl);
+  equilibrium_parts(rho, us.x(), us.y(), us.z(), so);
+  std::array<double, lbm::Q> om{};
+  om[0] = c.even_solid * (so.even[0] - fl.even[0]) + c.even_neq * ((f[0] - lbm::w[0] * rho) - fl.even[0]);
+  for (int i = 1; i <= 9; ++i) {
+    const int o = lbm::opposite(i);
+    const double e = 0.5 * (f[i] + f[o]) - lbm::w[i] * rho - fl.even[i], a = 0.5 * (f[i] - f[o]) - fl.odd[i];
+    const double even = c.even_solid * (so.even[i] - fl.even[i]) + c.even_neq * e;
+    const double odd = c.odd_solid * (so.odd[i] - fl.odd[i]) + c.odd_neq * a;
+    om[std::size_t(i)] = even + odd;
+    om[std::size_t(o)] = even - odd;
+  }
+  return om;
+}
+
+TEST_CASE("each solid collision's linear coefficients give its formula (and the fully covered rule's)") {
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<double> u(-0.05, 0.05), noise(-1e-2, 1e-2);
+  const auto compare = [](const std::array<double, lbm::Q>& a, const std::array<double, lbm::Q>& b, double rho) {
+    double worst = 0, scale = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      worst = std::max(worst, std::abs(a[i] - b[i]));
+      scale = std::max(scale, std::abs(b[i]));
+    }
+    CHECK(scale > 1e-4 * rho);  // a nonzero exchange: the comparison means something
+    CHECK(worst <= 1e-15 * rho);
+  };
+  for (const double tau : {0.55, 0.8, 1.7}) {
+    for (SolidCollision sc : all_solids) {
+      INFO(std::string(to_string(sc)), " tau ", tau);
+      const SolidPolicy policy = solid_policy(sc, tau);
+      for (int trial = 0; trial < 10; ++trial) {
+        const double rho = 1.0 + noise(gen);
+        const Vec3 uf(u(gen), u(gen), u(gen)), usolid(u(gen), u(gen), u(gen));
+        double f[lbm::Q];
+        lbm::equilibrium(rho, uf.x(), uf.y(), uf.z(), f);
+        for (double& x : f) x *= 1.0 + noise(gen);
+        double rf = 0;
+        for (double x : f) rf += x;
+        std::visit(
+            [&](const auto& p) {
+              compare(linear_omegas(p.linear(), f, rf, uf, usolid), omegas(p, f, rf, uf, usolid), rf);
+              // the fully covered rule, as the kernels select it where B = 1
+              EquilibriumParts fl, so;
+              equilibrium_parts(rf, uf.x(), uf.y(), uf.z(), fl);
+              equilibrium_parts(rf, usolid.x(), usolid.y(), usolid.z(), so);
+              const SolidFullyCovered inside;
+              double om[lbm::Q];
+              solid_omegas(p, inside, true, f, fl, so, om);
+              std::array<double, lbm::Q> ref{};
+              std::copy(std::begin(om), std::end(om), ref.begin());
+              compare(linear_omegas(inside.linear(), f, rf, uf, usolid), ref, rf);
+            },
+            policy);
+      }
+    }
+  }
+}
+
 TEST_CASE("weightings: B(0) = 0 and B(1) = 1 at every tau - B = eps is the identity") {
   for (double tau : {0.5001, 0.6, 1.0, 2.0, 5.0}) {
     CHECK(psm_weight(0.0, tau, Weighting::noble_torczynski) == 0.0);
