@@ -22,10 +22,10 @@ struct Cell {
 };
 
 // The rates at which an operator relaxes the even and the odd non-equilibrium of a pair of
-// opposite directions (collision.hpp; Bgk: both 1/tau, Trt: omega_plus and omega_minus), with Guo forcing
-// weighted (1 - rate / 2) in each part: all that a wrapper needs to write the collision in
-// closed form (the PSM kernel, coupling/psm_collision.hpp). Regularized has none (its
-// collision projects the non-equilibrium first).
+// opposite directions (collision.hpp; Bgk: both 1/tau, Trt: omega_plus and omega_minus), with
+// Guo forcing weighted (1 - rate / 2) in each part: all that a wrapper needs to write the
+// collision in closed form (the PSM kernel, coupling/psm_collision.hpp). Regularized has none
+// (its collision projects the non-equilibrium first).
 struct EvenOddRates {
   double even, odd;
 };

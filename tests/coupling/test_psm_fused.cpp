@@ -52,10 +52,12 @@ MapOptions options() {
 
 }  // namespace
 
-TEST_CASE("fused PSM pass - one- and two-entry cells and the force sums match the exact per-entry code") {
-  const double tau = 0.8;
-  const lbm::Trt op(tau, 3.0 / 16.0);
-  const lbm::NoForce none;
+namespace {
+// One fused pass against the exact per-entry code on every cell, for a base operator, a solid
+// policy and a forcing (the dense kernel's closed form for Bgk and Trt, its whole-array form
+// for Regularized).
+template <class Op, class Solid, class Force>
+void compare_with_exact(const Op& op, const Solid& solid, const Force& none, double tau) {
 
   Scene a;  // the fused pass
   ParticleMap map_a(a.lat, options());
@@ -63,7 +65,8 @@ TEST_CASE("fused PSM pass - one- and two-entry cells and the force sums match th
   map_a.set_solid_velocities(a.p, 1.0);
   const PsmTables ta = map_a.tables();
   lbm::apply_boundaries(a.lat, none);
-  psm_stream_collide(a.lat, PsmDense<lbm::Trt>{op, ta}, Psm<lbm::Trt>{op, ta}, none, map_a.force_partials());
+  psm_stream_collide(a.lat, PsmDense<Op, Solid>{op, ta, solid}, Psm<Op, Solid>{op, ta, solid}, none,
+                     map_a.force_partials());
   std::vector<Vec3> force, torque;
   map_a.sum_forces(1.0, force, torque);
 
@@ -76,7 +79,7 @@ TEST_CASE("fused PSM pass - one- and two-entry cells and the force sums match th
   std::vector<std::int32_t> row(b.p.size() + 1, -1);
   {
     PsmForceSink sink(tb, partials[0], row);
-    Psm<lbm::Trt> exact{op, tb};
+    Psm<Op, Solid> exact{op, tb, solid};
     exact.sink = &sink;
     lbm::apply_boundaries(b.lat, none);
     const lbm::StepSlots<double> slots(b.lat);
@@ -131,6 +134,27 @@ TEST_CASE("fused PSM pass - one- and two-entry cells and the force sums match th
   CHECK(fmax > 1e-6);
   CHECK(fdiff <= 1e-12 * fmax);
   CHECK(tdiff <= 1e-12 * tmax);
+}
+}  // namespace
+
+TEST_CASE("fused PSM pass - one- and two-entry cells and the force sums match the exact per-entry code") {
+  const double tau = 0.8;
+  lbm::UniformForce g;
+  g.x = 2e-6;
+  g.z = -1e-6;
+  SUBCASE("trt, nonequilibrium bounce-back, unforced") {
+    compare_with_exact(lbm::Trt(tau, 3.0 / 16.0), SolidNebb{}, lbm::NoForce{}, tau);
+  }
+  SUBCASE("trt, nonequilibrium bounce-back, forced") { compare_with_exact(lbm::Trt(tau, 3.0 / 16.0), SolidNebb{}, g, tau); }
+  SUBCASE("bgk, superposition, forced") {
+    compare_with_exact(lbm::Bgk(tau), SolidSuperposition{1.0 - 1.0 / tau}, g, tau);
+  }
+  SUBCASE("trt, solid-equilibrium bounce-back, unforced") {
+    compare_with_exact(lbm::Trt(tau, 0.25), SolidEquilibriumBounceBack{}, lbm::NoForce{}, tau);
+  }
+  SUBCASE("regularized (the whole-array form), forced") {
+    compare_with_exact(lbm::Regularized(tau), SolidNebb{}, g, tau);
+  }
 }
 
 TEST_CASE("fused PSM pass - the same bits for 1 and 2 threads over several blocks of runs") {
