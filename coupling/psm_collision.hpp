@@ -39,9 +39,10 @@
 //    psm_stream_collide_run() recomputes those cells of each 8-cell block with it while
 //    their populations are in cache, before the block is stored (in place: the inputs
 //    of a block are overwritten only by its store). For cells with one or two entries
-//    both give the same arithmetic (the same operations in the same order), though not
-//    always the same bits: GCC contracts a*b+c into FMAs differently in the vectorised
-//    loop (1 ulp seen against the former scalar kernel).
+//    both give the same update up to rounding: with Bgk and Trt the dense kernel computes
+//    it in closed form (PsmDense::collide_linear, about half the operations), with
+//    Regularized with the same operations as Psm<Op>, whose bits can still differ by the
+//    FMAs GCC contracts in the vectorised loop.
 // Per-entry data of Psm<Op> are cell-major (CSR over padded cell indices): entries
 // [first[n], first[n] + count[n]) belong to cell n, in particle-index order (first[n] is
 // only meaningful where count[n] > 0).
@@ -241,9 +242,10 @@ concept LinearPsm = requires(const Op& op, const Solid& s) {
   { s.linear() } -> std::convertible_to<LinearSolid>;
 };
 
-// Branch-free PSM for cells with at most Entries (1 or 2) entries: the same operations as
-// Psm<Op> (f0 + (1 - B)(Op(f) - f0), f0 kept where B >= 1, then + B_1 Omega^s_1
-// (+ B_2 Omega^s_2)), selected per cell, Op(f) itself where the cell has no entry. The
+// Branch-free PSM for cells with at most Entries (1 or 2) entries: the update of Psm<Op>
+// (f0 + (1 - B)(Op(f) - f0), f0 kept where B >= 1, then + B_1 Omega^s_1 (+ B_2 Omega^s_2)),
+// Op(f) itself where the cell has no entry; in closed form where Op and Solid are linear
+// (LinearPsm), with Psm<Op>'s operations and a select per cell otherwise. The
 // two-entry variant runs only on the 8-cell blocks that hold a two-entry cell (its second
 // solid equilibrium would cost every covered cell); in its single-entry lanes B_2 = 0.
 template <class Op, class Solid = SolidNebb, int Entries = 1>
@@ -370,7 +372,7 @@ struct PsmDense {
     double bs = b1, b2 = 0;
     if constexpr (Entries == 2) {
       b2 = lanes->b2[l];
-      bs = b1 + b2;
+      bs = b1 + b2;  // the exact code's sum (0 + B_1) + B_2, the same bits
     }
     const bool full = bs >= interior_from;
     solid_omegas(solid, interior, full, f0, fl, so, om1);
