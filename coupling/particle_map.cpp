@@ -403,7 +403,6 @@ void ParticleMap::sum_forces(double force_scale, std::vector<Vec3>& force, std::
 
 PsmTables ParticleMap::view() const {
   const auto& s = lat_.size();
-  const Index row = lat_.index(0, 1, 0) - lat_.index(0, 0, 0), plane = lat_.index(0, 0, 1) - lat_.index(0, 0, 0);
   return {.first = first_.data(),
           .count = count_.data(),
           .b = s_b_.data(),
@@ -419,9 +418,7 @@ PsmTables ParticleMap::view() const {
           .wy = p_wy_.data(),
           .wz = p_wz_.data(),
           .particles = entries_.size(),
-          .cells = {s.nx, s.ny, s.nz},
-          .row = row,
-          .plane = plane};
+          .cells = {s.nx, s.ny, s.nz}};
 }
 
 PsmTables ParticleMap::tables() {
@@ -493,7 +490,7 @@ std::vector<ParticleMap::CellView> ParticleMap::kernel_view() const {
     for (std::int32_t e = 0; e < m; ++e) {
       const EntryRef r = block_[std::size_t(first_[ci] + e)];
       const std::int32_t slot = std::int32_t(entry(r).slot);
-      const std::array<int, 3> at = psm_cell_coords(t, c);
+      const std::array<int, 3> at = lat_.coords(c);
       double off[3], ux, uy, uz;
       slot_offset(t, slot, at[0], at[1], at[2], off);
       solid_velocity(t, slot, off, ux, uy, uz);

@@ -96,7 +96,6 @@ struct PsmTables {
   const double* wz = nullptr;
   std::size_t particles = 0;
   std::array<int, 3> cells{};  // interior lattice size: one period along a periodic axis
-  Index row = 1, plane = 1;    // padded strides along y and z (psm_cell_coords)
 };
 inline constexpr std::int32_t psm_no_entry_slot = 0, psm_shared_slot = 1;
 // The sentinels' B values, and the threshold between them that the kernel tests (halfway, so
@@ -114,11 +113,6 @@ constexpr std::uint8_t psm_pack_image(int ix, int iy, int iz) {
   return std::uint8_t((ix + 1) | ((iy + 1) << 2) | ((iz + 1) << 4));
 }
 inline constexpr std::uint8_t psm_no_image = psm_pack_image(0, 0, 0);
-
-// Interior coordinates of padded cell n (the lattice's index(), inverted).
-[[gnu::always_inline]] inline std::array<int, 3> psm_cell_coords(const PsmTables& t, Index n) {
-  return {int(n % t.row) - 1, int((n % t.plane) / t.row) - 1, int(n / t.plane) - 1};
-}
 
 // r = cell centre - particle centre of slot s at interior cell (i, j, k), in cells: the
 // unwrapped cell (i + image n) + 1/2 - p, the operations of sphere_cover (the same bits).
@@ -421,6 +415,7 @@ struct Psm {
   PsmTables t;
   Solid solid{};
   PsmForceSink* sink = nullptr;  // the block's force partials (psm_stream_collide_run)
+  std::array<int, 3> at{};       // the interior coordinates of the cell computed next (its caller's)
   SolidFullyCovered interior{};
   double interior_from = psm_interior_b;  // as in PsmDense
 
@@ -473,15 +468,16 @@ struct Psm {
       static_for<Q>([&](auto I) { c.f[I] = f0[I] + wf * (c.f[I] - f0[I]); });
     }
     const bool full = btot >= interior_from;
-    const std::array<int, 3> at = psm_cell_coords(t, c.n);
     for (std::int32_t k = b; k < e; ++k) solid_part(c, f0, fl, k, at, full);
   }
 };
 
-// The exact per-entry code for cell n (three or more entries) into c: stream, moments, Psm.
+// The exact per-entry code for cell n at interior coordinates at (three or more entries) into
+// c: stream, moments, Psm.
 template <class S, class Op, class Solid, class Force>
-[[gnu::noinline]] void psm_exact_cell(const lbm::StepSlots<S>& k, Index n, const Psm<Op, Solid>& exact, const Force& force,
-                                      lbm::Cell& c) {
+[[gnu::noinline]] void psm_exact_cell(const lbm::StepSlots<S>& k, Index n, const std::array<int, 3>& at,
+                                      Psm<Op, Solid>& exact, const Force& force, lbm::Cell& c) {
+  exact.at = at;
   lbm::update_cell(k, n, exact, force, c);
 }
 
@@ -631,7 +627,7 @@ template <class S, class Op, class Solid, class Force>
     for (int l = 0; l < PsmLanes::width; ++l) {
       if (!(lanes.b[l] < psm_shared_below)) continue;
       Cell c;
-      psm_exact_cell(k, n + l, exact, force, c);
+      psm_exact_cell(k, n + l, {at[0] + int(n + l - begin), at[1], at[2]}, exact, force, c);
       static_for<Q>([&](auto I) { out[I][l] = c.f[I]; });
     }
     static_for<Q>([&](auto I) {
@@ -646,7 +642,7 @@ template <class S, class Op, class Solid, class Force>
     for (int l = 0; l < len; ++l) {
       Cell c;
       if (lanes.b[l] < psm_shared_below)
-        psm_exact_cell(k, n + l, exact, force, c);
+        psm_exact_cell(k, n + l, {at[0] + int(n + l - begin), at[1], at[2]}, exact, force, c);
       else if (kind == Kind::pairs)
         update_cell(k, n + l, two, force, c);
       else

@@ -87,6 +87,7 @@ void compare_with_exact(const Op& op, const Solid& solid, const Force& none, dou
       const lbm::StepSlots<double> k = slots.for_run(r);  // the run's bounced walls
       for (Index n = r.begin; n < r.end; ++n) {
         lbm::Cell c;
+        exact.at = b.lat.coords(n);
         lbm::update_cell(k, n, exact, none, c);
         lbm::store_cell(k, n, c.f);
       }
